@@ -1,0 +1,15 @@
+"""Evaluation entry point: ``python eval.py suite=NAME [overrides]`` (Hydra, multirun ready)."""
+
+import hydra
+from omegaconf import DictConfig
+
+
+@hydra.main(version_base="1.3", config_path="conf", config_name="eval")
+def main(cfg: DictConfig) -> dict:
+    from smelldiff.eval.runner import run_suite
+
+    return run_suite(cfg)
+
+
+if __name__ == "__main__":
+    main()

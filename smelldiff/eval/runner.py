@@ -1,0 +1,24 @@
+"""Run one evaluation suite from a composed eval config."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import hydra
+from omegaconf import DictConfig, OmegaConf
+
+
+def run_suite(cfg: DictConfig) -> dict:
+    """Instantiate ``cfg.suite``, run it into ``cfg.out_dir`` and save the resolved config there.
+
+    Suites draw randomness only from seeds in their own config (``seed`` is interpolated there),
+    never from global state. Returns the suite's result mapping (what a multirun collects).
+    """
+    out_dir = Path(cfg.out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    suite_cfg = OmegaConf.to_container(cfg.suite, resolve=True)
+    suite = hydra.utils.instantiate(suite_cfg)
+    result = suite.run(out_dir)
+    (out_dir / "config.yaml").write_text(OmegaConf.to_yaml(cfg, resolve=True))
+    print(f"suite results written to {out_dir}")
+    return result

@@ -1,0 +1,26 @@
+import subprocess
+import sys
+from pathlib import Path
+
+from smelldiff.cli import main
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_demo_writes_world_pictures(tmp_path, capsys):
+    assert main(["demo", "--out", str(tmp_path / "demo")]) == 0
+    pngs = sorted(p.name for p in (tmp_path / "demo" / "worlds").glob("*.png"))
+    assert pngs == ["arena_maps.png", "planning_map_maps.png", "reference_room_maps.png"]
+    assert all((tmp_path / "demo" / "worlds" / p).stat().st_size > 10_000 for p in pngs)
+    assert "demo report written to" in capsys.readouterr().out
+
+
+def test_eval_entry_point_runs_a_suite(tmp_path):
+    out = tmp_path / "maps"
+    proc = subprocess.run(
+        [sys.executable, "eval.py", "suite=world_maps", "suite.worlds=[reference_room]", f"out_dir={out}",
+         f"hydra.run.dir={tmp_path / 'run'}"],
+        cwd=ROOT, capture_output=True, text=True, timeout=300,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert (out / "reference_room_maps.png").exists() and (out / "config.yaml").exists()

@@ -1,0 +1,48 @@
+"""Every committed config composes, and what it names instantiates."""
+
+from pathlib import Path
+
+import hydra
+import pytest
+from hydra import compose, initialize_config_dir
+from omegaconf import OmegaConf
+
+from smelldiff.training import TrainConfigError, train
+from smelldiff.world import load_room, room_from_dict
+
+CONF = Path(__file__).resolve().parents[1] / "conf"
+
+
+def group_options(group):
+    return sorted(p.stem for p in (CONF / group).glob("*.yaml"))
+
+
+@pytest.mark.parametrize("suite", group_options("suite"))
+def test_eval_config_composes_and_instantiates(suite, tmp_path):
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        cfg = compose("eval", overrides=[f"suite={suite}", f"out_dir={tmp_path}"], return_hydra_config=True)
+    assert cfg.suite is not None
+    obj = hydra.utils.instantiate(OmegaConf.to_container(cfg.suite, resolve=True))
+    assert callable(obj.run)
+
+
+@pytest.mark.parametrize("world", group_options("world"))
+def test_world_configs_compose_and_load(world):
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        cfg = compose("eval", overrides=[f"+world={world}"])
+    room = room_from_dict(OmegaConf.to_container(cfg.world), world)
+    assert room.to_dict() == load_room(world).to_dict()
+
+
+def test_train_config_composes_and_needs_a_model():
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        cfg = compose("train", return_hydra_config=True)
+    assert cfg.trainer._target_ == "lightning.pytorch.Trainer"
+    with pytest.raises(TrainConfigError, match="model"):
+        train(cfg)
+
+
+def test_config_typo_is_reported():
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        with pytest.raises(Exception, match="suite"):
+            compose("eval", overrides=["suite=no_such_suite"])

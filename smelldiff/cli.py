@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from pathlib import Path
 
@@ -15,12 +16,35 @@ def _demo(args: argparse.Namespace) -> int:
     return 0
 
 
+def _plan(args: argparse.Namespace) -> int:
+    from smelldiff.planning.requests import plan_request
+
+    result = plan_request(args.world, args.start, args.goal, args.planner, args.field)
+    if args.json:
+        print(json.dumps(result.to_json()))
+    else:
+        state = "ok" if result.success else f"failed: {result.reason}"
+        m = result.metrics
+        print(f"{result.planner}: {state}" + (
+            f"; length {m.length:.3f} m, exposure {m.exposure:.4f}, clearance {m.clearance:.3f} m, "
+            f"{result.runtime_ms:.3f} ms" if m else ""))
+    return 0 if result.success else 1
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="smelldiff", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
     demo = sub.add_parser("demo", help="run the embedded default end to end and write a report folder")
     demo.add_argument("--out", default="results/demo", help="report folder (default: results/demo)")
     demo.set_defaults(func=_demo)
+    plan = sub.add_parser("plan", help="plan one route and print its metrics")
+    plan.add_argument("--world", required=True, help="committed world name or world YAML path")
+    plan.add_argument("--start", nargs=2, type=float, required=True, metavar=("X", "Y"), help="m")
+    plan.add_argument("--goal", nargs=2, type=float, required=True, metavar=("X", "Y"), help="m")
+    plan.add_argument("--planner", default="astar", help="planner config in conf/planner (astar, gas_astar)")
+    plan.add_argument("--field", default=None, help="saved concentration field (.npz); default zero")
+    plan.add_argument("--json", action="store_true", help="print the result as JSON")
+    plan.set_defaults(func=_plan)
     return parser
 
 

@@ -17,6 +17,8 @@ import math
 import numba
 import numpy as np
 
+from smelldiff.world.grid import Grid
+
 EPS = 1e-10  # m
 
 
@@ -50,7 +52,9 @@ def _rows_in_column(ix, ny, r, x0, y0, x1, y1, eps):
 
 
 @numba.njit(cache=True)
-def _segment_hits(occ, r, x0, y0, x1, y1, eps):
+def segment_blocked(occ, r, x0, y0, x1, y1, eps):
+    """Compiled core (callable from other numba code): True when the segment meets an occupied
+    cell or leaves the grid. ``occ`` (ny, nx) bool, ``r`` cell size, coordinates in m."""
     ny, nx = occ.shape
     if (
         min(x0, x1) < -eps
@@ -72,7 +76,7 @@ def _segment_hits(occ, r, x0, y0, x1, y1, eps):
 def _segments_valid(occ, r, starts, ends, eps):
     out = np.empty(starts.shape[0], dtype=np.bool_)
     for i in range(starts.shape[0]):
-        out[i] = not _segment_hits(occ, r, starts[i, 0], starts[i, 1], ends[i, 0], ends[i, 1], eps)
+        out[i] = not segment_blocked(occ, r, starts[i, 0], starts[i, 1], ends[i, 0], ends[i, 1], eps)
     return out
 
 
@@ -132,3 +136,18 @@ def segment_cells(shape: tuple[int, int], resolution: float, start, end) -> set[
         iy_lo, iy_hi = _rows_in_column(ix, ny, r, x0, y0, x1, y1, EPS)
         cells.update((iy, ix) for iy in range(iy_lo, iy_hi + 1))
     return cells
+
+
+def grid_line_of_sight(occ: np.ndarray, resolution: float, start, end, spacing: float | None = None) -> bool:
+    """The deployed grid line-of-sight test: sample the segment every ``spacing`` m (default half
+    a cell) and check the cell under each sample. It can miss corner clips that the continuous
+    checker catches; the paper reports repairs by both tests."""
+    start, end = np.asarray(start, dtype=float), np.asarray(end, dtype=float)
+    step = 0.5 * resolution if spacing is None else spacing
+    n = max(1, int(np.ceil(np.linalg.norm(end - start) / step)))
+    pts = start + np.linspace(0.0, 1.0, n + 1)[:, None] * (end - start)
+    grid = Grid(resolution, occ.shape)
+    idx = grid.cell_of(pts)
+    if not (grid.inside(pts).all() and grid.index_in_range(idx).all()):
+        return False
+    return not bool(np.asarray(occ)[idx[:, 0], idx[:, 1]].any())

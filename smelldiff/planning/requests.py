@@ -1,0 +1,41 @@
+"""One planning request from names and files (what ``smelldiff plan`` runs)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import hydra
+import yaml
+
+from smelldiff.planning.result import PlanResult
+from smelldiff.world.fields import load_field
+from smelldiff.world.occupancy import PlanningMaps
+from smelldiff.world.room import load_room, world_dir
+
+
+def planner_config(name: str) -> dict:
+    """The committed planner config ``conf/planner/<name>.yaml`` as a dict."""
+    folder = world_dir().parent / "planner"
+    path = folder / f"{name}.yaml"
+    if not path.exists():
+        known = sorted(p.stem for p in folder.glob("*.yaml"))
+        raise ValueError(f"planner {name!r} is unknown; choose one of {known}")
+    return yaml.safe_load(path.read_text())
+
+
+def plan_request(world: str, start, goal, planner: str = "astar", field: str | Path | None = None) -> PlanResult:
+    """Load the world (and the concentration field, if given), build the planner and plan."""
+    room = load_room(world)
+    maps = PlanningMaps(room)
+    concentration = None
+    if field is not None:
+        gf = load_field(field)
+        if gf.grid.shape != maps.grid.shape or abs(gf.grid.resolution - maps.grid.resolution) > 1e-12:
+            raise ValueError(
+                f"field {field}: grid {gf.grid.shape} at {gf.grid.resolution} m does not match world "
+                f"{room.name!r} ({maps.grid.shape} at {maps.grid.resolution} m)"
+            )
+        concentration = gf.normalised()
+    model = hydra.utils.instantiate(planner_config(planner))
+    model.warm_up()
+    return model.plan(maps, start, goal, concentration)

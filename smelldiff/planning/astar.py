@@ -29,40 +29,49 @@ _SQRT2 = math.sqrt(2.0)
 
 
 @numba.njit(cache=True)
-def _heap_push(keys, nodes, size, key, node):
-    i = size
-    keys[i] = key
-    nodes[i] = node
+def _sift_up(keys, nodes, pos, i):
+    key = keys[i]
+    node = nodes[i]
     while i > 0:
         p = (i - 1) >> 1
-        if keys[p] <= keys[i]:
+        if keys[p] <= key:
             break
-        keys[p], keys[i] = keys[i], keys[p]
-        nodes[p], nodes[i] = nodes[i], nodes[p]
+        keys[i] = keys[p]
+        nodes[i] = nodes[p]
+        pos[nodes[i]] = i
         i = p
-    return size + 1
+    keys[i] = key
+    nodes[i] = node
+    pos[node] = i
 
 
 @numba.njit(cache=True)
-def _heap_pop(keys, nodes, size):
-    node = nodes[0]
+def _pop(keys, nodes, pos, size):
+    """Remove and return the node with the smallest key; returns (node, new size)."""
+    top = nodes[0]
+    pos[top] = -2  # closed
     size -= 1
-    keys[0] = keys[size]
-    nodes[0] = nodes[size]
+    if size == 0:
+        return top, 0
+    key = keys[size]
+    node = nodes[size]
     i = 0
     while True:
-        left = 2 * i + 1
-        if left >= size:
+        child = 2 * i + 1
+        if child >= size:
             break
-        child = left
-        if left + 1 < size and keys[left + 1] < keys[left]:
-            child = left + 1
-        if keys[i] <= keys[child]:
+        if child + 1 < size and keys[child + 1] < keys[child]:
+            child += 1
+        if key <= keys[child]:
             break
-        keys[child], keys[i] = keys[i], keys[child]
-        nodes[child], nodes[i] = nodes[i], nodes[child]
+        keys[i] = keys[child]
+        nodes[i] = nodes[child]
+        pos[nodes[i]] = i
         i = child
-    return node, size
+    keys[i] = key
+    nodes[i] = node
+    pos[node] = i
+    return top, size
 
 
 @numba.njit(cache=True)
@@ -87,45 +96,54 @@ def astar_grid(free, cost, start, goal, resolution, h_scale):
     n = ny * nx
     g = np.full(n, np.inf)
     parent = np.full(n, -1, dtype=np.int64)
-    closed = np.zeros(n, dtype=np.bool_)
-    keys = np.empty(8 * n + 1)
-    nodes = np.empty(8 * n + 1, dtype=np.int64)
+    # pos[c]: heap slot of an open cell, -1 never opened, -2 closed (indexed heap, decrease-key)
+    pos = np.full(n, -1, dtype=np.int64)
+    keys = np.empty(n)
+    nodes = np.empty(n, dtype=np.int64)
     s = start[0] * nx + start[1]
     t = goal[0] * nx + goal[1]
+    gy, gx = goal[0], goal[1]
+    h_unit = h_scale * resolution
     g[s] = 0.0
-    size = _heap_push(keys, nodes, 0, 0.0, s)
+    keys[0] = 0.0
+    nodes[0] = s
+    pos[s] = 0
+    size = 1
     expanded = 0
     while size > 0:
-        node, size = _heap_pop(keys, nodes, size)
-        if closed[node]:
-            continue
-        closed[node] = True
+        node, size = _pop(keys, nodes, pos, size)
         expanded += 1
         if node == t:
             break
         y = node // nx
         x = node - y * nx
+        g_node = g[node]
         for k in range(8):
             ty = y + _DY[k]
             tx = x + _DX[k]
-            if ty < 0 or ty >= ny or tx < 0 or tx >= nx or not free[ty, tx]:
-                continue
-            diagonal = k >= 4
-            if diagonal and not (free[ty, x] and free[y, tx]):
+            if ty < 0 or ty >= ny or tx < 0 or tx >= nx:
                 continue
             m = ty * nx + tx
-            if closed[m]:
+            if pos[m] == -2 or not free[ty, tx]:
                 continue
-            step = resolution * (_SQRT2 if diagonal else 1.0)
-            ng = g[node] + step * cost[ty, tx]
+            diagonal = k >= 4
+            if diagonal and not (free[y, tx] and free[ty, x]):
+                continue
+            ng = g_node + resolution * (_SQRT2 if diagonal else 1.0) * cost[ty, tx]
             if ng < g[m]:
                 g[m] = ng
                 parent[m] = node
-                ay = abs(goal[0] - ty)
-                ax = abs(goal[1] - tx)
-                h = h_scale * resolution * (max(ay, ax) + (_SQRT2 - 1.0) * min(ay, ax))
-                size = _heap_push(keys, nodes, size, ng + h, m)
-    if not closed[t]:
+                ay = abs(gy - ty)
+                ax = abs(gx - tx)
+                f = ng + h_unit * (max(ay, ax) + (_SQRT2 - 1.0) * min(ay, ax))
+                i = pos[m]
+                if i < 0:
+                    i = size
+                    size += 1
+                keys[i] = f
+                nodes[i] = m
+                _sift_up(keys, nodes, pos, i)
+    if pos[t] != -2:
         return np.zeros((0, 2), dtype=np.int64), np.inf, expanded
     length = 1
     node = t

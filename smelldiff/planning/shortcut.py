@@ -5,7 +5,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from smelldiff.world.segments import EPS, segment_blocked, grid_line_of_sight
+from smelldiff.world.segments import EPS, grid_line_of_sight, segment_blocked
 
 
 @numba.njit(cache=True)

@@ -1,0 +1,17 @@
+"""Run every benchmark: ``python -m benchmarks [name ...]``; results go to results/benchmarks/."""
+
+import importlib
+import sys
+
+BENCHMARKS = ["astar"]
+
+
+def main(names: list[str]) -> None:
+    for name in names or BENCHMARKS:
+        if name not in BENCHMARKS:
+            raise SystemExit(f"unknown benchmark {name!r}; choose from {BENCHMARKS}")
+        importlib.import_module(f"benchmarks.{name}").main()
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])

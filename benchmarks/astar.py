@@ -10,12 +10,13 @@ benchmarked.
 
 from __future__ import annotations
 
+from functools import partial
+
 import numpy as np
 import pyastar2d
 
-from benchmarks.common import free_pairs, median_ms, write
+from benchmarks.common import free_pairs, time_ms, write
 from smelldiff.planning.astar import AStarPlanner, astar_grid
-from smelldiff.planning.shortcut import shortcut_path
 from smelldiff.world.occupancy import PlanningMaps
 from smelldiff.world.room import load_room
 from smelldiff.world.segments import path_valid
@@ -66,25 +67,27 @@ def main() -> None:
             weights = np.where(free, cost, np.inf).astype(np.float32)
             for i, (a, b) in enumerate(free_pairs(maps, N_PAIRS)):
                 s, g = maps.grid.cell_of(a), maps.grid.cell_of(b)
-                cells, our_cost, _ = astar_grid(free, cost, s, g, r, h_scale)
-                grid_path = maps.grid.centre_of(cells)
-                t_search = median_ms(lambda s=s, g=g: astar_grid(free, cost, s, g, r, h_scale), REPEATS)
-                t_plan = median_ms(lambda s=s, g=g, gp=grid_path: (
-                    astar_grid(free, cost, s, g, r, h_scale), shortcut_path(maps.inflated, r, gp)), REPEATS)
-                peer = pyastar2d.astar_path(weights, tuple(s), tuple(g), allow_diagonal=True)
-                t_peer = median_ms(lambda s=s, g=g: pyastar2d.astar_path(weights, tuple(s), tuple(g),
-                                                                          allow_diagonal=True), REPEATS)
+                search = partial(astar_grid, free, cost, s, g, r, h_scale)
+                _, our_cost, _ = search()
+                peer_search = partial(pyastar2d.astar_path, weights, tuple(s), tuple(g), allow_diagonal=True)
+                peer = peer_search()
+                # interleaved so that machine drift hits all three alike; the planner's own timer
+                # covers search, grid path and shortcutting
+                t_search, t_plan, t_peer = np.median([
+                    (time_ms(search), planner.plan(maps, a, b, conc, cost=cost).runtime_ms, time_ms(peer_search))
+                    for _ in range(REPEATS)], axis=0)
                 rows.append({
                     "world": world, "planner": variant, "pair": i, "ours_search_ms": t_search,
                     "ours_plan_ms": t_plan, "pyastar2d_ms": t_peer, "ours_cost": float(our_cost),
-                    "pyastar2d_cost": price(peer, cost, r), "pyastar2d_corner_cuts": corner_cuts(peer, free),
+                    "pyastar2d_cost": price(peer, cost, r),
+                    "pyastar2d_corner_cuts": corner_cuts(peer, free),
                     "pyastar2d_valid": path_valid(maps.inflated, r, maps.grid.centre_of(peer)),
                 })
     lines = ["# A* benchmark: ours (numba) vs pyastar2d (C++), same grids, same run", "",
-             f"{N_PAIRS} start-goal pairs >= 3 m apart (seed 0) per world; median of {REPEATS} calls per pair, "
-             "mean over pairs.", "",
+             f"{N_PAIRS} start-goal pairs >= 3 m apart (seed 0) per world; median of {REPEATS} interleaved "
+             "calls per pair, mean over pairs.", "",
              "| world | planner | ours search (ms) | ours search+shortcut (ms) | pyastar2d (ms) | "
-             "ours/pyastar2d | paper cost ours | paper cost pyastar2d | pyastar2d corner cuts | "
+             "ours search+shortcut / pyastar2d | paper cost ours | paper cost pyastar2d | pyastar2d corner cuts | "
              "pyastar2d invalid paths |",
              "|---|---|---|---|---|---|---|---|---|---|"]
     for world in WORLDS:

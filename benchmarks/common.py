@@ -27,15 +27,11 @@ def free_pairs(maps: PlanningMaps, n: int, min_distance: float = 3.0, seed: int 
     return pairs
 
 
-def median_ms(fn, repeats: int) -> float:
-    """Median wall time of ``fn()`` in ms over ``repeats`` calls (after one untimed warm-up)."""
+def time_ms(fn) -> float:
+    """Wall time of one call of ``fn()`` in ms."""
+    t0 = time.perf_counter()
     fn()
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return float(np.median(times) * 1e3)
+    return (time.perf_counter() - t0) * 1e3
 
 
 def write(name: str, rows: list[dict], markdown: str) -> None:

@@ -244,9 +244,11 @@ class AStarPlanner:
                               np.zeros((0, 2)), None, runtime, {"expanded": int(expanded)})
         first = start if not s_snapped else grid.centre_of(s_cell)
         last = goal if not g_snapped else grid.centre_of(g_cell)
-        grid_path = np.vstack([first, grid.centre_of(cells), last])
-        keep = np.r_[True, np.any(np.diff(grid_path, axis=0) != 0, axis=1)]
-        grid_path = grid_path[keep]
+        centres = grid.centre_of(cells)
+        # the route starts and ends at the requested points; their cell centres follow/precede them
+        lead = [first[None]] if (first != centres[0]).any() else []
+        tail = [last[None]] if (last != centres[-1]).any() else []
+        grid_path = np.concatenate(lead + [centres] + tail)
         path = shortcut_path(maps.inflated, r, grid_path, self.line_of_sight) if self.shortcut else grid_path
         runtime = (time.perf_counter() - t0) * 1e3
         rejected = self.shortcut and not path_valid(maps.inflated, r, path)

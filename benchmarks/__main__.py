@@ -3,7 +3,7 @@
 import importlib
 import sys
 
-BENCHMARKS = ["astar"]
+BENCHMARKS = ["astar", "flow"]
 
 
 def main(names: list[str]) -> None:

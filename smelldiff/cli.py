@@ -31,6 +31,23 @@ def _plan(args: argparse.Namespace) -> int:
     return 0 if result.success else 1
 
 
+def _validate(args: argparse.Namespace) -> int:
+    if args.case == "cavity":
+        from smelldiff.flow.cavity import cavity_centreline
+
+        out = cavity_centreline(args.re, args.n)
+    else:
+        from smelldiff.dispersion.plume_validation import plume_widths
+
+        out = plume_widths(args.wind, args.gamma)
+    if args.json:
+        print(json.dumps(out))
+    else:
+        for key, value in out.items():
+            print(f"{key}: {value}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="smelldiff", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -45,6 +62,13 @@ def build_parser() -> argparse.ArgumentParser:
     plan.add_argument("--field", default=None, help="saved concentration field (.npz); default zero")
     plan.add_argument("--json", action="store_true", help="print the result as JSON")
     plan.set_defaults(func=_plan)
+    validate = sub.add_parser("validate", help="validation against published or analytical references")
+    vsub = validate.add_subparsers(dest="case", required=True)
+    cavity = vsub.add_parser("cavity", help="lid-driven cavity vs Ghia, Ghia & Shin (1982)")
+    cavity.add_argument("--re", type=float, default=100.0, help="Reynolds number (lid speed 1, side 1)")
+    cavity.add_argument("--n", type=int, default=128, help="cells per side (even)")
+    cavity.add_argument("--json", action="store_true")
+    cavity.set_defaults(func=_validate)
     return parser
 
 

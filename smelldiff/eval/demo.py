@@ -4,7 +4,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from smelldiff.eval.flow_figures import plot_flows
 from smelldiff.eval.world_maps import WorldMapsSuite
+from smelldiff.flow.backends import BuiltinFlow
+from smelldiff.world.room import load_room
+
+DEMO_INLET_SPEEDS = (0.1, 0.5, 1.0)  # m/s, the paper's inlet settings
 
 
 def run_demo(out_dir: Path) -> Path:
@@ -14,6 +19,11 @@ def run_demo(out_dir: Path) -> Path:
     maps = WorldMapsSuite().run(out_dir / "worlds")
     lines = ["# SmellDiffusion demo report", "", "## Worlds (occupancy, inflation, clearance, sweep)", ""]
     lines += [f"- {name}: [{Path(p).name}]({Path(p).relative_to(out_dir)})" for name, p in maps.items()]
+    room = load_room("reference_room")
+    flows = [(f"built-in solver, inlet {v} m/s", BuiltinFlow(speed=v).solve(room)) for v in DEMO_INLET_SPEEDS]
+    flow_png = plot_flows(flows, room, out_dir / "flow" / "reference_room_flows.png")
+    lines += ["", "## Flow (speed and streamlines per inlet setting)", "",
+              f"- {room.name}: [{flow_png.name}]({flow_png.relative_to(out_dir)})"]
     index = out_dir / "index.md"
     index.write_text("\n".join(lines) + "\n")
     return out_dir

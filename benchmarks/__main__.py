@@ -3,7 +3,7 @@
 import importlib
 import sys
 
-BENCHMARKS = ["astar", "flow"]
+BENCHMARKS = ["astar", "flow", "dispersion"]
 
 
 def main(names: list[str]) -> None:

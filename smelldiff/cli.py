@@ -39,7 +39,7 @@ def _validate(args: argparse.Namespace) -> int:
     else:
         from smelldiff.dispersion.plume_validation import plume_widths
 
-        out = plume_widths(args.wind, args.gamma)
+        out = plume_widths(args.wind, args.gamma, seed=args.seed)
     if args.json:
         print(json.dumps(out))
     else:
@@ -69,6 +69,12 @@ def build_parser() -> argparse.ArgumentParser:
     cavity.add_argument("--n", type=int, default=128, help="cells per side (even)")
     cavity.add_argument("--json", action="store_true")
     cavity.set_defaults(func=_validate)
+    plume = vsub.add_parser("plume", help="filament plume widths vs the model's analytical spreading")
+    plume.add_argument("--wind", type=float, required=True, help="uniform wind speed, m/s")
+    plume.add_argument("--gamma", type=float, default=1e-3, help="filament growth rate, m^2/s")
+    plume.add_argument("--seed", type=int, default=0)
+    plume.add_argument("--json", action="store_true")
+    plume.set_defaults(func=_validate)
     return parser
 
 

@@ -1,0 +1,74 @@
+import json
+
+import numpy as np
+import pytest
+
+from smelldiff.cli import main
+from smelldiff.dispersion.domain import DispersionDomain
+from smelldiff.dispersion.filaments import FilamentConfig
+from smelldiff.dispersion.mean_field import MeanFieldSolver, matched_diffusivity, source_strength
+from smelldiff.dispersion.scene import AveragingConfig, GasScene, GasSource, mean_field_plane, time_averaged_plane
+from smelldiff.flow.backends import BuiltinFlow, UniformFlow
+from smelldiff.world import load_room
+from smelldiff.world.fields import load_field
+
+
+@pytest.fixture(scope="module")
+def reference_domain():
+    room = load_room("reference_room")
+    return DispersionDomain.build(room, BuiltinFlow(speed=0.5).solve(room))
+
+
+def test_mean_field_agrees_with_filaments(reference_domain, tmp_path, monkeypatch):
+    monkeypatch.setenv("SMELLDIFF_CACHE", str(tmp_path))
+    source = [2.0, 2.55, 0.55]
+    fil = time_averaged_plane(reference_domain, "ethanol", source, FilamentConfig(), AveragingConfig())
+    mf, solver = mean_field_plane(reference_domain, "ethanol", source)
+    free = reference_domain.kind[5] == 0
+    corr = np.corrcoef(fil.values[free], mf.values[free])[0, 1]
+    assert corr > 0.7
+    peak_f = np.array(np.unravel_index(fil.values.argmax(), fil.values.shape))
+    peak_m = np.array(np.unravel_index(mf.values.argmax(), mf.values.shape))
+    assert np.linalg.norm(peak_f - peak_m) * 0.1 <= 0.5
+    # a further source reuses the factorisation and equals a fresh solve
+    again, same = mean_field_plane(reference_domain, "ethanol", [7.0, 1.0, 0.5], solver=solver)
+    fresh, _ = mean_field_plane(reference_domain, "ethanol", [7.0, 1.0, 0.5])
+    assert same is solver
+    np.testing.assert_allclose(again.values, fresh.values)
+
+
+def test_mean_field_positive_and_conserves_mass():
+    room = load_room("planning_map")
+    domain = DispersionDomain.build(room, UniformFlow((0.4, 0.0)).solve(room))
+    config = FilamentConfig()
+    solver = MeanFieldSolver(domain, matched_diffusivity(config), 0.0, coarsen=2)
+    c = solver.solve([[1.0, 3.0, 1.0]], source_strength(config))
+    assert c.min() >= -1e-9 and c.max() > 0
+    # steady state: the advective outflow equals the source (residual of the linear system)
+    rhs = np.zeros(solver.matrix.shape[0])
+    rhs[solver.index[tuple(solver.grid.cell_of(np.array([1.0, 3.0, 1.0])))]] = source_strength(config)
+    np.testing.assert_allclose(solver.matrix @ c[solver.kind == 0], rhs, atol=1e-8 * rhs.max())
+
+
+def test_scene_keeps_gases_apart_and_caches(reference_domain, tmp_path, monkeypatch):
+    monkeypatch.setenv("SMELLDIFF_CACHE", str(tmp_path))
+    scene = GasScene([GasSource("methane", (2.0, 1.0, 0.5)), GasSource("chlorine", (7.0, 5.0, 0.5))])
+    short = AveragingConfig(duration=40.0, spin_up=10.0)
+    planes = scene.simulate(reference_domain, averaging=short, seed=1)
+    assert set(planes) == {"methane", "chlorine"}
+    m, c = planes["methane"].values, planes["chlorine"].values
+    assert m[:30, :40].sum() > 10 * m[30:, 60:].sum()  # methane near its source, not at chlorine's
+    assert c[30:, 60:].sum() > 10 * c[:30, :40].sum()
+    cached = list((tmp_path / "dispersion").glob("*.npz"))
+    assert len(cached) == 2
+    np.testing.assert_array_equal(load_field(cached[0]).values, load_field(cached[0]).values)
+    again = scene.simulate(reference_domain, averaging=short, seed=1)
+    np.testing.assert_array_equal(again["methane"].values, m)
+
+
+def test_validate_plume_cli(capsys):
+    assert main(["validate", "plume", "--wind", "1.5", "--gamma", "0.002", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["wind"] == 1.5 and out["gamma"] == 0.002
+    assert len(out["measured_width"]) == len(out["predicted_width"]) == len(out["distances"])
+    assert max(out["width_error"]) < 0.1

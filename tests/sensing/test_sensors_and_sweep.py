@@ -1,0 +1,83 @@
+import numpy as np
+import pytest
+
+from smelldiff.dispersion.domain import DispersionDomain
+from smelldiff.dispersion.filaments import FilamentConfig
+from smelldiff.flow.backends import UniformFlow
+from smelldiff.sensing.sensors import Anemometer, MOXSensor, PIDSensor, SensorError, make_sensor
+from smelldiff.sensing.sweep import SweepConfig, SweepPathError, check_sweep_path, run_sweep, sample_positions
+from smelldiff.sensing.sweep_map import SweepFileError, SweepMap, load_sweep_map
+from smelldiff.world import Grid, PlanningMaps, load_room
+
+
+def test_pid_noise_is_seeded_and_gaden_blind_to_methane():
+    ppm = np.linspace(0, 10, 50)
+    a = PIDSensor("ethanol", noise_std=0.5).read(ppm, 0.1, np.random.default_rng(1))
+    b = PIDSensor("ethanol", noise_std=0.5).read(ppm, 0.1, np.random.default_rng(1))
+    np.testing.assert_array_equal(a, b)
+    assert a.min() >= 0
+    assert PIDSensor("methane", gaden_response=True).read(ppm, 0.1, None).max() == 0
+    np.testing.assert_allclose(PIDSensor("ethanol", gaden_response=True).read(ppm, 0.1, None), ppm / 10.47)
+
+
+def test_mox_response_lag_and_inverse():
+    mox = MOXSensor("ethanol", "TGS2620")
+    assert mox.units == "Ohm"
+    steady = mox.steady_ratio(np.array([0.0, 10.0, 30.0, 100.0]))
+    assert steady[0] == mox.s_air and np.all(np.diff(steady) < 0)  # resistance falls with gas
+    step = np.r_[np.zeros(10), np.full(400, 50.0), np.zeros(400)]
+    ohm = mox.read(step, 0.1)
+    assert ohm[0] == pytest.approx(mox.s_air * mox.r0)
+    fall = np.argmax(ohm[10:] < 0.5 * (ohm[0] + ohm[409]))  # rise time (tau 2.96 s)
+    recover = np.argmax(ohm[410:] > 0.5 * (ohm[0] + ohm[409]))  # decay time (tau 15.71 s)
+    assert recover > 2 * fall
+    np.testing.assert_allclose(mox.to_ppm(mox.steady_ratio(np.array([5.0, 20.0])) * mox.r0), [5.0, 20.0])
+    with pytest.raises(SensorError, match="no published response for 'chlorine'"):
+        MOXSensor("chlorine")
+    with pytest.raises(SensorError, match="unknown sensor kind"):
+        make_sensor("laser", "ethanol")
+
+
+def test_anemometer_noise():
+    speed, direction = Anemometer().read(np.tile([1.0, 0.0], (2000, 1)), np.random.default_rng(0))
+    assert abs(direction.std() - 0.1) < 0.01 and abs(speed.mean() - 1.0) < 0.01
+
+
+def test_sweep_map_accumulates_and_round_trips(tmp_path):
+    g = Grid(0.1, (3, 4))
+    m = SweepMap.accumulate("ethanol", g, np.array([[0.05, 0.05], [0.06, 0.04], [0.35, 0.25], [9.0, 9.0]]),
+                            np.array([1.0, 3.0, 5.0, 7.0]))
+    assert m.count[0, 0] == 2 and m.mean[0, 0] == 2.0 and m.mean[2, 3] == 5.0 and m.count.sum() == 3
+    m2 = load_sweep_map(m.save(tmp_path / "m.npz"))
+    np.testing.assert_array_equal(m2.mean, m.mean)
+    (tmp_path / "bad.npz").write_text("x")
+    with pytest.raises(SweepFileError, match="not a readable sweep file"):
+        load_sweep_map(tmp_path / "bad.npz")
+
+
+def test_bad_sweep_paths():
+    maps = PlanningMaps(load_room("reference_room"))
+    with pytest.raises(SweepPathError, match="leaves the room"):
+        check_sweep_path(np.array([[1.0, 1.0, 0.5], [11.0, 1.0, 0.5]]), maps)
+    with pytest.raises(SweepPathError, match="enters an obstacle"):
+        check_sweep_path(np.array([[1.0, 3.0, 0.5], [8.0, 3.0, 0.5]]), maps)
+
+
+def test_sample_positions_follow_the_path_at_speed():
+    path = np.array([[0.0, 0.0, 0.5], [2.0, 0.0, 0.5], [2.0, 1.0, 0.5]])
+    t, p = sample_positions(path, 0.5, 2.0)
+    assert len(t) == 13 and np.allclose(p[4], [1.0, 0.0, 0.5]) and np.allclose(p[-1], [2.0, 1.0, 0.5])
+
+
+def test_time_resolved_sweep_sees_the_plume():
+    room = load_room("planning_map")
+    domain = DispersionDomain.build(room, UniformFlow((0.5, 0.0)).solve(room))
+    path = np.array([[3.0, 0.6, 0.5], [3.0, 5.4, 0.5], [3.5, 5.4, 0.5], [3.5, 0.6, 0.5]])  # across the plume
+    source = np.array([[1.0, 5.0, 0.5]])
+    maps, record = run_sweep(domain, {"ethanol": source}, path, SweepConfig(spin_up=20.0), FilamentConfig(), seed=2)
+    m = maps["ethanol"]
+    assert m.count.sum() == len(record["times"]) and m.mean.max() > 0.1
+    again, _ = run_sweep(domain, {"ethanol": source}, path, SweepConfig(spin_up=20.0), FilamentConfig(), seed=2)
+    np.testing.assert_array_equal(again["ethanol"].mean, m.mean)
+    with pytest.raises(ValueError, match="multiple of dt"):
+        run_sweep(domain, {"ethanol": source}, path, SweepConfig(sample_rate=3.0), FilamentConfig())

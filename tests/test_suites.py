@@ -1,0 +1,33 @@
+"""End-to-end runs of the eval suites through eval.py on their committed configs."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def run_eval(suite, out, *overrides):
+    proc = subprocess.run([sys.executable, "eval.py", f"suite={suite}", f"out_dir={out}",
+                           f"hydra.run.dir={out / 'hydra'}", *overrides],
+                          cwd=ROOT, capture_output=True, text=True, timeout=900)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+
+
+def test_source_estimation_suite(tmp_path):
+    out = tmp_path / "se"
+    run_eval("source_estimation", out)
+    for name in ("table.md", "table.csv", "table.tex", "ethanol_table.md", "ablation_table.md", "per_case.csv",
+                 "paper_vs_ours.md", "sweep_maps.png"):
+        assert (out / name).exists(), name
+    table = (out / "table.md").read_text()
+    assert "smoothed peak" in table and "field-peak displacement" in table and "carbon_monoxide" in table
+    assert "\\toprule" in (out / "table.tex").read_text()
+
+
+@pytest.mark.slow
+def test_flow_crosscheck_suite(tmp_path):
+    run_eval("flow_crosscheck", tmp_path / "fc")
+    assert "openfoam" in (tmp_path / "fc" / "table.md").read_text()

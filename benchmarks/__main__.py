@@ -3,7 +3,7 @@
 import importlib
 import sys
 
-BENCHMARKS = ["astar", "flow", "dispersion"]
+BENCHMARKS = ["astar", "flow", "dispersion", "language"]
 
 
 def main(names: list[str]) -> None:

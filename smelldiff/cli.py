@@ -48,6 +48,42 @@ def _validate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _encoder(args: argparse.Namespace):
+    from smelldiff.graph.encoders import build_encoder
+
+    kwargs = {"pretrained": args.clip_checkpoint} if args.encoder == "clip" else {}
+    return build_encoder(args.encoder, **kwargs)
+
+
+def _query(args: argparse.Namespace) -> int:
+    from smelldiff.graph.olfactory_graph import load_graph
+
+    graph = load_graph(args.graph)
+    if args.encoder is None:
+        args.encoder = graph.encoder["name"]
+    encoder = _encoder(args)
+    out = graph.query(args.text, encoder, nnn=not args.no_nnn)
+    keys = ("gas", "zone", "goal", "score", "absent")
+    print(json.dumps({k: out[k] for k in keys} | {"accepted": out["accepted"], "reason": out["reason"]})
+          if args.json else f"{out['gas']}: goal {out['goal']} ({out['reason']})")
+    return 0
+
+
+def _ground(args: argparse.Namespace) -> int:
+    from smelldiff.graph.grounding import probe_scorer
+
+    scorer = probe_scorer(_encoder(args), args.representation, nnn=not args.no_nnn)
+    out = [{"query": q, "ranking": [{"gas": g, "score": s} for g, s in ranking]}
+           for q, ranking in zip(args.queries, scorer.rank(args.queries), strict=True)]
+    if args.json:
+        print(json.dumps(out))
+    else:
+        for item in out:
+            top = item["ranking"][0]
+            print(f"{item['query']!r}: {top['gas']} ({top['score']:.3f})")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="smelldiff", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -62,6 +98,22 @@ def build_parser() -> argparse.ArgumentParser:
     plan.add_argument("--field", default=None, help="saved concentration field (.npz); default zero")
     plan.add_argument("--json", action="store_true", help="print the result as JSON")
     plan.set_defaults(func=_plan)
+    query = sub.add_parser("query", help="ground a request to a zone of an olfactory graph")
+    query.add_argument("graph", help="olfactory graph JSON")
+    query.add_argument("text", help="the request, e.g. 'the swimming-pool smell'")
+    query.add_argument("--encoder", choices=["minilm", "clip"], default=None, help="default: the graph's encoder")
+    query.add_argument("--clip-checkpoint", default=None, help="local open_clip checkpoint (clip encoder)")
+    query.add_argument("--no-nnn", action="store_true", help="plain cosine, no hubness correction")
+    query.add_argument("--json", action="store_true")
+    query.set_defaults(func=_query)
+    ground = sub.add_parser("ground", help="rank the gas catalogue (plus air) for one or more requests")
+    ground.add_argument("queries", nargs="+")
+    ground.add_argument("--encoder", choices=["minilm", "clip"], default="minilm")
+    ground.add_argument("--clip-checkpoint", default=None, help="local open_clip checkpoint (clip encoder)")
+    ground.add_argument("--representation", choices=["enriched", "bare"], default="enriched")
+    ground.add_argument("--no-nnn", action="store_true")
+    ground.add_argument("--json", action="store_true")
+    ground.set_defaults(func=_ground)
     validate = sub.add_parser("validate", help="validation against published or analytical references")
     vsub = validate.add_subparsers(dest="case", required=True)
     cavity = vsub.add_parser("cavity", help="lid-driven cavity vs Ghia, Ghia & Shin (1982)")
@@ -82,7 +134,7 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
-    except (ValueError, FileNotFoundError) as err:
+    except (ValueError, KeyError, FileNotFoundError) as err:
         print(f"smelldiff {args.command}: error: {err}", file=sys.stderr)
         return 2
 

@@ -31,3 +31,15 @@ def test_source_estimation_suite(tmp_path):
 def test_flow_crosscheck_suite(tmp_path):
     run_eval("flow_crosscheck", tmp_path / "fc")
     assert "openfoam" in (tmp_path / "fc" / "table.md").read_text()
+
+
+def test_language_suite_meets_the_held_out_target(tmp_path):
+    out = tmp_path / "lang"
+    run_eval("language", out)
+    rows = {tuple(line.split(" | ")[:3]): line.split(" | ")[3].strip(" |")
+            for line in (out / "table.md").read_text().splitlines() if line.startswith("| probe") or
+            line.startswith("| integrated")}
+    held = rows[("| probe held-out", "enriched + NNN", "minilm")]
+    assert int(held.split("/")[0]) >= 8
+    assert rows[("| integrated query test", "pipeline descriptions", "minilm")] == "9/9"
+    assert (out / "graph_minilm.json").exists() and (out / "paper_vs_ours.md").exists()

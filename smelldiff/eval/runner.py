@@ -17,7 +17,7 @@ def run_suite(cfg: DictConfig) -> dict:
     out_dir = Path(cfg.out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     suite_cfg = OmegaConf.to_container(cfg.suite, resolve=True)
-    suite = hydra.utils.instantiate(suite_cfg)
+    suite = hydra.utils.instantiate(suite_cfg, _convert_="all")
     result = suite.run(out_dir)
     (out_dir / "config.yaml").write_text(OmegaConf.to_yaml(cfg, resolve=True))
     print(f"suite results written to {out_dir}")

@@ -62,29 +62,40 @@ def _coarsen(domain: DispersionDomain, factor: int) -> tuple[Grid, np.ndarray, n
 
 
 class MeanFieldSolver:
-    """Factorised steady advection-diffusion operator of one (room, flow, gas).
+    """Factorised steady advection-diffusion operator on a 2-D or 3-D grid of cell kinds.
 
     Parameters
     ----------
-    domain
-        Cell kinds and wind.
+    grid
+        The solver grid (2-D or 3-D).
+    kind
+        ``grid.shape`` FREE / obstacle / OUTLET cells.
+    wind
+        ``grid.shape + (ndim,)`` velocity at cell centres (m/s), drift included.
     diffusivity
         K in m^2/s (see :func:`matched_diffusivity`).
-    drift
-        Buoyant vertical speed in m/s (> 0 rises).
-    coarsen
-        Integer coarsening of the room grid for the solve (1 = the room grid itself).
     """
 
-    def __init__(self, domain: DispersionDomain, diffusivity: float, drift: float = 0.0, coarsen: int = 2):
+    @classmethod
+    def for_domain(cls, domain: DispersionDomain, diffusivity: float, drift: float = 0.0,
+                   coarsen: int = 2) -> MeanFieldSolver:
+        """The operator of one (room, flow, gas) on the room's 3-D grid coarsened by ``coarsen``;
+        ``drift`` (m/s, > 0 rises) is the gas's buoyant vertical speed."""
+        grid, kind, wind = _coarsen(domain, coarsen)
+        wind = wind.copy()
+        wind[..., 2] += drift * (kind == FREE)
+        solver = cls(grid, kind, wind, diffusivity)
+        solver.domain = domain
+        return solver
+
+    def __init__(self, grid: Grid, kind: np.ndarray, wind: np.ndarray, diffusivity: float):
         if diffusivity <= 0:
             raise ValueError(f"diffusivity must be > 0 m^2/s, got {diffusivity}")
-        self.domain = domain
-        self.grid, self.kind, wind = _coarsen(domain, coarsen)
-        wind = wind.copy()
-        wind[..., 2] += drift * (self.kind == FREE)
+        self.domain = None
+        self.grid, self.kind = grid, kind
+        ndim = grid.ndim
         h = self.grid.resolution
-        area = h * h
+        area = h ** (ndim - 1)  # face area (per m of depth in 2-D)
         free = self.kind == FREE
         index = -np.ones(self.kind.shape, dtype=np.int64)
         index[free] = np.arange(int(free.sum()))
@@ -92,10 +103,10 @@ class MeanFieldSolver:
         n = int(free.sum())
         rows, cols, vals = [], [], []
         diag = np.zeros(n)
-        for axis in range(3):  # array axes z, y, x -> wind components 2, 1, 0
-            comp = 2 - axis
-            lo = [slice(None)] * 3
-            hi = [slice(None)] * 3
+        for axis in range(ndim):  # array axes [z,] y, x -> wind components [2,] 1, 0
+            comp = ndim - 1 - axis
+            lo = [slice(None)] * ndim
+            hi = [slice(None)] * ndim
             lo[axis] = slice(0, -1)
             hi[axis] = slice(1, None)
             a_kind, b_kind = self.kind[tuple(lo)], self.kind[tuple(hi)]
@@ -140,7 +151,8 @@ class MeanFieldSolver:
         return c
 
     def plane(self, c: np.ndarray, z: float) -> np.ndarray:
-        """Trilinear resample of a solver-grid field to the room's 2-D cell centres at height z, (ny, nx)."""
+        """Trilinear resample of a solver-grid field to the room's 2-D cell centres at height z, (ny, nx)
+        (operators made by :meth:`for_domain`)."""
         g2 = self.domain.grid.planar()
         xy = g2.cell_centres()
         points = np.concatenate([xy, np.full(xy.shape[:-1] + (1,), float(z))], axis=-1)

@@ -86,8 +86,8 @@ def mean_field_plane(domain: DispersionDomain, gas: str, sources, config: Filame
     """Steady mean-field ppm on the plane z; pass the returned solver back in for further sources."""
     g = get_gas(gas)
     if solver is None:
-        solver = MeanFieldSolver(domain, matched_diffusivity(config),
-                                 representative_drift(config, g.specific_gravity, drift_age), coarsen)
+        solver = MeanFieldSolver.for_domain(domain, matched_diffusivity(config),
+                                            representative_drift(config, g.specific_gravity, drift_age), coarsen)
     c = solver.solve(sources, source_strength(config))
     meta = {"model": "mean_field", "gas": gas, "sources": np.atleast_2d(sources).tolist(), "coarsen": coarsen,
             "drift_age": drift_age, "K": matched_diffusivity(config)}

@@ -49,7 +49,7 @@ def scenarios(draw):
     lo = [draw(st.floats(0.8, 2.4)), draw(st.floats(0.3, 1.8)), 0.0]
     hi = [lo[0] + draw(st.floats(0.2, 1.0)), lo[1] + draw(st.floats(0.2, 1.0)), draw(st.floats(0.5, 2.0))]
     room = small_room([(lo, hi)])
-    wind = (draw(st.floats(-0.8, 0.8)), draw(st.floats(-0.8, 0.8)))
+    wind = (draw(st.floats(-0.7, 0.7)), draw(st.floats(-0.7, 0.7)))  # |wind| < 1 m/s: dt 0.1 s is valid
     mode = draw(st.sampled_from(["gaden", "slide"]))
     sg = draw(st.sampled_from([0.14, 1.0, 2.48]))
     return room, wind, mode, sg, draw(st.integers(0, 1000))

@@ -41,7 +41,7 @@ def test_mean_field_positive_and_conserves_mass():
     room = load_room("planning_map")
     domain = DispersionDomain.build(room, UniformFlow((0.4, 0.0)).solve(room))
     config = FilamentConfig()
-    solver = MeanFieldSolver(domain, matched_diffusivity(config), 0.0, coarsen=2)
+    solver = MeanFieldSolver.for_domain(domain, matched_diffusivity(config), 0.0, coarsen=2)
     c = solver.solve([[1.0, 3.0, 1.0]], source_strength(config))
     assert c.min() >= -1e-9 and c.max() > 0
     # steady state: the advective outflow equals the source (residual of the linear system)

@@ -3,7 +3,7 @@
 import importlib
 import sys
 
-BENCHMARKS = ["astar", "flow", "dispersion", "language"]
+BENCHMARKS = ["astar", "flow", "dispersion", "language", "dataset"]
 
 
 def main(names: list[str]) -> None:

@@ -3,7 +3,7 @@
 Finite volumes on the room's 3-D grid, optionally coarsened by an integer factor (a coarse cell
 is free when most of its fine cells are), first-order upwind advection (positive and bounded)
 and central diffusion with a constant K. Faces to obstacles and walls carry no flux; clean air
-enters through inlets; an outlet face carries the advective outflow only. The operator depends
+enters through inlets; outlets are open boundaries at c = 0 (advective outflow plus diffusion). The operator depends
 on (room, flow, gas) but not on the source, so it is factorised once (SuperLU) and each source
 costs one back-substitution.
 
@@ -20,7 +20,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy import sparse
+from scipy import ndimage, sparse
 from scipy.sparse import linalg as splinalg
 
 from smelldiff.dispersion.domain import FREE, OUTLET, DispersionDomain
@@ -92,8 +92,15 @@ class MeanFieldSolver:
         if diffusivity <= 0:
             raise ValueError(f"diffusivity must be > 0 m^2/s, got {diffusivity}")
         self.domain = None
-        self.grid, self.kind = grid, kind
         ndim = grid.ndim
+        # free cells sealed off from every outlet have no steady state (and receive no gas from
+        # outside): they are excluded and read 0
+        labels, _ = ndimage.label(kind == FREE, structure=ndimage.generate_binary_structure(ndim, 1))
+        touching = np.unique(labels[ndimage.binary_dilation(kind == OUTLET) & (labels > 0)])
+        if len(touching) == 0:
+            raise ValueError("no free cell connects to an outlet: the mean field has no steady state")
+        kind = np.where((kind == FREE) & ~np.isin(labels, touching), 1, kind).astype(np.int8)
+        self.grid, self.kind = grid, kind
         h = self.grid.resolution
         area = h ** (ndim - 1)  # face area (per m of depth in 2-D)
         free = self.kind == FREE
@@ -123,11 +130,11 @@ class MeanFieldSolver:
             rows += [ia, ib, ia, ib]
             cols += [ib, ia, ib, ia]
             vals += [-out_b, -out_a, np.full(len(ia), -d), np.full(len(ib), -d)]
-            # advective outflow into outlet cells
+            # outlets are open boundaries at c = 0: advective outflow plus diffusion into them
             to_outlet = (a_kind == FREE) & (b_kind == OUTLET)
-            np.add.at(diag, a_idx[to_outlet], np.maximum(f[to_outlet], 0.0))
+            np.add.at(diag, a_idx[to_outlet], np.maximum(f[to_outlet], 0.0) + d)
             from_outlet = (a_kind == OUTLET) & (b_kind == FREE)
-            np.add.at(diag, b_idx[from_outlet], np.maximum(-f[from_outlet], 0.0))
+            np.add.at(diag, b_idx[from_outlet], np.maximum(-f[from_outlet], 0.0) + d)
         if n == 0:
             raise ValueError("the room has no free cell for the mean-field solve")
         if not np.any(diag > 0):
@@ -144,7 +151,7 @@ class MeanFieldSolver:
             cell = tuple(self.grid.cell_of(s))
             k = self.index[cell]
             if k < 0:
-                raise ValueError(f"source {s.tolist()} lies in a blocked cell of the mean-field grid")
+                raise ValueError(f"source {s.tolist()} lies in a blocked (or outlet-sealed) cell of the mean-field grid")
             rhs[k] += strength
         c = np.zeros(self.kind.shape)
         c[self.kind == FREE] = self._lu.solve(rhs)

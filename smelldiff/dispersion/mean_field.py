@@ -151,7 +151,7 @@ class MeanFieldSolver:
             cell = tuple(self.grid.cell_of(s))
             k = self.index[cell]
             if k < 0:
-                raise ValueError(f"source {s.tolist()} lies in a blocked (or outlet-sealed) cell of the mean-field grid")
+                raise ValueError(f"source {s.tolist()} lies in a blocked or outlet-sealed mean-field cell")
             rhs[k] += strength
         c = np.zeros(self.kind.shape)
         c[self.kind == FREE] = self._lu.solve(rhs)

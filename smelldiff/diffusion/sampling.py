@@ -1,0 +1,85 @@
+"""One reverse-diffusion loop with pluggable steps (diffuser's pattern).
+
+``sample_loop`` draws x_T ~ N(0, I), applies the conditioning (endpoint inpainting: the first and
+last waypoints are overwritten with s and g before each step and after the final step), and for
+each step calls the model, then ``step_fn`` (DDPM ancestral or DDIM) for the denoised mean and
+the noise scale, then the optional ``guide_fn`` (after the denoising update, before the noise is
+added, as in the paper), then adds the scheduled noise. Steps are plain functions.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import torch
+
+from smelldiff.diffusion.schedule import DDPMSchedule
+
+
+def inpaint(x: torch.Tensor, start: torch.Tensor, goal: torch.Tensor) -> torch.Tensor:
+    """Overwrite waypoint 0 with ``start`` and the last waypoint with ``goal`` (B, 2) each."""
+    x = x.clone()
+    x[:, 0] = start
+    x[:, -1] = goal
+    return x
+
+
+def ddpm_step(schedule: DDPMSchedule, x: torch.Tensor, eps: torch.Tensor, t: int, t_prev: int,
+              clip: bool = True) -> tuple[torch.Tensor, torch.Tensor]:
+    """Ancestral step t -> t - 1: posterior mean from the (clipped) x0 estimate and the
+    "fixed_small" std (0 at the last step)."""
+    tt = torch.full((x.shape[0],), t, dtype=torch.long, device=x.device)
+    x0 = schedule.predict_x0(x, tt, eps)
+    if clip:
+        x0 = x0.clamp(-1.0, 1.0)
+    mean = schedule.posterior_mean(x0, x, tt)
+    std = schedule.variance(tt, x).sqrt() if t > 0 else torch.zeros_like(mean[:, :1, :1])
+    return mean, std
+
+
+def ddim_step(schedule: DDPMSchedule, x: torch.Tensor, eps: torch.Tensor, t: int, t_prev: int,
+              eta: float = 0.0, clip: bool = True) -> tuple[torch.Tensor, torch.Tensor]:
+    """DDIM step t -> t_prev (t_prev = -1 ends at x0): x = sqrt(a') x0 + sqrt(1 - a' - s^2) eps + s z."""
+    a = schedule.alphas_cumprod[t].to(x.dtype)
+    a_prev = schedule.alphas_cumprod[t_prev].to(x.dtype) if t_prev >= 0 else torch.ones((), dtype=x.dtype)
+    x0 = (x - (1 - a).sqrt() * eps) / a.sqrt()
+    if clip:
+        x0 = x0.clamp(-1.0, 1.0)
+        eps = (x - a.sqrt() * x0) / (1 - a).sqrt()
+    sigma = eta * ((1 - a_prev) / (1 - a)).sqrt() * (1 - a / a_prev).sqrt()
+    mean = a_prev.sqrt() * x0 + (1 - a_prev - sigma**2).clamp(min=0).sqrt() * eps
+    return mean, sigma.expand(x.shape[0], 1, 1)
+
+
+def timesteps(n_steps: int, ddim_steps: int | None = None) -> list[int]:
+    """Descending step indices: all of them, or ``ddim_steps`` evenly spaced ending at 0."""
+    if ddim_steps is None or ddim_steps >= n_steps:
+        return list(range(n_steps - 1, -1, -1))
+    if ddim_steps < 1:
+        raise ValueError(f"ddim_steps must be >= 1, got {ddim_steps}")
+    return sorted({int(round(v)) for v in torch.linspace(0, n_steps - 1, ddim_steps).tolist()}, reverse=True)
+
+
+@torch.no_grad()
+def sample_loop(model: Callable, schedule: DDPMSchedule, start: torch.Tensor, goal: torch.Tensor,
+                maps: torch.Tensor, horizon: int, generator: torch.Generator, steps: list[int] | None = None,
+                step_fn: Callable = ddpm_step, guide_fn: Callable | None = None,
+                conditioning: Callable = inpaint) -> torch.Tensor:
+    """Reverse diffusion for a batch of requests; returns x_0 (B, horizon, 2) in the normalised frame.
+
+    ``model(x, t, start, goal, maps)`` predicts the noise; ``guide_fn(mean, t)`` returns a displaced
+    mean (normalised frame); ``step_fn(schedule, x, eps, t, t_prev)`` returns (mean, std).
+    """
+    steps = list(range(schedule.n_steps - 1, -1, -1)) if steps is None else steps
+    b = start.shape[0]
+    x = torch.randn((b, horizon, 2), generator=generator, dtype=start.dtype)
+    x = conditioning(x, start, goal)
+    for i, t in enumerate(steps):
+        t_prev = steps[i + 1] if i + 1 < len(steps) else -1
+        eps = model(x, torch.full((b,), t, dtype=torch.long), start, goal, maps)
+        mean, std = step_fn(schedule, x, eps, t, t_prev)
+        if guide_fn is not None:
+            mean = guide_fn(mean, t)
+        noise = torch.randn(mean.shape, generator=generator, dtype=mean.dtype)
+        x = conditioning(mean + std * noise, start, goal)
+    return x

@@ -2,30 +2,71 @@
 
 from __future__ import annotations
 
+import platform
+import time
+from pathlib import Path
+
 import hydra
 import lightning as L
-from omegaconf import DictConfig
+import torch
+from omegaconf import DictConfig, OmegaConf
 
 
 class TrainConfigError(ValueError):
     """A train config that names no model or no data."""
 
 
-def train(cfg: DictConfig) -> dict:
-    """Instantiate data, model, callbacks, logger and trainer from ``cfg``; fit; return metrics.
+def _history(trainer) -> dict:
+    """Per-epoch validation metrics recorded by the CSV logger (if any)."""
+    logger = trainer.logger
+    path = Path(getattr(logger, "log_dir", "") or "") / "metrics.csv"
+    if not path.exists():
+        return {}
+    import csv
 
-    ``cfg.ckpt_path`` resumes from a Lightning checkpoint (optimizer and loop state included).
+    out: dict[str, list] = {}
+    with path.open() as fh:
+        for row in csv.DictReader(fh):
+            for key in ("val/loss", "val/raw_segment_validity", "train/loss_epoch"):
+                if row.get(key):
+                    out.setdefault(key, []).append([int(row["epoch"]), float(row[key])])
+    return out
+
+
+def train(cfg: DictConfig) -> dict:
+    """Instantiate data, model, callbacks, logger and trainer from ``cfg``; fit; release; return metrics.
+
+    ``cfg.ckpt_path`` resumes from a Lightning checkpoint (optimizer and loop state included);
+    ``cfg.release_dir`` writes the EMA weights as a released checkpoint with metadata.
     """
     for group in ("model", "data"):
         if cfg.get(group) is None:
             raise TrainConfigError(
-                f"train config has no {group}: pass {group}=<name> with a config from conf/{group}/"
-            )
+                f"train config has no {group}: pass {group}=<name> with a config from conf/{group}/")
     L.seed_everything(int(cfg.seed), workers=True)
-    datamodule = hydra.utils.instantiate(cfg.data)
-    model = hydra.utils.instantiate(cfg.model)
+    torch.set_num_threads(int(cfg.get("threads") or torch.get_num_threads()))
+    datamodule = hydra.utils.instantiate(cfg.data, _convert_="all")
+    model = hydra.utils.instantiate(cfg.model, _convert_="all")
     callbacks = [hydra.utils.instantiate(c) for c in (cfg.get("callbacks") or {}).values()]
     logger = hydra.utils.instantiate(cfg.logger) if cfg.get("logger") else False
     trainer = hydra.utils.instantiate(cfg.trainer, callbacks=callbacks, logger=logger)
+    t0 = time.perf_counter()
     trainer.fit(model, datamodule=datamodule, ckpt_path=cfg.get("ckpt_path"))
-    return {k: float(v) for k, v in trainer.callback_metrics.items()}
+    seconds = time.perf_counter() - t0
+    metrics = {k: float(v) for k, v in trainer.callback_metrics.items()}
+    if cfg.get("release_dir") and trainer.is_global_zero:
+        from smelldiff.diffusion.release import save_release
+
+        m = cfg.model
+        meta = {"diffusion_steps": int(m.n_steps), "beta_start": float(m.beta_start), "beta_end": float(m.beta_end),
+                "map_size": list(m.map_size), "training_steps": int(trainer.global_step),
+                "epochs": int(trainer.current_epoch), **datamodule.counts(), "seed": int(cfg.seed),
+                "training_time_s": seconds,
+                "hardware": {"machine": platform.machine(), "processor": platform.processor() or platform.machine(),
+                             "torch_threads": torch.get_num_threads(), "accelerator": type(trainer.accelerator).__name__,
+                             "devices": int(trainer.num_devices)},
+                "final_val_loss": metrics.get("val/loss"), "final_raw_segment_validity":
+                metrics.get("val/raw_segment_validity"), "history": _history(trainer),
+                "config": OmegaConf.to_container(cfg.model, resolve=True)}
+        save_release(cfg.release_dir, model.ema, m.architecture, OmegaConf.to_container(m.network, resolve=True), meta)
+    return metrics

@@ -1,20 +1,25 @@
-# python train.py model=<name> data=<name> [overrides]
+# python train.py model=v1|v3 data=procedural_paper [overrides]; experiment=v1_paper reproduces a release
 defaults:
+  - model: null
+  - data: null
+  - diffusion: ddpm64
+  - trainer: default
+  - logger: csv
   - _self_
 
 seed: 0
+threads: null       # torch CPU threads (null: torch's default)
 ckpt_path: null     # a Lightning .ckpt to resume from
-model: null         # LightningModule config (conf/model/)
-data: null          # LightningDataModule config (conf/data/)
-trainer:
-  _target_: lightning.pytorch.Trainer
-  max_epochs: 1
-  accelerator: cpu
-  devices: 1
-  default_root_dir: ${hydra:runtime.output_dir}
-  deterministic: true
-callbacks: {}
-logger: null
+release_dir: null   # write the EMA weights as a released checkpoint (safetensors + metadata.json)
+callbacks:
+  checkpoint:
+    _target_: lightning.pytorch.callbacks.ModelCheckpoint
+    dirpath: ${hydra:runtime.output_dir}/checkpoints
+    save_last: true
+    save_top_k: 1
+    monitor: val/loss
+    mode: min
+    every_n_epochs: 1
 
 hydra:
   run:

@@ -1,0 +1,11 @@
+# @package _global_
+# The released v1 checkpoint: python train.py experiment=v1_paper
+defaults:
+  - override /model: v1
+  - override /data: procedural_paper
+seed: 0
+release_dir: checkpoints/v1
+trainer:
+  max_epochs: 10
+data:
+  batch_size: 256

@@ -3,7 +3,7 @@
 import importlib
 import sys
 
-BENCHMARKS = ["astar", "flow", "dispersion", "language", "dataset"]
+BENCHMARKS = ["astar", "flow", "dispersion", "language", "dataset", "diffusion"]
 
 
 def main(names: list[str]) -> None:

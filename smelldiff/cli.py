@@ -19,7 +19,11 @@ def _demo(args: argparse.Namespace) -> int:
 def _plan(args: argparse.Namespace) -> int:
     from smelldiff.planning.requests import plan_request
 
-    result = plan_request(args.world, args.start, args.goal, args.planner, args.field)
+    overrides = {}
+    if args.planner == "diffusion":
+        overrides = {k: v for k, v in {"model": args.model, "samples": args.samples, "guidance": args.guidance,
+                                       "ddim_steps": args.ddim_steps, "seed": args.seed}.items() if v is not None}
+    result = plan_request(args.world, args.start, args.goal, args.planner, args.field, overrides)
     if args.json:
         print(json.dumps(result.to_json()))
     else:
@@ -94,7 +98,12 @@ def build_parser() -> argparse.ArgumentParser:
     plan.add_argument("--world", required=True, help="committed world name or world YAML path")
     plan.add_argument("--start", nargs=2, type=float, required=True, metavar=("X", "Y"), help="m")
     plan.add_argument("--goal", nargs=2, type=float, required=True, metavar=("X", "Y"), help="m")
-    plan.add_argument("--planner", default="astar", help="planner config in conf/planner (astar, gas_astar)")
+    plan.add_argument("--planner", default="astar", help="planner config in conf/planner (astar, gas_astar, diffusion)")
+    plan.add_argument("--model", default=None, help="diffusion: released checkpoint (v1, v3 or a folder)")
+    plan.add_argument("--samples", type=int, default=None, help="diffusion: proposals N (best-of-N)")
+    plan.add_argument("--guidance", type=float, default=None, help="diffusion: clearance guidance scale")
+    plan.add_argument("--ddim-steps", type=int, default=None, help="diffusion: DDIM steps (default DDPM)")
+    plan.add_argument("--seed", type=int, default=None, help="diffusion: sampling seed")
     plan.add_argument("--field", default=None, help="saved concentration field (.npz); default zero")
     plan.add_argument("--json", action="store_true", help="print the result as JSON")
     plan.set_defaults(func=_plan)

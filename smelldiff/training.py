@@ -63,8 +63,8 @@ def train(cfg: DictConfig) -> dict:
                 "epochs": int(trainer.current_epoch), **datamodule.counts(), "seed": int(cfg.seed),
                 "training_time_s": seconds,
                 "hardware": {"machine": platform.machine(), "processor": platform.processor() or platform.machine(),
-                             "torch_threads": torch.get_num_threads(), "accelerator": type(trainer.accelerator).__name__,
-                             "devices": int(trainer.num_devices)},
+                             "torch_threads": torch.get_num_threads(),
+                             "accelerator": type(trainer.accelerator).__name__, "devices": int(trainer.num_devices)},
                 "final_val_loss": metrics.get("val/loss"), "final_raw_segment_validity":
                 metrics.get("val/raw_segment_validity"), "history": _history(trainer),
                 "config": OmegaConf.to_container(cfg.model, resolve=True)}

@@ -6,6 +6,7 @@ defaults:
   - trainer: default
   - logger: csv
   - _self_
+  - experiment: null
 
 seed: 0
 threads: null       # torch CPU threads (null: torch's default)

@@ -39,12 +39,20 @@ class V1(nn.Module):
         self.blocks = nn.ModuleList([ResidualMLPBlock(width, cond_dim) for _ in range(n_blocks)])
         self.out = nn.Sequential(nn.LayerNorm(width), nn.Linear(width, horizon * 2))
 
-    def forward(self, x, t, start, goal, maps):
-        e = self.cond(torch.cat([self.map_encoder(maps), self.time(t), start, goal], dim=-1))
+    def condition(self, start, goal, maps) -> tuple:
+        """Everything that does not change over the denoising steps (the pooled map vector)."""
+        return (self.map_encoder(maps), start, goal)
+
+    def denoise(self, x, t, cond):
+        map_vec, start, goal = cond
+        e = self.cond(torch.cat([map_vec, self.time(t), start, goal], dim=-1))
         h = self.inp(rearrange(x, "b h d -> b (h d)"))
         for block in self.blocks:
             h = block(h, e)
         return rearrange(self.out(h), "b (h d) -> b h d", d=2)
+
+    def forward(self, x, t, start, goal, maps):
+        return self.denoise(x, t, self.condition(start, goal, maps))
 
 
 class V3(nn.Module):
@@ -69,15 +77,22 @@ class V3(nn.Module):
         feats = F.grid_sample(maps, grid, mode="bilinear", padding_mode="border", align_corners=False)
         return rearrange(feats, "b c 1 h -> b c h")
 
-    def forward(self, x, t, start, goal, maps):
+    def condition(self, start, goal, maps) -> tuple:
         ends = torch.cat([start, goal], dim=-1)
+        return (maps, ends, self.goal(ends))
+
+    def denoise(self, x, t, cond):
+        maps, ends, ends_emb = cond
         feats = torch.cat([self.read_maps(maps, x), rearrange(x, "b h d -> b d h"),
                            repeat(ends, "b c -> b c h", h=x.shape[1])], dim=1)
-        e = self.time(t) + self.goal(ends)
+        e = self.time(t) + ends_emb
         h = self.inp(feats)
         for block in self.blocks:
             h = block(h, e)
         return rearrange(self.out(h), "b d h -> b h d")
+
+    def forward(self, x, t, start, goal, maps):
+        return self.denoise(x, t, self.condition(start, goal, maps))
 
 
 MODELS = {"v1": V1, "v3": V3}

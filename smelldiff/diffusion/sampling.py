@@ -60,23 +60,26 @@ def timesteps(n_steps: int, ddim_steps: int | None = None) -> list[int]:
     return sorted({int(round(v)) for v in torch.linspace(0, n_steps - 1, ddim_steps).tolist()}, reverse=True)
 
 
-@torch.no_grad()
-def sample_loop(model: Callable, schedule: DDPMSchedule, start: torch.Tensor, goal: torch.Tensor,
+@torch.inference_mode()
+def sample_loop(model, schedule: DDPMSchedule, start: torch.Tensor, goal: torch.Tensor,
                 maps: torch.Tensor, horizon: int, generator: torch.Generator, steps: list[int] | None = None,
                 step_fn: Callable = ddpm_step, guide_fn: Callable | None = None,
                 conditioning: Callable = inpaint) -> torch.Tensor:
     """Reverse diffusion for a batch of requests; returns x_0 (B, horizon, 2) in the normalised frame.
 
-    ``model(x, t, start, goal, maps)`` predicts the noise; ``guide_fn(mean, t)`` returns a displaced
-    mean (normalised frame); ``step_fn(schedule, x, eps, t, t_prev)`` returns (mean, std).
+    ``model`` is a denoiser with ``condition(start, goal, maps)`` (computed once) and
+    ``denoise(x, t, cond)`` predicting the noise; ``guide_fn(mean, t)`` returns a displaced mean
+    (normalised frame); ``step_fn(schedule, x, eps, t, t_prev)`` returns (mean, std).
     """
     steps = list(range(schedule.n_steps - 1, -1, -1)) if steps is None else steps
     b = start.shape[0]
+    cond = model.condition(start, goal, maps)
+    t_batch = {t: torch.full((b,), t, dtype=torch.long) for t in steps}
     x = torch.randn((b, horizon, 2), generator=generator, dtype=start.dtype)
     x = conditioning(x, start, goal)
     for i, t in enumerate(steps):
         t_prev = steps[i + 1] if i + 1 < len(steps) else -1
-        eps = model(x, torch.full((b,), t, dtype=torch.long), start, goal, maps)
+        eps = model.denoise(x, t_batch[t], cond)
         mean, std = step_fn(schedule, x, eps, t, t_prev)
         if guide_fn is not None:
             mean = guide_fn(mean, t)

@@ -40,6 +40,57 @@ def run_demo(out_dir: Path) -> Path:
                               f"time-averaged filament field, inlet {DEMO_INLET_SPEEDS[1]} m/s, 300 s")
     lines += ["", "## Dispersion (one leak per gas, time-averaged at z = 0.5 m)", "",
               f"- {room.name}: [{gas_png.name}]({gas_png.relative_to(out_dir)})"]
+    lines += _query_and_route(out_dir, room, domain)
     index = out_dir / "index.md"
     index.write_text("\n".join(lines) + "\n")
     return out_dir
+
+
+DEMO_SCENE = {"methane": (7.0, 1.2, 0.5), "chlorine": (2.0, 4.8, 0.5), "carbon_monoxide": (3.6, 3.2, 0.5)}
+DEMO_QUERY = "the swimming-pool smell"
+
+
+def _query_and_route(out_dir: Path, room, domain) -> list[str]:
+    """Sweep -> zones -> graph -> query -> A*, gas-guided A* and (when released) diffusion routes."""
+    import json
+
+    from smelldiff.eval.language import build_scene_graph
+    from smelldiff.eval.route_figures import plot_routes
+    from smelldiff.graph.encoders import MiniLMEncoder
+    from smelldiff.planning.astar import AStarPlanner
+    from smelldiff.planning.diffusion import DiffusionPlanner, checkpoint_dir
+    from smelldiff.world.occupancy import PlanningMaps
+
+    encoder = MiniLMEncoder()
+    graph = build_scene_graph(room.name, 0.5, {g: list(p) for g, p in DEMO_SCENE.items()}, encoder, seed=0,
+                              sweep={"speed": 0.5, "sample_rate": 2.0, "spin_up": 60.0})
+    graph_path = graph.save(out_dir / "graph" / "olfactory_graph.json")
+    answer = graph.query(DEMO_QUERY, encoder)
+    maps = PlanningMaps(room)
+    plane = time_averaged_plane(domain, answer["gas"], DEMO_SCENE[answer["gas"]], FilamentConfig(),
+                                AveragingConfig()).values
+    c = np.clip(plane / max(plane.max(), 1e-12), 0, 1)
+    start = room.spawn[:2]
+    goal = np.asarray(answer["goal"])
+    planners = {"A*": AStarPlanner(snap=True), "gas A*": AStarPlanner(gas_weight=2.0, snap=True)}
+    if (checkpoint_dir("v1") / "metadata.json").exists():
+        planners["diffusion (v1, best of 10)"] = DiffusionPlanner(model="v1", snap=True)
+    for p in planners.values():
+        p.warm_up()
+    results = {name: p.plan(maps, start, goal, c) for name, p in planners.items()}
+    routes = {name: r.path for name, r in results.items() if r.success}
+    png = plot_routes(maps, c, routes, out_dir / "routes" / "query_routes.png",
+                      f"{DEMO_QUERY!r} -> {answer['gas']} zone, goal {np.round(goal, 2).tolist()} m",
+                      {"goal (source estimate)": goal, "true source": DEMO_SCENE[answer["gas"]]})
+    summary = {"query": DEMO_QUERY, "answer": answer,
+               "routes": {n: r.to_json() | {"path": None} for n, r in results.items()}}
+    (out_dir / "routes" / "query_routes.json").write_text(json.dumps(summary, indent=1, default=float))
+    lines = ["", "## Query to route", "", f"- graph: [{graph_path.name}]({graph_path.relative_to(out_dir)})",
+             f"- query {DEMO_QUERY!r} -> {answer['gas']} (zone {answer['zone']}), goal {answer['goal']}",
+             f"- routes: [{png.name}]({png.relative_to(out_dir)})"]
+    for name, r in results.items():
+        m = r.metrics
+        lines.append(f"  - {name}: {'ok' if r.success else r.reason}" + (
+            f", length {m.length:.2f} m, exposure {m.exposure:.3f}, clearance {m.clearance:.2f} m, "
+            f"{r.runtime_ms:.1f} ms" if m else ""))
+    return lines

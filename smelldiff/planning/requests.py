@@ -23,7 +23,8 @@ def planner_config(name: str) -> dict:
     return yaml.safe_load(path.read_text())
 
 
-def plan_request(world: str, start, goal, planner: str = "astar", field: str | Path | None = None) -> PlanResult:
+def plan_request(world: str, start, goal, planner: str = "astar", field: str | Path | None = None,
+                 overrides: dict | None = None) -> PlanResult:
     """Load the world (and the concentration field, if given), build the planner and plan."""
     room = load_room(world)
     maps = PlanningMaps(room)
@@ -36,6 +37,6 @@ def plan_request(world: str, start, goal, planner: str = "astar", field: str | P
                 f"{room.name!r} ({maps.grid.shape} at {maps.grid.resolution} m)"
             )
         concentration = gf.normalised()
-    model = hydra.utils.instantiate(planner_config(planner))
+    model = hydra.utils.instantiate({**planner_config(planner), **(overrides or {})})
     model.warm_up()
     return model.plan(maps, start, goal, concentration)

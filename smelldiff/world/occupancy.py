@@ -121,10 +121,17 @@ class PlanningMaps:
     clearance : (ny, nx) float, m to the nearest original occupied cell
     """
 
-    def __init__(self, room: Room, walls: bool = True):
+    def __init__(self, room: Room, walls: bool = True, occupancy: np.ndarray | None = None):
         self.room = room
         self.grid = room.grid2d
-        self.occupancy = occupancy_2d(room, walls=walls)
+        self.occupancy = occupancy_2d(room, walls=walls) if occupancy is None else np.asarray(occupancy, dtype=bool)
+        if self.occupancy.shape != self.grid.shape:
+            raise ValueError(f"occupancy {self.occupancy.shape} does not match the room grid {self.grid.shape}")
         self.inflation = inflation_cells(room.robot_radius, room.resolution)
         self.inflated = inflate(self.occupancy, self.inflation)
         self.clearance = clearance_map(self.occupancy, room.resolution)
+
+    @classmethod
+    def from_occupancy(cls, room: Room, occupancy: np.ndarray) -> PlanningMaps:
+        """Maps of a stored occupancy raster (walls included) on ``room``'s grid."""
+        return cls(room, occupancy=occupancy)

@@ -1,0 +1,12 @@
+# Paper Table "Controlled planner comparison" (12 pairs, seed 0, planning_map, v1, guidance 5).
+_target_: smelldiff.eval.diffusion_planning.PlannerComparisonSuite
+world: planning_map
+pairs: 12
+min_distance: 3.0
+pair_seed: 0
+source: [2.0, 5.0, 0.5]     # the common gas source (m); uniform wind below (mean-field plume)
+wind: [0.5, -0.1]           # m/s
+model: v1
+samples: 10
+guidance: 5.0
+seed: ${seed}

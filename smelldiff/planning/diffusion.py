@@ -1,0 +1,157 @@
+"""The diffusion planner: batched best-of-N proposals from a released denoiser, clearance guidance,
+DDPM or DDIM sampling, selection, then projection and A* repair for deployment.
+
+Selection rules: ``max_exposure`` (paper: maximum mean exposure among segment-valid raw
+proposals; the one-sample arm is the first draw), ``first`` and ``shortest``. When no raw proposal
+is segment-valid, the one with the fewest invalid segments is taken (then by the rule).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from smelldiff.data.datamodule import map_tensor
+from smelldiff.data.frame import from_normalised, to_normalised
+from smelldiff.diffusion.guidance import PAPER_ACTIVATION, PAPER_SCALE, ClearanceGuidance
+from smelldiff.diffusion.release import load_release
+from smelldiff.diffusion.sampling import ddim_step, ddpm_step, sample_loop, timesteps
+from smelldiff.diffusion.schedule import DDPMSchedule
+from smelldiff.planning.astar import _check_endpoint
+from smelldiff.planning.costs import cell_cost
+from smelldiff.planning.metrics import PathEvaluator
+from smelldiff.planning.repair import RouteRepairer
+from smelldiff.planning.result import PlanResult
+from smelldiff.world.occupancy import PlanningMaps
+from smelldiff.world.paths import path_length
+from smelldiff.world.segments import path_segment_validity
+
+RULES = ("max_exposure", "first", "shortest")
+
+
+def checkpoint_dir(model: str) -> Path:
+    """``checkpoints/<model>`` of the repository (or a path given directly)."""
+    path = Path(model)
+    if path.exists():
+        return path
+    return Path(__file__).resolve().parents[2] / "checkpoints" / model
+
+
+@dataclass
+class DiffusionPlanner:
+    """Parameters: ``model`` (released checkpoint name under checkpoints/ or a folder), ``samples`` N,
+    ``guidance`` scale (0 = off), ``activation`` m, ``ddim_steps`` (None = DDPM over all steps),
+    ``eta`` (DDIM noise), ``selection`` rule, ``seed``, ``repair`` (projection + A* repair), ``snap``."""
+
+    model: str = "v1"
+    samples: int = 10
+    guidance: float = PAPER_SCALE
+    activation: float = PAPER_ACTIVATION
+    ddim_steps: int | None = None
+    eta: float = 0.0
+    selection: str = "max_exposure"
+    seed: int = 0
+    repair: bool = True
+    snap: bool = False
+    name: str = "diffusion"
+    threads: int | None = None
+    _loaded: dict = field(default_factory=dict, repr=False)
+
+    def __post_init__(self):
+        if self.selection not in RULES:
+            raise ValueError(f"selection must be one of {RULES}, got {self.selection!r}")
+        if self.samples < 1:
+            raise ValueError(f"samples must be >= 1, got {self.samples}")
+        net, meta = load_release(checkpoint_dir(self.model))
+        self.net, self.meta = net, meta
+        self.schedule = DDPMSchedule(meta["diffusion_steps"], meta["beta_start"], meta["beta_end"])
+        self.map_size = tuple(meta["map_size"])
+        self.horizon = int(meta["network"].get("horizon", 32))
+
+    def warm_up(self) -> None:
+        maps = torch.zeros(self.samples, 3, *self.map_size)
+        z = torch.zeros(self.samples, 2)
+        sample_loop(self.net, self.schedule, z, z, maps, self.horizon, torch.Generator().manual_seed(0),
+                    steps=self._steps())
+
+    def _steps(self) -> list[int]:
+        return timesteps(self.schedule.n_steps, self.ddim_steps)
+
+    def _step_fn(self):
+        if self.ddim_steps is None:
+            return ddpm_step
+        return lambda s, x, eps, t, tp: ddim_step(s, x, eps, t, tp, eta=self.eta)
+
+    def propose(self, maps: PlanningMaps, start, goal, concentration=None, auxiliary=None,
+                samples: int | None = None, seed: int | None = None) -> tuple[np.ndarray, float]:
+        """N raw proposals (N, horizon, 2) in m, and the sampling time in ms (denoising + guidance)."""
+        n = self.samples if samples is None else samples
+        grid = maps.grid
+        zeros = np.zeros(grid.shape)
+        c = zeros if concentration is None else concentration
+        a = zeros if auxiliary is None else auxiliary
+        m = map_tensor(c, a, maps.occupancy, self.map_size)[None].expand(n, -1, -1, -1)
+        extent = grid.extent
+        s = torch.tensor(to_normalised(start, extent), dtype=torch.float32).expand(n, 2)
+        g = torch.tensor(to_normalised(goal, extent), dtype=torch.float32).expand(n, 2)
+        guide = ClearanceGuidance(maps.clearance, grid, self.guidance, self.activation) if self.guidance else None
+        gen = torch.Generator().manual_seed(self.seed if seed is None else seed)
+        old = torch.get_num_threads()
+        if self.threads:
+            torch.set_num_threads(self.threads)
+        t0 = time.perf_counter()
+        x = sample_loop(self.net, self.schedule, s, g, m, self.horizon, gen, self._steps(), self._step_fn(), guide)
+        ms = (time.perf_counter() - t0) * 1e3
+        torch.set_num_threads(old)
+        return from_normalised(x.numpy(), extent), ms
+
+    def select(self, proposals: np.ndarray, maps: PlanningMaps, evaluator: PathEvaluator) -> tuple[int, dict]:
+        r = maps.grid.resolution
+        invalid = np.array([(~path_segment_validity(maps.inflated, r, p)).sum() for p in proposals])
+        exposure = np.array([evaluator(p).exposure for p in proposals])
+        length = np.array([path_length(p) for p in proposals])
+        pool = np.flatnonzero(invalid == invalid.min())
+        if self.selection == "first":
+            best = 0
+        elif self.selection == "shortest":
+            best = int(pool[np.argmin(length[pool])])
+        else:
+            best = int(pool[np.argmax(exposure[pool])])
+        return best, {"raw_valid_proposals": int((invalid == 0).sum()), "raw_invalid_segments": invalid.tolist()}
+
+    def plan(self, maps: PlanningMaps, start, goal, concentration: np.ndarray | None = None,
+             auxiliary: np.ndarray | None = None) -> PlanResult:
+        """Plan with N proposals; the result's path is the deployed (repaired) route."""
+        start, goal = np.asarray(start, dtype=float), np.asarray(goal, dtype=float)
+        s_cell, s_snap = _check_endpoint("start", start, maps, self.snap)
+        g_cell, g_snap = _check_endpoint("goal", goal, maps, self.snap)
+        if s_snap:
+            start = maps.grid.centre_of(s_cell)
+        if g_snap:
+            goal = maps.grid.centre_of(g_cell)
+        proposals, ms = self.propose(maps, start, goal, concentration, auxiliary)
+        evaluator = PathEvaluator(maps, concentration)
+        best, sel = self.select(proposals, maps, evaluator)
+        raw = proposals[best]
+        info = {"raw_path": raw.round(6).tolist(), "selected": best, "samples": len(proposals),
+                "raw_valid": bool(sel["raw_invalid_segments"][best] == 0), **sel,
+                "start_snapped": s_snap, "goal_snapped": g_snap, "model": self.meta["architecture"],
+                "guidance": self.guidance, "ddim_steps": self.ddim_steps}
+        if not self.repair:
+            return PlanResult(self.name, info["raw_valid"], "ok" if info["raw_valid"] else "raw route invalid",
+                              raw, evaluator(raw), ms, info)
+        t0 = time.perf_counter()
+        cost = cell_cost(maps.clearance, None, 0.0, 0.5, 0.6)
+        route, report, reason = RouteRepairer(maps, cost).repair(raw)
+        info.update(projected_waypoints=report.projected, repaired_segments=report.invalid_continuous,
+                    repaired_segments_grid_los=report.invalid_grid_los, segments=report.segments,
+                    repair_ms=(time.perf_counter() - t0) * 1e3)
+        if route is None:
+            return PlanResult(self.name, False, reason, raw, evaluator(raw), ms, info)
+        metrics = evaluator(route)
+        return PlanResult(self.name, metrics.valid, "ok" if metrics.valid else "repaired route invalid", route,
+                          metrics, ms, info)

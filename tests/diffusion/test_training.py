@@ -1,0 +1,70 @@
+"""Training through train.py on the tiny data set: fast_dev_run, resume, NaN handling, composition."""
+
+import csv
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import torch
+from hydra import compose, initialize_config_dir
+
+from smelldiff.diffusion.lightning_module import DiffusionPlannerModule, NonFiniteLossError
+
+ROOT = Path(__file__).resolve().parents[2]
+CONF = ROOT / "conf"
+
+
+def train(tmp, *overrides, timeout=600):
+    proc = subprocess.run([sys.executable, "train.py", "data=procedural_tiny", f"data.out_dir={tmp / 'data'}",
+                           f"hydra.run.dir={tmp / 'run'}", "trainer.enable_progress_bar=false", *overrides],
+                          cwd=ROOT, capture_output=True, text=True, timeout=timeout)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    return proc
+
+
+@pytest.mark.parametrize("model", ["v1", "v3"])
+def test_fast_dev_run(tmp_path, model):
+    train(tmp_path, f"model={model}", "+trainer.fast_dev_run=true")
+
+
+def epochs_logged(run: Path) -> list[tuple[int, float]]:
+    rows = list(csv.DictReader((run / "csv" / "version_0" / "metrics.csv").open()))
+    return [(int(r["epoch"]), float(r["val/loss"])) for r in rows if r.get("val/loss")]
+
+
+def test_resume_continues_the_run(tmp_path):
+    train(tmp_path, "model=v3", "trainer.max_epochs=2", "model.sample_every_n_epochs=0")
+    ckpt = tmp_path / "run" / "checkpoints" / "last.ckpt"
+    assert ckpt.exists()
+    first = epochs_logged(tmp_path / "run")
+    resumed = tmp_path / "resumed"
+    train(resumed, "model=v3", "trainer.max_epochs=4", f"ckpt_path={ckpt}", "model.sample_every_n_epochs=0",
+          f"data.out_dir={tmp_path / 'data'}", "release_dir=" + str(resumed / "release"))
+    second = epochs_logged(resumed / "run")
+    assert [e for e, _ in first] == [0, 1] and [e for e, _ in second] == [2, 3]  # the loop state continues
+    state = torch.load(resumed / "run" / "checkpoints" / "last.ckpt", map_location="cpu", weights_only=False)
+    assert state["epoch"] == 3 and (resumed / "release" / "weights.safetensors").exists()
+
+
+def test_non_finite_loss_stops_with_a_clear_error():
+    module = DiffusionPlannerModule(architecture="v3", map_size=(64, 64))
+    x0 = torch.full((2, 32, 2), float("nan"))
+    batch = {"x0": x0, "start": x0[:, 0], "goal": x0[:, -1], "maps": torch.zeros(2, 3, 64, 64)}
+    with pytest.raises(NonFiniteLossError, match="non-finite training loss"):
+        module.training_step(batch, 0)
+
+
+def test_every_train_config_composes():
+    experiments = sorted(p.stem for p in (CONF / "experiment").glob("*.yaml"))
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        for exp in experiments:
+            cfg = compose("train", overrides=[f"experiment={exp}"], return_hydra_config=True)
+            assert cfg.release_dir.startswith("checkpoints/") and cfg.model.architecture in exp
+        for model in ("v1", "v3"):
+            cfg = compose("train", overrides=[f"model={model}", "data=procedural_tiny", "trainer=ddp"],
+                          return_hydra_config=True)
+            assert cfg.trainer.strategy == "ddp" and tuple(cfg.data.map_size) == tuple(cfg.model.map_size)
+        cfg = compose("train", overrides=["model=v1", "data=procedural_tiny", "logger=wandb"],
+                      return_hydra_config=True)
+        assert cfg.logger.offline is True

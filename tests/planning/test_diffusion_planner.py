@@ -1,0 +1,87 @@
+"""The diffusion planner on released checkpoints made here with random weights: every code path is
+real (loading, batched sampling, guidance, selection, projection, repair); only the weights are
+untrained, which makes the repair property test harder, not easier."""
+
+import numpy as np
+import pytest
+import torch
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from smelldiff.diffusion.guidance import ClearanceGuidance
+from smelldiff.diffusion.models import V1, V3
+from smelldiff.diffusion.release import save_release
+from smelldiff.diffusion.sampling import sample_loop
+from smelldiff.diffusion.schedule import DDPMSchedule
+from smelldiff.planning import PlanningInputError
+from smelldiff.planning.diffusion import DiffusionPlanner
+from smelldiff.world import PlanningMaps, load_room, path_valid, procedural_room
+
+META = {"diffusion_steps": 64, "beta_start": 1e-4, "beta_end": 0.02}
+
+
+@pytest.fixture(scope="module")
+def releases(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("releases")
+    torch.manual_seed(0)
+    save_release(folder / "v1", V1().eval(), "v1", {}, {**META, "map_size": [60, 100]})
+    save_release(folder / "v3", V3().eval(), "v3", {}, {**META, "map_size": [64, 64]})
+    return folder
+
+
+def test_guidance_scale_zero_is_bit_identical(releases):
+    maps = PlanningMaps(load_room("planning_map"))
+    net = DiffusionPlanner(model=str(releases / "v3")).net
+    args = (net, DDPMSchedule(), torch.tensor([[-0.8, -0.6]]), torch.tensor([[0.8, 0.6]]),
+            torch.rand(1, 3, 64, 64), 32)
+    a = sample_loop(*args, torch.Generator().manual_seed(3))
+    b = sample_loop(*args, torch.Generator().manual_seed(3), guide_fn=ClearanceGuidance(maps.clearance, maps.grid, 0.0))
+    assert torch.equal(a, b)
+    c = sample_loop(*args, torch.Generator().manual_seed(3), guide_fn=ClearanceGuidance(maps.clearance, maps.grid, 5.0))
+    assert not torch.equal(a, c) and torch.equal(c[:, 0], a[:, 0]) and torch.equal(c[:, -1], a[:, -1])
+
+
+def test_guidance_pushes_waypoints_away_from_obstacles():
+    maps = PlanningMaps(load_room("planning_map"))
+    guide = ClearanceGuidance(maps.clearance, maps.grid, 5.0)
+    near = torch.tensor([[[2.0 * 1.9 / 10 - 1, 2.0 * 2.5 / 6 - 1]]])  # 0.1 m west of the first wall
+    moved = guide(near, 10)
+    assert moved[0, 0, 0] < near[0, 0, 0]  # pushed west, away from the box at x = 2.0
+    far = torch.tensor([[[2.0 * 5.5 / 10 - 1, 2.0 * 3.0 / 6 - 1]]])
+    assert torch.equal(guide(far, 10), far) or maps.clearance[30, 55] < 0.9
+
+
+def test_batched_best_of_n_seeded_and_rules(releases):
+    maps = PlanningMaps(load_room("planning_map"))
+    c = np.tile(np.linspace(0, 1, maps.grid.shape[1]), (maps.grid.shape[0], 1))
+    a = DiffusionPlanner(model=str(releases / "v1"), samples=4, seed=5).propose(maps, [1.0, 1.0], [9.0, 5.0], c)[0]
+    b = DiffusionPlanner(model=str(releases / "v1"), samples=4, seed=5).propose(maps, [1.0, 1.0], [9.0, 5.0], c)[0]
+    np.testing.assert_array_equal(a, b)
+    assert a.shape == (4, 32, 2) and np.allclose(a[:, 0], [1.0, 1.0], atol=1e-5)
+    for rule in ("max_exposure", "first", "shortest"):
+        r = DiffusionPlanner(model=str(releases / "v1"), samples=4, seed=5, selection=rule).plan(
+            maps, [1.0, 1.0], [9.0, 5.0], c)
+        assert r.success and path_valid(maps.inflated, 0.1, r.path) and r.info["samples"] == 4
+        if rule == "first":
+            assert r.info["selected"] == 0
+    with pytest.raises(PlanningInputError, match="inside an inflated obstacle"):
+        DiffusionPlanner(model=str(releases / "v1"), samples=1).plan(maps, [2.3, 2.0], [9.0, 5.0])
+    with pytest.raises(ValueError, match="selection"):
+        DiffusionPlanner(model=str(releases / "v1"), selection="best")
+
+
+@given(st.sampled_from(["scattered", "cluttered"]), st.integers(0, 10_000), st.sampled_from([0.0, 5.0]),
+       st.sampled_from(["v1", "v3"]))
+@settings(max_examples=8, deadline=None)
+def test_repaired_routes_are_always_valid(releases, kind, seed, scale, model):
+    room = procedural_room(kind, seed)
+    maps = PlanningMaps(room)
+    rng = np.random.default_rng(seed)
+    free = maps.grid.centre_of(np.argwhere(~maps.inflated))
+    a, b = free[rng.integers(len(free), size=2)]
+    r = DiffusionPlanner(model=str(releases / model), samples=2, guidance=scale, seed=seed).plan(maps, a, b)
+    assert r.success, r.reason
+    assert path_valid(maps.inflated, maps.grid.resolution, r.path)
+    np.testing.assert_allclose(r.path[0], a, atol=1e-5)
+    np.testing.assert_allclose(r.path[-1], b, atol=1e-5)
+    assert 0 <= r.info["repaired_segments"] <= 31 and 0 <= r.info["projected_waypoints"] <= 32

@@ -7,9 +7,9 @@ from __future__ import annotations
 
 import numpy as np
 import torch
+import torch.nn.functional as F
 
 from smelldiff.world.grid import Grid
-from smelldiff.world.interpolation import sample_linear
 
 PAPER_ACTIVATION = 0.9  # m
 PAPER_SCALE = 5.0
@@ -37,14 +37,17 @@ class ClearanceGuidance:
         self.scale = float(scale)
         self.activation = float(activation)
         gy, gx = np.gradient(self.clearance)  # per grid cell (m per cell)
-        self.gradient = np.stack([gx, gy], axis=-1)
         self.extent = grid.extent
+        # [D, dD/dx, dD/dy] as an image read with bilinear sampling in the normalised frame (x_norm = -1 at
+        # the west edge, y_norm = -1 at row 0), clamped at the outer cell centres
+        self.fields = torch.tensor(np.stack([self.clearance, gx, gy])[None], dtype=torch.float32)
+        self.to_normalised = torch.tensor(2.0 / self.extent, dtype=torch.float32)
 
     def __call__(self, mean: torch.Tensor, t: int) -> torch.Tensor:
         if self.scale == 0.0:
             return mean
-        uv = mean.detach().cpu().numpy().astype(float)
-        xy = (uv + 1.0) * 0.5 * self.extent
-        active = sample_linear(self.clearance, self.grid, xy) < self.activation
-        step = self.scale * sample_linear(self.gradient, self.grid, xy) * active[..., None]
-        return mean + torch.from_numpy(2.0 * step / self.extent).to(mean.dtype)
+        grid = mean[None].to(torch.float32)  # (1, B, H, 2)
+        vals = F.grid_sample(self.fields, grid, mode="bilinear", padding_mode="border", align_corners=False)[0]
+        active = (vals[0] < self.activation).to(mean.dtype)  # (B, H)
+        step_world = self.scale * torch.stack([vals[1], vals[2]], dim=-1) * active[..., None]
+        return mean + (step_world * self.to_normalised).to(mean.dtype)

@@ -25,30 +25,31 @@ def inpaint(x: torch.Tensor, start: torch.Tensor, goal: torch.Tensor) -> torch.T
 
 
 def ddpm_step(schedule: DDPMSchedule, x: torch.Tensor, eps: torch.Tensor, t: int, t_prev: int,
-              clip: bool = True) -> tuple[torch.Tensor, torch.Tensor]:
+              clip: bool = True) -> tuple[torch.Tensor, float]:
     """Ancestral step t -> t - 1: posterior mean from the (clipped) x0 estimate and the
     "fixed_small" std (0 at the last step)."""
-    tt = torch.full((x.shape[0],), t, dtype=torch.long, device=x.device)
-    x0 = schedule.predict_x0(x, tt, eps)
+    f = schedule.floats
+    ab = f["alphas_cumprod"][t]
+    x0 = (x - (1.0 - ab) ** 0.5 * eps) / ab**0.5
     if clip:
         x0 = x0.clamp(-1.0, 1.0)
-    mean = schedule.posterior_mean(x0, x, tt)
-    std = schedule.variance(tt, x).sqrt() if t > 0 else torch.zeros_like(mean[:, :1, :1])
+    mean = f["posterior_mean_coef1"][t] * x0 + f["posterior_mean_coef2"][t] * x
+    std = f["posterior_variance"][t] ** 0.5 if t > 0 else 0.0
     return mean, std
 
 
 def ddim_step(schedule: DDPMSchedule, x: torch.Tensor, eps: torch.Tensor, t: int, t_prev: int,
-              eta: float = 0.0, clip: bool = True) -> tuple[torch.Tensor, torch.Tensor]:
+              eta: float = 0.0, clip: bool = True) -> tuple[torch.Tensor, float]:
     """DDIM step t -> t_prev (t_prev = -1 ends at x0): x = sqrt(a') x0 + sqrt(1 - a' - s^2) eps + s z."""
-    a = schedule.alphas_cumprod[t].to(x.dtype)
-    a_prev = schedule.alphas_cumprod[t_prev].to(x.dtype) if t_prev >= 0 else torch.ones((), dtype=x.dtype)
-    x0 = (x - (1 - a).sqrt() * eps) / a.sqrt()
+    a = schedule.floats["alphas_cumprod"][t]
+    a_prev = schedule.floats["alphas_cumprod"][t_prev] if t_prev >= 0 else 1.0
+    x0 = (x - (1 - a) ** 0.5 * eps) / a**0.5
     if clip:
         x0 = x0.clamp(-1.0, 1.0)
-        eps = (x - a.sqrt() * x0) / (1 - a).sqrt()
-    sigma = eta * ((1 - a_prev) / (1 - a)).sqrt() * (1 - a / a_prev).sqrt()
-    mean = a_prev.sqrt() * x0 + (1 - a_prev - sigma**2).clamp(min=0).sqrt() * eps
-    return mean, sigma.expand(x.shape[0], 1, 1)
+        eps = (x - a**0.5 * x0) / (1 - a) ** 0.5
+    sigma = eta * ((1 - a_prev) / (1 - a)) ** 0.5 * (1 - a / a_prev) ** 0.5
+    mean = a_prev**0.5 * x0 + max(1 - a_prev - sigma**2, 0.0) ** 0.5 * eps
+    return mean, float(sigma)
 
 
 def timesteps(n_steps: int, ddim_steps: int | None = None) -> list[int]:
@@ -83,6 +84,9 @@ def sample_loop(model, schedule: DDPMSchedule, start: torch.Tensor, goal: torch.
         mean, std = step_fn(schedule, x, eps, t, t_prev)
         if guide_fn is not None:
             mean = guide_fn(mean, t)
-        noise = torch.randn(mean.shape, generator=generator, dtype=mean.dtype)
-        x = conditioning(mean + std * noise, start, goal)
+        if isinstance(std, float) and std == 0.0:
+            x = conditioning(mean, start, goal)
+        else:
+            noise = torch.randn(mean.shape, generator=generator, dtype=mean.dtype)
+            x = conditioning(mean + std * noise, start, goal)
     return x

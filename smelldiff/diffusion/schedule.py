@@ -24,6 +24,9 @@ class DDPMSchedule:
             (1.0 - self.alphas_cumprod_prev) / (1.0 - self.alphas_cumprod) * self.betas).clamp(min=1e-20)
         self.posterior_mean_coef1 = self.betas * self.alphas_cumprod_prev.sqrt() / (1.0 - self.alphas_cumprod)
         self.posterior_mean_coef2 = (1.0 - self.alphas_cumprod_prev) * self.alphas.sqrt() / (1.0 - self.alphas_cumprod)
+        # per-step Python floats for the sampler's hot loop
+        self.floats = {name: getattr(self, name).tolist() for name in (
+            "alphas_cumprod", "posterior_variance", "posterior_mean_coef1", "posterior_mean_coef2")}
 
     @staticmethod
     def _at(values: torch.Tensor, t: torch.Tensor, like: torch.Tensor) -> torch.Tensor:

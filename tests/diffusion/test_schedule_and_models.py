@@ -33,7 +33,7 @@ def test_ddim_with_all_steps_and_eta_one_matches_ddpm_variance():
     x, eps = torch.randn(2, 32, 2, dtype=torch.float64), torch.randn(2, 32, 2, dtype=torch.float64)
     _, std_ddpm = ddpm_step(s, x, eps, 30, 29, clip=False)
     _, std_ddim = ddim_step(s, x, eps, 30, 29, eta=1.0, clip=False)
-    np.testing.assert_allclose(std_ddim.flatten()[0], std_ddpm.flatten()[0], rtol=1e-10)
+    np.testing.assert_allclose(std_ddim, std_ddpm, rtol=1e-10)
     assert timesteps(64, 8)[0] == 63 and timesteps(64, 8)[-1] == 0 and len(timesteps(64, 8)) == 8
     assert timesteps(64) == list(range(63, -1, -1))
 

@@ -7,24 +7,9 @@ import platform
 import time
 from pathlib import Path
 
-import numpy as np
-
-from smelldiff.world.occupancy import PlanningMaps
+from smelldiff.planning.requests import free_pairs  # noqa: F401  (re-exported for the benchmarks)
 
 OUT = Path("results/benchmarks")
-
-
-def free_pairs(maps: PlanningMaps, n: int, min_distance: float = 3.0, seed: int = 0) -> list[tuple]:
-    """``n`` start-goal pairs of free cell centres at least ``min_distance`` m apart (paper protocol:
-    12 pairs, >= 3 m, NumPy seed 0)."""
-    rng = np.random.default_rng(seed)
-    free = maps.grid.centre_of(np.argwhere(~maps.inflated))
-    pairs = []
-    while len(pairs) < n:
-        a, b = free[rng.integers(len(free), size=2)]
-        if np.linalg.norm(a - b) >= min_distance:
-            pairs.append((a, b))
-    return pairs
 
 
 def time_ms(fn) -> float:

@@ -33,6 +33,7 @@ from smelldiff.flow.backends import UniformFlow
 from smelldiff.planning.astar import AStarPlanner
 from smelldiff.planning.diffusion import DiffusionPlanner
 from smelldiff.planning.metrics import PathEvaluator
+from smelldiff.planning.requests import free_pairs
 from smelldiff.world.layouts import procedural_room
 from smelldiff.world.occupancy import PlanningMaps
 from smelldiff.world.room import load_room, room_from_dict
@@ -42,17 +43,6 @@ PAPER_PLANNER = {"A*": (0.0302, 0.442, 5.76, 15.2), "gas A*": (0.0455, 0.446, 5.
                  "guided diff., 1": (0.0313, 0.589, 8.00, 41.7), "guided diff., best 10": (0.0476, 0.547, 9.71, 407.7)}
 PAPER_GUIDANCE = {("scattered", "v1"): (8.39, 3.23), ("scattered", "v3"): (7.10, 4.19),
                   ("cluttered", "v1"): (27.74, 7.42), ("cluttered", "v3"): (24.84, 5.81)}
-
-
-def free_pairs(maps: PlanningMaps, n: int, min_distance: float, seed: int) -> list:
-    rng = np.random.default_rng(seed)
-    free = maps.grid.centre_of(np.argwhere(~maps.inflated))
-    pairs = []
-    while len(pairs) < n:
-        a, b = free[rng.integers(len(free), size=2)]
-        if np.linalg.norm(a - b) >= min_distance:
-            pairs.append((a, b))
-    return pairs
 
 
 def pm(values) -> str:

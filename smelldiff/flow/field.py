@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-import json
-import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from smelldiff.npz_files import read_npz, write_npz
 from smelldiff.world.grid import Grid
 from smelldiff.world.interpolation import sample_linear
 
@@ -105,29 +104,15 @@ class FlowField:
         return FlowField(vel, grid3d, fluid3d, {**self.meta, "extruded": True})
 
     def save(self, path: str | Path) -> Path:
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
         header = {"format": FLOW_FORMAT, "version": FLOW_VERSION, "resolution": self.grid.resolution,
                   "shape": list(self.grid.shape), "meta": self.meta}
-        with path.open("wb") as fh:
-            np.savez_compressed(fh, velocity=self.velocity, fluid=self.fluid, header=np.array(json.dumps(header)))
-        return path
+        return write_npz(path, {"velocity": self.velocity, "fluid": self.fluid}, header)
 
 
 def load_flow(path: str | Path) -> FlowField:
     """Read a flow written by :meth:`FlowField.save`; :class:`FlowFileError` names any problem."""
-    path = Path(path)
-    if not path.exists():
-        raise FlowFileError(f"flow file {str(path)!r} does not exist")
-    try:
-        with np.load(path, allow_pickle=False) as data:
-            header = json.loads(str(data["header"]))
-            velocity, fluid = np.asarray(data["velocity"]), np.asarray(data["fluid"])
-    except (OSError, ValueError, KeyError, zipfile.BadZipFile, json.JSONDecodeError, EOFError) as err:
-        raise FlowFileError(f"{path}: not a readable flow file ({type(err).__name__}: {err})") from None
-    if header.get("format") != FLOW_FORMAT or header.get("version") != FLOW_VERSION:
-        raise FlowFileError(f"{path}: format {header.get('format')!r} v{header.get('version')} is not "
-                            f"{FLOW_FORMAT!r} v{FLOW_VERSION}")
+    header, arrays = read_npz(path, FLOW_FORMAT, FLOW_VERSION, ("velocity", "fluid"), FlowFileError, "flow")
+    velocity, fluid = arrays["velocity"], arrays["fluid"]
     grid = Grid(float(header["resolution"]), tuple(header["shape"]))
     if velocity.shape != grid.shape + (grid.ndim,) or fluid.shape != grid.shape:
         raise FlowFileError(f"{path}: arrays {velocity.shape} / {fluid.shape} do not match the header grid "

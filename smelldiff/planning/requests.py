@@ -5,12 +5,32 @@ from __future__ import annotations
 from pathlib import Path
 
 import hydra
+import numpy as np
 import yaml
 
 from smelldiff.planning.result import PlanResult
 from smelldiff.world.fields import load_field
 from smelldiff.world.occupancy import PlanningMaps
 from smelldiff.world.room import load_room, world_dir
+
+
+def free_pairs(maps: PlanningMaps, n: int, min_distance: float = 3.0, seed: int = 0) -> list[tuple]:
+    """``n`` start-goal pairs of free cell centres at least ``min_distance`` m apart, drawn with NumPy
+    seed ``seed`` (the paper's protocol: 12 pairs, >= 3 m, seed 0)."""
+    rng = np.random.default_rng(seed)
+    free = maps.grid.centre_of(np.argwhere(~maps.inflated))
+    if len(free) < 2:
+        raise ValueError("fewer than two free cells: no start-goal pair can be drawn")
+    pairs = []
+    for _ in range(1000 * n):
+        if len(pairs) == n:
+            break
+        a, b = free[rng.integers(len(free), size=2)]
+        if np.linalg.norm(a - b) >= min_distance:
+            pairs.append((a, b))
+    if len(pairs) < n:
+        raise ValueError(f"could not draw {n} free pairs at least {min_distance} m apart")
+    return pairs
 
 
 def planner_config(name: str) -> dict:

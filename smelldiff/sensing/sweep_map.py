@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-import json
-import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from smelldiff.npz_files import read_npz, write_npz
 from smelldiff.world.grid import Grid
 
 SWEEP_FORMAT = "smelldiff.sweep_map"
@@ -48,27 +47,14 @@ class SweepMap:
         return self.count > 0
 
     def save(self, path: str | Path) -> Path:
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
         header = {"format": SWEEP_FORMAT, "version": SWEEP_VERSION, "gas": self.gas, "units": self.units,
                   "resolution": self.grid.resolution, "shape": list(self.grid.shape), "meta": self.meta}
-        with path.open("wb") as fh:
-            np.savez_compressed(fh, mean=self.mean, count=self.count, header=np.array(json.dumps(header)))
-        return path
+        return write_npz(path, {"mean": self.mean, "count": self.count}, header)
 
 
 def load_sweep_map(path: str | Path) -> SweepMap:
-    path = Path(path)
-    if not path.exists():
-        raise SweepFileError(f"sweep file {str(path)!r} does not exist")
-    try:
-        with np.load(path, allow_pickle=False) as data:
-            header = json.loads(str(data["header"]))
-            mean, count = np.asarray(data["mean"]), np.asarray(data["count"])
-    except (OSError, ValueError, KeyError, zipfile.BadZipFile, json.JSONDecodeError, EOFError) as err:
-        raise SweepFileError(f"{path}: not a readable sweep file ({type(err).__name__}: {err})") from None
-    if header.get("format") != SWEEP_FORMAT or header.get("version") != SWEEP_VERSION:
-        raise SweepFileError(f"{path}: not a {SWEEP_FORMAT} v{SWEEP_VERSION} file")
+    header, arrays = read_npz(path, SWEEP_FORMAT, SWEEP_VERSION, ("mean", "count"), SweepFileError, "sweep")
+    mean, count = arrays["mean"], arrays["count"]
     grid = Grid(float(header["resolution"]), tuple(header["shape"]))
     if mean.shape != grid.shape or count.shape != grid.shape:
         raise SweepFileError(f"{path}: arrays do not match the header grid {grid.shape}")

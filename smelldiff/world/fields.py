@@ -6,13 +6,12 @@ and units, and a format version. Loading validates all of it and names the file 
 
 from __future__ import annotations
 
-import json
-import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from smelldiff.npz_files import read_npz, write_npz
 from smelldiff.world.grid import Grid
 
 FIELD_FORMAT = "smelldiff.grid_field"
@@ -46,32 +45,17 @@ class GridField:
         return np.clip(self.values / top, 0.0, 1.0)
 
     def save(self, path: str | Path) -> Path:
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
         header = {
             "format": FIELD_FORMAT, "version": FIELD_VERSION, "quantity": self.quantity, "units": self.units,
             "resolution": self.grid.resolution, "shape": list(self.grid.shape), "meta": self.meta,
         }
-        with path.open("wb") as fh:
-            np.savez_compressed(fh, values=self.values, header=np.array(json.dumps(header)))
-        return path
+        return write_npz(path, {"values": self.values}, header)
 
 
 def load_field(path: str | Path) -> GridField:
     """Read a field written by :meth:`GridField.save`; raise :class:`FieldFileError` if it is not one."""
-    path = Path(path)
-    if not path.exists():
-        raise FieldFileError(f"field file {str(path)!r} does not exist")
-    try:
-        with np.load(path, allow_pickle=False) as data:
-            header = json.loads(str(data["header"]))
-            values = np.asarray(data["values"])
-    except (OSError, ValueError, KeyError, zipfile.BadZipFile, json.JSONDecodeError, EOFError) as err:
-        raise FieldFileError(f"{path}: not a readable field file ({type(err).__name__}: {err})") from None
-    if header.get("format") != FIELD_FORMAT:
-        raise FieldFileError(f"{path}: format {header.get('format')!r} is not {FIELD_FORMAT!r}")
-    if header.get("version") != FIELD_VERSION:
-        raise FieldFileError(f"{path}: format version {header.get('version')} is not supported ({FIELD_VERSION})")
+    header, arrays = read_npz(path, FIELD_FORMAT, FIELD_VERSION, ("values",), FieldFileError, "field")
+    values = arrays["values"]
     shape = tuple(header.get("shape", ()))
     if values.shape != shape:
         raise FieldFileError(f"{path}: values have shape {values.shape} but the header says {shape}")

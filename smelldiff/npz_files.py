@@ -1,0 +1,41 @@
+"""Versioned ``.npz`` files: arrays plus a JSON header with a format name and version, never pickled.
+
+Every file type the project writes (fields, flows, sweep maps, data-set shards) goes through here,
+so a wrong, old or corrupt file always gets an error that names the file and the problem.
+"""
+
+from __future__ import annotations
+
+import json
+import zipfile
+from pathlib import Path
+
+import numpy as np
+
+
+def write_npz(path: str | Path, arrays: dict[str, np.ndarray], header: dict) -> Path:
+    """Write ``arrays`` and ``header`` (which must hold "format" and "version") atomically."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.stem + ".tmp.npz")
+    with tmp.open("wb") as fh:
+        np.savez_compressed(fh, header=np.array(json.dumps(header)), **arrays)
+    tmp.replace(path)
+    return path
+
+
+def read_npz(path: str | Path, fmt: str, version: int, keys: tuple[str, ...], error: type[Exception],
+             what: str) -> tuple[dict, dict[str, np.ndarray]]:
+    """(header, arrays) of a file written by :func:`write_npz`; ``error`` names any problem."""
+    path = Path(path)
+    if not path.exists():
+        raise error(f"{what} file {str(path)!r} does not exist")
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            header = json.loads(str(data["header"]))
+            arrays = {k: np.asarray(data[k]) for k in keys}
+    except (OSError, ValueError, KeyError, zipfile.BadZipFile, json.JSONDecodeError, EOFError) as err:
+        raise error(f"{path}: not a readable {what} file ({type(err).__name__}: {err})") from None
+    if header.get("format") != fmt or header.get("version") != version:
+        raise error(f"{path}: format {header.get('format')!r} v{header.get('version')} is not {fmt!r} v{version}")
+    return header, arrays

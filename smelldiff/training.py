@@ -69,4 +69,8 @@ def train(cfg: DictConfig) -> dict:
                 metrics.get("val/raw_segment_validity"), "history": _history(trainer),
                 "config": OmegaConf.to_container(cfg.model, resolve=True)}
         save_release(cfg.release_dir, model.ema, m.architecture, OmegaConf.to_container(m.network, resolve=True), meta)
+        from smelldiff.eval.training_figures import plot_training_history
+
+        plot_training_history(meta["history"], Path(cfg.release_dir) / "training_curves.png",
+                              f"{m.architecture}: {meta['trajectories']} trajectories, {meta['training_steps']} steps")
     return metrics

@@ -39,13 +39,25 @@ class V1(nn.Module):
         self.blocks = nn.ModuleList([ResidualMLPBlock(width, cond_dim) for _ in range(n_blocks)])
         self.out = nn.Sequential(nn.LayerNorm(width), nn.Linear(width, horizon * 2))
 
-    def condition(self, start, goal, maps) -> tuple:
-        """Everything that does not change over the denoising steps (the pooled map vector)."""
-        return (self.map_encoder(maps), start, goal)
+    def embedding(self, t, map_vec, start, goal):
+        return self.cond(torch.cat([map_vec, self.time(t), start, goal], dim=-1))
+
+    def condition(self, start, goal, maps, n_steps: int | None = None) -> dict:
+        """What does not change over the denoising steps: the pooled map vector and, when
+        ``n_steps`` is given, the condition embedding of every step (T, B, cond_dim)."""
+        cond = {"map": self.map_encoder(maps), "start": start, "goal": goal}
+        if n_steps:
+            b = start.shape[0]
+            t = repeat(torch.arange(n_steps, device=start.device), "t -> (t b)", b=b)
+            table = self.embedding(t, *(repeat(v, "b c -> (t b) c", t=n_steps) for v in cond.values()))
+            cond["table"] = rearrange(table, "(t b) c -> t b c", b=b)
+        return cond
 
     def denoise(self, x, t, cond):
-        map_vec, start, goal = cond
-        e = self.cond(torch.cat([map_vec, self.time(t), start, goal], dim=-1))
+        if "table" in cond:  # sampling: one step index for the whole batch
+            e = cond["table"][int(t[0])]
+        else:
+            e = self.embedding(t, cond["map"], cond["start"], cond["goal"])
         h = self.inp(rearrange(x, "b h d -> b (h d)"))
         for block in self.blocks:
             h = block(h, e)
@@ -77,15 +89,20 @@ class V3(nn.Module):
         feats = F.grid_sample(maps, grid, mode="bilinear", padding_mode="border", align_corners=False)
         return rearrange(feats, "b c 1 h -> b c h")
 
-    def condition(self, start, goal, maps) -> tuple:
+    def condition(self, start, goal, maps, n_steps: int | None = None) -> dict:
+        """Maps, endpoints, their embedding and (with ``n_steps``) every step's time embedding."""
         ends = torch.cat([start, goal], dim=-1)
-        return (maps, ends, self.goal(ends))
+        cond = {"maps": maps, "ends": repeat(ends, "b c -> b c h", h=self.horizon), "ends_emb": self.goal(ends)}
+        if n_steps:
+            cond["time_table"] = self.time(torch.arange(n_steps, device=start.device))
+        return cond
 
     def denoise(self, x, t, cond):
-        maps, ends, ends_emb = cond
-        feats = torch.cat([self.read_maps(maps, x), rearrange(x, "b h d -> b d h"),
-                           repeat(ends, "b c -> b c h", h=x.shape[1])], dim=1)
-        e = self.time(t) + ends_emb
+        feats = torch.cat([self.read_maps(cond["maps"], x), rearrange(x, "b h d -> b d h"), cond["ends"]], dim=1)
+        if "time_table" in cond:  # sampling: one step index for the whole batch
+            e = cond["time_table"][int(t[0])][None] + cond["ends_emb"]
+        else:
+            e = self.time(t) + cond["ends_emb"]
         h = self.inp(feats)
         for block in self.blocks:
             h = block(h, e)

@@ -74,7 +74,7 @@ def sample_loop(model, schedule: DDPMSchedule, start: torch.Tensor, goal: torch.
     """
     steps = list(range(schedule.n_steps - 1, -1, -1)) if steps is None else steps
     b = start.shape[0]
-    cond = model.condition(start, goal, maps)
+    cond = model.condition(start, goal, maps, n_steps=schedule.n_steps)
     t_batch = {t: torch.full((b,), t, dtype=torch.long) for t in steps}
     x = torch.randn((b, horizon, 2), generator=generator, dtype=start.dtype)
     x = conditioning(x, start, goal)

@@ -1,7 +1,11 @@
-"""Clearance guidance (paper): after each denoising update, waypoints whose obstacle distance is
+"""Clearance guidance (paper): after each denoising update, waypoints whose obstacle distance D is
 below ``activation`` m are displaced by ``scale`` times the finite-difference clearance gradient
 (computed per grid cell, so a scale is calibrated for a map resolution), converted from world
-metres back to the normalised frame; the scheduled noise is added afterwards by the sampler."""
+metres back to the normalised frame; the scheduled noise is added afterwards by the sampler.
+
+One refinement of ours: a displacement never exceeds what brings D up to ``activation`` (the
+step is min(scale |g|, activation - D) along g), so a waypoint is not thrown past the activation
+band and back at every step."""
 
 from __future__ import annotations
 
@@ -48,6 +52,8 @@ class ClearanceGuidance:
             return mean
         grid = mean[None].to(torch.float32)  # (1, B, H, 2)
         vals = F.grid_sample(self.fields, grid, mode="bilinear", padding_mode="border", align_corners=False)[0]
-        active = (vals[0] < self.activation).to(mean.dtype)  # (B, H)
-        step_world = self.scale * torch.stack([vals[1], vals[2]], dim=-1) * active[..., None]
+        gradient = torch.stack([vals[1], vals[2]], dim=-1)  # (B, H, 2) m per cell
+        norm = gradient.norm(dim=-1, keepdim=True).clamp(min=1e-12)
+        shortfall = (self.activation - vals[0]).clamp(min=0.0)[..., None]  # 0 where D >= activation
+        step_world = torch.minimum(self.scale * norm, shortfall) * gradient / norm
         return mean + (step_world * self.to_normalised).to(mean.dtype)

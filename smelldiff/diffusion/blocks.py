@@ -36,8 +36,9 @@ class ResidualMLPBlock(nn.Module):
         self.emb = nn.Linear(emb, width)
         self.mlp = nn.Sequential(nn.Linear(width, width), nn.Mish(), nn.Linear(width, width))
 
-    def forward(self, x: torch.Tensor, e: torch.Tensor) -> torch.Tensor:
-        return x + self.mlp(self.norm(x) + self.emb(e))
+    def forward(self, x: torch.Tensor, e: torch.Tensor, projected: torch.Tensor | None = None) -> torch.Tensor:
+        """``projected`` = ``self.emb(e)`` when the caller has it precomputed (sampling)."""
+        return x + self.mlp(self.norm(x) + (self.emb(e) if projected is None else projected))
 
 
 class ResidualTemporalBlock(nn.Module):
@@ -52,6 +53,7 @@ class ResidualTemporalBlock(nn.Module):
         self.emb = nn.Sequential(nn.Mish(), nn.Linear(emb, c_out))
         self.skip = nn.Conv1d(c_in, c_out, 1) if c_in != c_out else nn.Identity()
 
-    def forward(self, x: torch.Tensor, e: torch.Tensor) -> torch.Tensor:
-        h = self.block1(x) + self.emb(e)[:, :, None]
+    def forward(self, x: torch.Tensor, e: torch.Tensor, projected: torch.Tensor | None = None) -> torch.Tensor:
+        """``projected`` = ``self.emb(e)`` when the caller has it precomputed (sampling)."""
+        h = self.block1(x) + (self.emb(e) if projected is None else projected)[:, :, None]
         return self.block2(h) + self.skip(x)

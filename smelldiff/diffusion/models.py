@@ -50,17 +50,19 @@ class V1(nn.Module):
             b = start.shape[0]
             t = repeat(torch.arange(n_steps, device=start.device), "t -> (t b)", b=b)
             table = self.embedding(t, *(repeat(v, "b c -> (t b) c", t=n_steps) for v in cond.values()))
-            cond["table"] = rearrange(table, "(t b) c -> t b c", b=b)
+            cond["table"] = [rearrange(block.emb(table), "(t b) c -> t b c", b=b) for block in self.blocks]
         return cond
 
     def denoise(self, x, t, cond):
-        if "table" in cond:  # sampling: one step index for the whole batch
-            e = cond["table"][int(t[0])]
+        h = self.inp(rearrange(x, "b h d -> b (h d)"))
+        if "table" in cond:  # sampling: one step index for the whole batch, block embeddings precomputed
+            k = int(t[0])
+            for block, table in zip(self.blocks, cond["table"], strict=True):
+                h = block(h, None, table[k])
         else:
             e = self.embedding(t, cond["map"], cond["start"], cond["goal"])
-        h = self.inp(rearrange(x, "b h d -> b (h d)"))
-        for block in self.blocks:
-            h = block(h, e)
+            for block in self.blocks:
+                h = block(h, e)
         return rearrange(self.out(h), "b (h d) -> b h d", d=2)
 
     def forward(self, x, t, start, goal, maps):
@@ -94,18 +96,21 @@ class V3(nn.Module):
         ends = torch.cat([start, goal], dim=-1)
         cond = {"maps": maps, "ends": repeat(ends, "b c -> b c h", h=self.horizon), "ends_emb": self.goal(ends)}
         if n_steps:
-            cond["time_table"] = self.time(torch.arange(n_steps, device=start.device))
+            e = self.time(torch.arange(n_steps, device=start.device))[:, None, :] + cond["ends_emb"][None]  # (T, B, E)
+            cond["table"] = [block.emb(e) for block in self.blocks]
         return cond
 
     def denoise(self, x, t, cond):
         feats = torch.cat([self.read_maps(cond["maps"], x), rearrange(x, "b h d -> b d h"), cond["ends"]], dim=1)
-        if "time_table" in cond:  # sampling: one step index for the whole batch
-            e = cond["time_table"][int(t[0])][None] + cond["ends_emb"]
+        h = self.inp(feats)
+        if "table" in cond:  # sampling: one step index for the whole batch, block embeddings precomputed
+            k = int(t[0])
+            for block, table in zip(self.blocks, cond["table"], strict=True):
+                h = block(h, None, table[k])
         else:
             e = self.time(t) + cond["ends_emb"]
-        h = self.inp(feats)
-        for block in self.blocks:
-            h = block(h, e)
+            for block in self.blocks:
+                h = block(h, e)
         return rearrange(self.out(h), "b d h -> b h d")
 
     def forward(self, x, t, start, goal, maps):

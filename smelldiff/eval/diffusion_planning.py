@@ -26,10 +26,9 @@ import numpy as np
 
 from smelldiff.data.datamodule import ProceduralDataModule
 from smelldiff.data.frame import from_normalised
-from smelldiff.dispersion.domain import DispersionDomain
-from smelldiff.dispersion.scene import mean_field_plane
+from smelldiff.dispersion.domain import FREE, OUTLET
+from smelldiff.dispersion.mean_field import MeanFieldSolver
 from smelldiff.eval.tables import write_csv, write_table
-from smelldiff.flow.backends import UniformFlow
 from smelldiff.planning.astar import AStarPlanner
 from smelldiff.planning.diffusion import DiffusionPlanner
 from smelldiff.planning.metrics import PathEvaluator
@@ -50,11 +49,16 @@ def pm(values) -> str:
     return f"{v.mean():.4g} ± {v.std(ddof=1) if len(v) > 1 else 0.0:.3g}" if len(v) else "-"
 
 
-def common_field(room, source, wind) -> np.ndarray:
-    """Steady concentration (ppm) at z = 0.5 m from one source in uniform wind (mean field)."""
-    domain = DispersionDomain.build(room, UniformFlow(tuple(wind)).solve(room))
-    plane, _ = mean_field_plane(domain, "ethanol", source)
-    return plane.values
+def common_field(maps: PlanningMaps, source, wind, diffusivity: float) -> np.ndarray:
+    """Steady 2-D mean-field concentration from one source in uniform wind, the walls acting as open
+    boundaries (the planning arenas have uniform wind and no wakes); ``diffusivity`` (m^2/s) is a
+    room-scale turbulent mixing coefficient, so the plume spans the map."""
+    kind = np.where(maps.occupancy, 1, FREE).astype(np.int8)
+    kind[0, :] = kind[-1, :] = kind[:, 0] = kind[:, -1] = OUTLET
+    velocity = np.zeros(maps.grid.shape + (2,))
+    velocity[kind == FREE] = np.asarray(wind, dtype=float)
+    solver = MeanFieldSolver(maps.grid, kind, velocity, diffusivity)
+    return np.maximum(solver.solve(np.asarray(source, dtype=float)[:2], 1.0), 0.0)
 
 
 @dataclass
@@ -65,6 +69,7 @@ class PlannerComparisonSuite:
     pair_seed: int = 0
     source: list = field(default_factory=lambda: [2.0, 5.0, 0.5])
     wind: list = field(default_factory=lambda: [0.5, -0.1])
+    diffusivity: float = 0.1
     model: str = "v1"
     samples: int = 10
     guidance: float = 5.0
@@ -74,7 +79,7 @@ class PlannerComparisonSuite:
         out_dir = Path(out_dir)
         room = load_room(self.world)
         maps = PlanningMaps(room)
-        ppm = common_field(room, self.source, self.wind)
+        ppm = common_field(maps, self.source, self.wind, self.diffusivity)
         c = np.clip(ppm / ppm.max(), 0, 1)
         evaluator = PathEvaluator(maps, c)
         astar, gas = AStarPlanner(name="A*"), AStarPlanner(name="gas A*", gas_weight=2.0)

@@ -4,8 +4,9 @@ world: planning_map
 pairs: 12
 min_distance: 3.0
 pair_seed: 0
-source: [2.0, 5.0, 0.5]     # the common gas source (m); uniform wind below (mean-field plume)
+source: [2.0, 5.0, 0.5]     # the common gas source (m); uniform wind below (2-D mean-field plume)
 wind: [0.5, -0.1]           # m/s
+diffusivity: 0.1            # m^2/s, room-scale turbulent mixing for the common field
 model: v1
 samples: 10
 guidance: 5.0

@@ -11,6 +11,7 @@ suite:
   wind:
   - 0.5
   - -0.1
+  diffusivity: 0.1
   model: v1
   samples: 10
   guidance: 5.0

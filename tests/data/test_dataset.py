@@ -1,0 +1,116 @@
+import json
+
+import numpy as np
+import pytest
+import torch
+
+from smelldiff.data.datamodule import ProceduralDataModule, adapt_concentration, split_layouts
+from smelldiff.data.expert import ExpertConfig, make_layout, resample_route
+from smelldiff.data.frame import from_normalised, to_normalised
+from smelldiff.data.generate import generate
+from smelldiff.data.store import DatasetFileError, load_dataset
+from smelldiff.world import Grid, path_valid
+from smelldiff.world.segments import segment_valid
+
+TINY = {"trajectories_per_layout": 20}
+
+
+@pytest.fixture(scope="module")
+def tiny(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("tiny")
+    manifest = generate(folder, n_layouts=6, seed=0, expert=TINY, shard_size=3, workers=1, progress=False)
+    return folder, manifest
+
+
+def test_every_trajectory_is_valid_and_anchored(tiny):
+    folder, manifest = tiny
+    _, arrays = load_dataset(folder)
+    assert manifest["counts"]["trajectories"] == len(arrays["paths"]) == 120
+    for k, path in enumerate(arrays["paths"]):
+        slot = int(np.flatnonzero(arrays["layout_index"] == arrays["layout"][k])[0])
+        assert path_valid(arrays["inflated"][slot], 0.1, path)
+        assert np.linalg.norm(path[0] - path[-1]) >= 3.0 - 1e-6
+    assert set(np.unique(arrays["planner"])) == {0, 1}
+
+
+def test_generation_is_deterministic_and_resumable(tiny, tmp_path):
+    import time
+
+    folder, manifest = tiny
+    time.sleep(2.1)  # zip timestamps differ from the first run; the data set hash must not
+    again = generate(tmp_path, n_layouts=6, seed=0, expert=TINY, shard_size=3, workers=1, progress=False)
+    assert again["dataset_hash"] == manifest["dataset_hash"]
+    (tmp_path / "shard_0001.npz").unlink()  # an interrupted run: finished shards are kept
+    resumed = generate(tmp_path, n_layouts=6, seed=0, expert=TINY, shard_size=3, workers=1, progress=False)
+    assert resumed["reused_shards"] == 1 and resumed["dataset_hash"] == manifest["dataset_hash"]
+    other = generate(tmp_path / "b", n_layouts=6, seed=1, expert=TINY, shard_size=3, workers=1, progress=False)
+    assert other["dataset_hash"] != manifest["dataset_hash"]
+
+
+def test_corrupt_shard_is_detected(tiny, tmp_path):
+    folder, _ = tiny
+    import shutil
+
+    copy = tmp_path / "copy"
+    shutil.copytree(folder, copy)
+    data = bytearray((copy / "shard_0000.npz").read_bytes())
+    data[100] ^= 0xFF
+    (copy / "shard_0000.npz").write_bytes(bytes(data))
+    with pytest.raises(DatasetFileError, match="SHA-256 does not match"):
+        load_dataset(copy)
+    with pytest.raises(DatasetFileError, match="manifest.json missing"):
+        load_dataset(tmp_path / "nothing")
+
+
+def test_layout_without_a_far_pair_is_skipped_not_hung():
+    sample = make_layout(0, 0, ExpertConfig(size=(2.0, 1.5, 1.0), trajectories_per_layout=5))
+    assert sample.skipped and len(sample.paths) == 0
+
+
+def test_resample_keeps_corners_and_validity():
+    route = np.array([[0.5, 0.5], [4.5, 0.5], [4.5, 2.5], [1.5, 2.5]])
+    out = resample_route(route, 32)
+    assert out.shape == (32, 2)
+    for corner in route:
+        assert np.min(np.linalg.norm(out - corner, axis=1)) < 1e-12
+    occ = np.zeros((30, 50), dtype=bool)
+    occ[8:20, 8:40] = True  # the route wraps around this block
+    assert path_valid(occ, 0.1, route) and path_valid(occ, 0.1, out)
+    assert segment_valid(occ, 0.1, out[0], out[1])
+
+
+def test_datamodule_splits_by_layout_and_shapes(tiny):
+    folder, manifest = tiny
+    for size in [(60, 100), (64, 64)]:
+        dm = ProceduralDataModule(str(folder), map_size=size, val_fraction=0.34, batch_size=8, seed=0)
+        dm.setup()
+        assert not set(dm.train_layouts) & set(dm.val_layouts)
+        batch = next(iter(dm.train_dataloader()))
+        assert batch["x0"].shape == (8, 32, 2) and batch["maps"].shape == (8, 3, *size)
+        assert torch.all(batch["x0"].abs() <= 1) and torch.equal(batch["start"], batch["x0"][:, 0])
+        counts = dm.counts()
+        assert counts["dataset_hash"] == manifest["dataset_hash"]
+        assert counts["train_trajectories"] + counts["val_trajectories"] == 120
+
+
+def test_reflection_augmentation_keeps_paths_valid(tiny):
+    folder, _ = tiny
+    dm = ProceduralDataModule(str(folder), map_size=(60, 100), val_fraction=0.34, batch_size=4, augment=True)
+    dm.setup()
+    extent = dm.extent
+    for i in range(len(dm.train_set)):
+        item = dm.train_set[i]
+        occ = item["maps"][2].numpy() > 0.5  # the (flipped) uninflated occupancy
+        path = from_normalised(item["x0"].numpy(), extent)
+        assert path_valid(occ, 0.1, path)
+
+
+def test_frame_and_adapter():
+    xy = np.array([[0.0, 0.0], [10.0, 6.0], [5.0, 3.0]])
+    np.testing.assert_allclose(to_normalised(xy, [10, 6]), [[-1, -1], [1, 1], [0, 0]])
+    np.testing.assert_allclose(from_normalised(to_normalised(xy, [10, 6]), [10, 6]), xy)
+    a = adapt_concentration(np.array([[0.0, 1.0], [3.0, 0.5]]))
+    assert a.max() == 1.0 and a.min() == 0.0
+    train, val = split_layouts(np.arange(10), 0.2, 0)
+    assert len(val) == 2 and not set(train) & set(val)
+    assert json.dumps(Grid(0.1, (2, 2)).shape)

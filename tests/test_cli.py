@@ -24,3 +24,16 @@ def test_eval_entry_point_runs_a_suite(tmp_path):
     )
     assert proc.returncode == 0, proc.stderr
     assert (out / "reference_room_maps.png").exists() and (out / "config.yaml").exists()
+
+
+def test_eval_multirun_writes_one_folder_per_job(tmp_path):
+    out = tmp_path / "mr"
+    proc = subprocess.run(
+        [sys.executable, "eval.py", "-m", "suite=world_maps", "suite.worlds=[reference_room]",
+         "suite.lane_spacing=0.4,0.6", f"out_dir={out}", f"hydra.sweep.dir={tmp_path / 'sweep'}"],
+        cwd=ROOT, capture_output=True, text=True, timeout=300,
+    )
+    assert proc.returncode == 0, proc.stderr
+    for job, spacing in ((0, "0.4"), (1, "0.6")):
+        assert (out / f"job_{job}" / "reference_room_maps.png").exists()
+        assert f"suite.lane_spacing={spacing}" in (out / f"job_{job}" / "overrides.txt").read_text()

@@ -26,3 +26,10 @@ def write(name: str, rows: list[dict], markdown: str) -> None:
     (OUT / f"{name}.md").write_text(markdown)
     print(markdown)
     print(f"written: {OUT / name}.json, {OUT / name}.md")
+
+
+def measure_table(title: str, measures: list[tuple[str, str, str]], notes: str = "") -> str:
+    """Markdown '| measure | ours | target |' table under ``title``."""
+    lines = [f"# {title}", "", "| measure | ours | target |", "|---|---|---|"]
+    lines += [f"| {m} | {ours} | {target} |" for m, ours, target in measures]
+    return "\n".join(lines + ([ "", notes] if notes else [])) + "\n"

@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from benchmarks.common import write
+from benchmarks.common import measure_table, write
 from smelldiff.data.generate import generate
 from smelldiff.data.store import load_dataset
 from smelldiff.world.room import world_dir
@@ -41,17 +41,15 @@ def main() -> None:
     rows = [{"generation_s": gen_s, "peak_rss_worker_mib": peak_children, "peak_rss_main_mib": peak_self,
              **c, "valid_trajectories": int(valid.sum()), "checker_s": check_s,
              "dataset_hash": manifest["dataset_hash"]}]
-    text = "\n".join([
-        "# Data set benchmark: procedural_paper (250 layouts x 300 A* trajectories), 2 workers", "",
-        "| measure | ours | target |", "|---|---|---|",
-        f"| generation from scratch | {gen_s:.1f} s | <= 180 s |",
-        f"| peak memory (largest worker / main) | {peak_children:.0f} / {peak_self:.0f} MiB | <= 2048 MiB |",
-        f"| trajectories stored | {c['trajectories']} over {c['layouts_used']} layouts | 75,000 x 250 |",
-        f"| layouts skipped (no free pair 3 m apart) | {c['layouts_skipped']} | - |",
-        f"| requests dropped (resampled route invalid) | {c['dropped_requests']} | - |",
-        f"| continuous-checker pass | {int(valid.sum())}/{len(valid)} valid ({check_s:.1f} s) | all |",
-        f"| data set hash | `{manifest['dataset_hash'][:16]}...` | - |",
-    ]) + "\n"
+    text = measure_table("Data set benchmark: procedural_paper (250 layouts x 300 A* trajectories), 2 workers", [
+        ("generation from scratch", f"{gen_s:.1f} s", "<= 180 s"),
+        ("peak memory (largest worker / main)", f"{peak_children:.0f} / {peak_self:.0f} MiB", "<= 2048 MiB"),
+        ("trajectories stored", f"{c['trajectories']} over {c['layouts_used']} layouts", "75,000 x 250"),
+        ("layouts skipped (no free pair 3 m apart)", f"{c['layouts_skipped']}", "-"),
+        ("requests dropped (resampled route invalid)", f"{c['dropped_requests']}", "-"),
+        ("continuous-checker pass", f"{int(valid.sum())}/{len(valid)} valid ({check_s:.1f} s)", "all"),
+        ("data set hash", f"`{manifest['dataset_hash'][:16]}...`", "-"),
+    ])
     write("dataset", rows, text)
 
 

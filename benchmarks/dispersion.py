@@ -8,7 +8,7 @@ import time
 
 import numpy as np
 
-from benchmarks.common import write
+from benchmarks.common import measure_table, write
 from smelldiff.dispersion.domain import DispersionDomain
 from smelldiff.dispersion.filaments import FilamentConfig, FilamentSimulation
 from smelldiff.dispersion.scene import AveragingConfig, mean_field_plane, time_averaged_plane
@@ -44,14 +44,13 @@ def main() -> None:
              "filament_steps_per_s": sim.filament_steps / sim_s, "time_averaged_plane_s": average_s,
              "mean_field_first_source_s": factor_s, "mean_field_further_source_s": float(np.median(further))}]
     r = rows[0]
-    text = "\n".join([
-        "# Dispersion benchmark: reference_room, inlet 0.5 m/s, one ethanol source at (2.0, 2.55, 0.5) m", "",
-        "| measure | ours | target |", "|---|---|---|",
-        f"| filament-steps per second (300 s, dt 0.1 s) | {r['filament_steps_per_s']:.3g} | >= 1e6 |",
-        f"| time-averaged z = 0.5 m field, 300 s simulated | {r['time_averaged_plane_s']:.2f} s | <= 10 s |",
-        f"| mean field: factorisation + first source | {r['mean_field_first_source_s']:.2f} s | - |",
-        f"| mean field: further source (median of 3) | {r['mean_field_further_source_s'] * 1e3:.1f} ms | <= 100 ms |",
-    ]) + "\n"
+    title = "Dispersion benchmark: reference_room, inlet 0.5 m/s, one ethanol source at (2.0, 2.55, 0.5) m"
+    text = measure_table(title, [
+        ("filament-steps per second (300 s, dt 0.1 s)", f"{r['filament_steps_per_s']:.3g}", ">= 1e6"),
+        ("time-averaged z = 0.5 m field, 300 s simulated", f"{r['time_averaged_plane_s']:.2f} s", "<= 10 s"),
+        ("mean field: factorisation + first source", f"{r['mean_field_first_source_s']:.2f} s", "-"),
+        ("mean field: further source (median of 3)", f"{r['mean_field_further_source_s'] * 1e3:.1f} ms", "<= 100 ms"),
+    ])
     write("dispersion", rows, text)
 
 

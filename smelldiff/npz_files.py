@@ -1,4 +1,5 @@
-"""Versioned ``.npz`` files: arrays plus a JSON header with a format name and version, never pickled.
+"""Versioned files: ``.npz`` arrays plus a JSON header with a format name and version (never
+pickled), and JSON documents carrying the same two keys.
 
 Every file type the project writes (fields, flows, sweep maps, data-set shards) goes through here,
 so a wrong, old or corrupt file always gets an error that names the file and the problem.
@@ -39,3 +40,18 @@ def read_npz(path: str | Path, fmt: str, version: int, keys: tuple[str, ...], er
     if header.get("format") != fmt or header.get("version") != version:
         raise error(f"{path}: format {header.get('format')!r} v{header.get('version')} is not {fmt!r} v{version}")
     return header, arrays
+
+
+def read_json(path: str | Path, fmt: str, version: int, error: type[Exception], what: str) -> dict:
+    """A JSON document whose "format" and "version" keys must equal ``fmt`` and ``version``."""
+    path = Path(path)
+    if not path.exists():
+        raise error(f"{what} file {str(path)!r} does not exist")
+    try:
+        data = json.loads(path.read_text())
+    except (json.JSONDecodeError, UnicodeDecodeError) as err:
+        raise error(f"{path}: not valid JSON ({err})") from None
+    if not isinstance(data, dict) or data.get("format") != fmt or data.get("version") != version:
+        got = (data.get("format"), data.get("version")) if isinstance(data, dict) else (None, None)
+        raise error(f"{path}: format {got[0]!r} v{got[1]} is not {fmt!r} v{version}")
+    return data

@@ -10,12 +10,11 @@ the same config and seed).
 from __future__ import annotations
 
 import hashlib
-import json
 from pathlib import Path
 
 import numpy as np
 
-from smelldiff.npz_files import read_npz, write_npz
+from smelldiff.npz_files import read_json, read_npz, write_npz
 
 DATA_FORMAT = "smelldiff.procedural_dataset"
 DATA_VERSION = 1
@@ -56,17 +55,10 @@ def read_shard(path: Path) -> tuple[dict, dict[str, np.ndarray]]:
 
 
 def read_manifest(folder: Path) -> dict:
-    path = Path(folder) / "manifest.json"
-    if not path.exists():
+    if not (Path(folder) / "manifest.json").exists():
         raise DatasetFileError(f"no data set at {folder} (manifest.json missing): generate it with "
                                "`python -m smelldiff.data.generate data=<name>`")
-    try:
-        manifest = json.loads(path.read_text())
-    except json.JSONDecodeError as err:
-        raise DatasetFileError(f"{path}: not valid JSON ({err})") from None
-    if manifest.get("format") != DATA_FORMAT or manifest.get("version") != DATA_VERSION:
-        raise DatasetFileError(f"{path}: not a {DATA_FORMAT} v{DATA_VERSION} manifest")
-    return manifest
+    return read_json(Path(folder) / "manifest.json", DATA_FORMAT, DATA_VERSION, DatasetFileError, "manifest")
 
 
 def load_dataset(folder: str | Path, verify: bool = True) -> tuple[dict, dict[str, np.ndarray]]:

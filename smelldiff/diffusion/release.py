@@ -13,6 +13,7 @@ import torch
 from safetensors.torch import load_file, save_file
 
 from smelldiff.diffusion.models import MODELS
+from smelldiff.npz_files import read_json
 
 RELEASE_FORMAT = "smelldiff.denoiser"
 RELEASE_VERSION = 1
@@ -41,12 +42,7 @@ def load_release(folder: str | Path) -> tuple[torch.nn.Module, dict]:
     meta_path, weights = folder / "metadata.json", folder / "weights.safetensors"
     if not meta_path.exists() or not weights.exists():
         raise CheckpointError(f"{folder}: a released checkpoint needs metadata.json and weights.safetensors")
-    try:
-        meta = json.loads(meta_path.read_text())
-    except json.JSONDecodeError as err:
-        raise CheckpointError(f"{meta_path}: not valid JSON ({err})") from None
-    if meta.get("format") != RELEASE_FORMAT or meta.get("version") != RELEASE_VERSION:
-        raise CheckpointError(f"{meta_path}: not a {RELEASE_FORMAT} v{RELEASE_VERSION} checkpoint")
+    meta = read_json(meta_path, RELEASE_FORMAT, RELEASE_VERSION, CheckpointError, "checkpoint metadata")
     if meta.get("architecture") not in MODELS:
         raise CheckpointError(f"{meta_path}: unknown architecture {meta.get('architecture')!r}")
     try:

@@ -101,7 +101,8 @@ class PlannerComparisonSuite:
             _, ms_one = diff.propose(maps, a, b, c, samples=1, seed=self.seed + i)
             best, sel = diff.select(proposals, maps, evaluator)
             for label, k, ms in (("guided diff., 1", 0, ms_one), ("guided diff., best 10", best, ms_batched)):
-                route, info = self._deploy(diff, maps, proposals[k])
+                route, report, _ = diff.deploy(maps, proposals[k])
+                info = {"projected": report.projected, "repaired": report.invalid_continuous}
                 m = evaluator(route) if route is not None else None
                 cases.append(self._row(i, label, m is not None and m.valid, m, ms,
                                        sel["raw_invalid_segments"][k] == 0, sequential_ms=ms_sequential
@@ -136,14 +137,6 @@ class PlannerComparisonSuite:
         return {"rows": rows}
 
     @staticmethod
-    def _deploy(diff, maps, raw):
-        from smelldiff.planning.costs import cell_cost
-        from smelldiff.planning.repair import RouteRepairer
-
-        route, report, _ = RouteRepairer(maps, cell_cost(maps.clearance, None, 0.0, 0.5, 0.6)).repair(raw)
-        return route, {"projected": report.projected, "repaired": report.invalid_continuous}
-
-    @staticmethod
     def _row(i, planner, success, m, ms, raw_valid, **extra):
         return {"pair": i, "planner": planner, "success": bool(success), "exposure": m.exposure if m else None,
                 "clearance": m.clearance if m else None, "length": m.length if m else None, "runtime_ms": ms,
@@ -152,12 +145,7 @@ class PlannerComparisonSuite:
 
 def repair_stats(diff: DiffusionPlanner, maps: PlanningMaps, start, goal, seed: int) -> dict:
     """Deployed repair workload of one unselected proposal (the first draw of ``seed``)."""
-    old = diff.seed, diff.samples
-    diff.seed, diff.samples = seed, 1
-    try:
-        r = diff.plan(maps, start, goal)
-    finally:
-        diff.seed, diff.samples = old
+    r = diff.plan(maps, start, goal, samples=1, seed=seed)
     raw = np.asarray(r.info["raw_path"])
     raw_valid = path_segment_validity(maps.inflated, maps.grid.resolution, raw)
     return {"projected": r.info["projected_waypoints"], "repaired_grid_los": r.info["repaired_segments_grid_los"],

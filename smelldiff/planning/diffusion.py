@@ -21,8 +21,7 @@ from smelldiff.diffusion.guidance import PAPER_ACTIVATION, PAPER_SCALE, Clearanc
 from smelldiff.diffusion.release import load_release
 from smelldiff.diffusion.sampling import ddim_step, ddpm_step, sample_loop, timesteps
 from smelldiff.diffusion.schedule import DDPMSchedule
-from smelldiff.planning.astar import _check_endpoint
-from smelldiff.planning.costs import cell_cost
+from smelldiff.planning.astar import AStarPlanner, _check_endpoint
 from smelldiff.planning.metrics import PathEvaluator
 from smelldiff.planning.repair import RouteRepairer
 from smelldiff.planning.result import PlanResult
@@ -123,9 +122,15 @@ class DiffusionPlanner:
             best = int(pool[np.argmax(exposure[pool])])
         return best, {"raw_valid_proposals": int((invalid == 0).sum()), "raw_invalid_segments": invalid.tolist()}
 
+    @staticmethod
+    def deploy(maps: PlanningMaps, raw: np.ndarray):
+        """Projection and A* repair of a raw route with plain A*'s cost: (route or None, report, reason)."""
+        return RouteRepairer(maps, AStarPlanner().cost_map(maps, None)).repair(raw)
+
     def plan(self, maps: PlanningMaps, start, goal, concentration: np.ndarray | None = None,
-             auxiliary: np.ndarray | None = None) -> PlanResult:
-        """Plan with N proposals; the result's path is the deployed (repaired) route."""
+             auxiliary: np.ndarray | None = None, samples: int | None = None, seed: int | None = None) -> PlanResult:
+        """Plan with N proposals (``samples``/``seed`` override the planner's for this call); the
+        result's path is the deployed (repaired) route."""
         start, goal = np.asarray(start, dtype=float), np.asarray(goal, dtype=float)
         s_cell, s_snap = _check_endpoint("start", start, maps, self.snap)
         g_cell, g_snap = _check_endpoint("goal", goal, maps, self.snap)
@@ -133,7 +138,7 @@ class DiffusionPlanner:
             start = maps.grid.centre_of(s_cell)
         if g_snap:
             goal = maps.grid.centre_of(g_cell)
-        proposals, ms = self.propose(maps, start, goal, concentration, auxiliary)
+        proposals, ms = self.propose(maps, start, goal, concentration, auxiliary, samples, seed)
         evaluator = PathEvaluator(maps, concentration)
         best, sel = self.select(proposals, maps, evaluator)
         raw = proposals[best]
@@ -145,8 +150,7 @@ class DiffusionPlanner:
             return PlanResult(self.name, info["raw_valid"], "ok" if info["raw_valid"] else "raw route invalid",
                               raw, evaluator(raw), ms, info)
         t0 = time.perf_counter()
-        cost = cell_cost(maps.clearance, None, 0.0, 0.5, 0.6)
-        route, report, reason = RouteRepairer(maps, cost).repair(raw)
+        route, report, reason = self.deploy(maps, raw)
         info.update(projected_waypoints=report.projected, repaired_segments=report.invalid_continuous,
                     repaired_segments_grid_los=report.invalid_grid_los, segments=report.segments,
                     repair_ms=(time.perf_counter() - t0) * 1e3)

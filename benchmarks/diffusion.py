@@ -1,11 +1,11 @@
-"""Diffusion planner speed, one torch CPU thread, after an untimed warm-up, all in one run:
-one proposal; best-of-10 batched vs ten sequential single-proposal loops; v1 and v3; DDIM with 8
-and 16 steps vs DDPM-64 in time and raw segment validity (on requests from held-out layouts).
-Targets: one v1 proposal <= 10 ms, batched best-of-10 <= 20 ms (paper: 41.7 ms and 407.7 ms)."""
+"""Diffusion planner speed, one CPU thread (torch and BLAS), after an untimed warm-up, all in one
+run: one proposal; best-of-10 batched vs ten sequential single-proposal loops; v1 and v3; DDIM
+with 8 and 16 steps vs DDPM-64 in time and raw segment validity (on requests from held-out
+layouts); the fused numba sampler (the planner's default) against the torch reference loop on the
+same requests (DDPM-64). Targets: one v1 proposal <= 10 ms, batched best-of-10 <= 20 ms (paper:
+41.7 ms and 407.7 ms for v1)."""
 
 from __future__ import annotations
-
-import time
 
 import numpy as np
 import torch
@@ -37,19 +37,15 @@ def main() -> None:
     picks = np.random.default_rng(0).choice(len(dm.val_set), VALIDITY_REQUESTS, replace=False)
     rows = []
     for model in ("v1", "v3"):
-        for steps in (None, 16, 8):
-            planner = DiffusionPlanner(model=model, samples=10, guidance=5.0, ddim_steps=steps, threads=1)
+        for steps, backend in ((None, "fused"), (None, "torch"), (16, "fused"), (8, "fused")):
+            planner = DiffusionPlanner(model=model, samples=10, guidance=5.0, ddim_steps=steps, threads=1,
+                                       backend=backend)
             planner.warm_up()
             one = [timed(planner, maps, a, b, 1, s) for s in range(REPEATS)]
             batched = [timed(planner, maps, a, b, 10, s) for s in range(REPEATS)]
-            seq = []
-            for s in range(5):
-                t0 = time.perf_counter()
-                for k in range(10):
-                    planner.propose(maps, a, b, samples=1, seed=100 * s + k)
-                seq.append((time.perf_counter() - t0) * 1e3)
+            seq = [sum(timed(planner, maps, a, b, 1, 100 * s + k) for k in range(10)) for s in range(5)]
             valid = []
-            for k in picks:
+            for k in picks if backend == "fused" else []:
                 item = dm.val_set[int(k)]
                 i = slot[int(item["layout"])]
                 m = PlanningMaps.from_occupancy(room_from_dict({"name": "v", "size": size, "resolution": 0.1}),
@@ -57,17 +53,24 @@ def main() -> None:
                 raw, _ = planner.propose(m, from_normalised(item["start"].numpy(), size),
                                          from_normalised(item["goal"].numpy(), size), samples=1, seed=int(k))
                 valid.append(path_segment_validity(m.inflated, 0.1, raw[0]).mean())
-            rows.append({"model": model, "sampler": "DDPM-64" if steps is None else f"DDIM-{steps}",
+            rows.append({"model": model, "sampler": "DDPM-64" if steps is None else f"DDIM-{steps}", "backend": backend,
                          "one_proposal_ms": float(np.median(one)), "best_of_10_batched_ms": float(np.median(batched)),
                          "best_of_10_sequential_ms": float(np.median(seq)),
-                         "raw_segment_validity": float(np.mean(valid))})
-    lines = ["# Diffusion planner benchmark (1 torch CPU thread, guidance 5, after warm-up)", "",
+                         "raw_segment_validity": float(np.mean(valid)) if valid else None})
+    lines = ["# Diffusion planner benchmark (1 CPU thread, guidance 5, after warm-up)", "",
              f"Medians of {REPEATS} runs (sequential: 5 runs of ten single-proposal loops); raw segment validity "
              f"of one unrepaired proposal on {VALIDITY_REQUESTS} requests from held-out layouts.", "",
-             "| model | sampler | one proposal (ms) | best-of-10 batched (ms) | best-of-10 sequential (ms) | "
-             "raw segment validity |", "|---|---|---|---|---|---|"]
-    lines += [f"| {r['model']} | {r['sampler']} | {r['one_proposal_ms']:.1f} | {r['best_of_10_batched_ms']:.1f} | "
-              f"{r['best_of_10_sequential_ms']:.1f} | {r['raw_segment_validity']:.3f} |" for r in rows]
+             "| model | sampler | backend | one proposal (ms) | best-of-10 batched (ms) | best-of-10 sequential (ms) | "
+             "raw segment validity |", "|---|---|---|---|---|---|---|"]
+    lines += [f"| {r['model']} | {r['sampler']} | {r['backend']} | {r['one_proposal_ms']:.1f} | "
+              f"{r['best_of_10_batched_ms']:.1f} | {r['best_of_10_sequential_ms']:.1f} | "
+              + ("-" if r["raw_segment_validity"] is None else f"{r['raw_segment_validity']:.3f}") + " |" for r in rows]
+    for model in ("v1", "v3"):
+        f, t = (next(r for r in rows if r["model"] == model and r["sampler"] == "DDPM-64" and r["backend"] == b)
+                for b in ("fused", "torch"))
+        lines.append(f"\n{model} DDPM-64, torch time / fused time: one proposal "
+                     f"{t['one_proposal_ms'] / f['one_proposal_ms']:.1f}x, best-of-10 batched "
+                     f"{t['best_of_10_batched_ms'] / f['best_of_10_batched_ms']:.1f}x.")
     lines += ["", "Paper (v1): one proposal 41.7 ms, best-of-ten sequential 407.7 ms. Targets: <= 10 ms and "
               "batched <= 20 ms."]
     write("diffusion", rows, "\n".join(lines) + "\n")

@@ -22,7 +22,8 @@ def _plan(args: argparse.Namespace) -> int:
     overrides = {}
     if args.planner == "diffusion":
         overrides = {k: v for k, v in {"model": args.model, "samples": args.samples, "guidance": args.guidance,
-                                       "ddim_steps": args.ddim_steps, "seed": args.seed}.items() if v is not None}
+                                       "ddim_steps": args.ddim_steps, "seed": args.seed,
+                                       "backend": args.backend}.items() if v is not None}
     result = plan_request(args.world, args.start, args.goal, args.planner, args.field, overrides)
     if args.json:
         print(json.dumps(result.to_json()))
@@ -104,6 +105,8 @@ def build_parser() -> argparse.ArgumentParser:
     plan.add_argument("--guidance", type=float, default=None, help="diffusion: clearance guidance scale")
     plan.add_argument("--ddim-steps", type=int, default=None, help="diffusion: DDIM steps (default DDPM)")
     plan.add_argument("--seed", type=int, default=None, help="diffusion: sampling seed")
+    plan.add_argument("--backend", choices=("fused", "torch"), default=None,
+                      help="diffusion: fused numba loop (default) or the torch reference loop")
     plan.add_argument("--field", default=None, help="saved concentration field (.npz); default zero")
     plan.add_argument("--json", action="store_true", help="print the result as JSON")
     plan.set_defaults(func=_plan)

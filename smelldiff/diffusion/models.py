@@ -23,7 +23,7 @@ from smelldiff.diffusion.blocks import ResidualMLPBlock, ResidualTemporalBlock, 
 class V1(nn.Module):
     """MLP denoiser. Input x (B, H, 2), t (B,), start/goal (B, 2), maps (B, 3, 60, 100)."""
 
-    def __init__(self, horizon: int = 32, width: int = 512, map_channels: tuple = (16, 32, 64), pool: tuple = (3, 5),
+    def __init__(self, horizon: int = 32, width: int = 256, map_channels: tuple = (16, 32, 64), pool: tuple = (3, 5),
                  cond_dim: int = 128, time_dim: int = 64, n_blocks: int = 3):
         super().__init__()
         self.horizon = horizon
@@ -72,7 +72,7 @@ class V1(nn.Module):
 class V3(nn.Module):
     """Map-reading temporal-conv denoiser. Input x (B, H, 2), t (B,), start/goal (B, 2), maps (B, 3, 64, 64)."""
 
-    def __init__(self, horizon: int = 32, channels: int = 64, time_dim: int = 64, emb_dim: int = 128,
+    def __init__(self, horizon: int = 32, channels: int = 16, time_dim: int = 64, emb_dim: int = 128,
                  n_blocks: int = 6, kernel: int = 5):
         super().__init__()
         self.horizon = horizon

@@ -24,32 +24,48 @@ def inpaint(x: torch.Tensor, start: torch.Tensor, goal: torch.Tensor) -> torch.T
     return x
 
 
-def ddpm_step(schedule: DDPMSchedule, x: torch.Tensor, eps: torch.Tensor, t: int, t_prev: int,
-              clip: bool = True) -> tuple[torch.Tensor, float]:
-    """Ancestral step t -> t - 1: posterior mean from the (clipped) x0 estimate and the
-    "fixed_small" std (0 at the last step)."""
+def ddpm_coefficients(schedule: DDPMSchedule, t: int, t_prev: int) -> tuple[float, float, float, float, float]:
+    """Ancestral step t -> t - 1 as (sqrt(a), sqrt(1 - a), p, q, std) with a = alpha_bar_t: x0 =
+    (x - sqrt(1 - a) eps) / sqrt(a), mean = p x0 + q x, and the "fixed_small" std (0 at t = 0)."""
     f = schedule.floats
-    ab = f["alphas_cumprod"][t]
-    x0 = (x - (1.0 - ab) ** 0.5 * eps) / ab**0.5
+    a = f["alphas_cumprod"][t]
+    std = f["posterior_variance"][t] ** 0.5 if t > 0 else 0.0
+    return a**0.5, (1.0 - a) ** 0.5, f["posterior_mean_coef1"][t], f["posterior_mean_coef2"][t], std
+
+
+def ddim_coefficients(schedule: DDPMSchedule, t: int, t_prev: int,
+                      eta: float = 0.0) -> tuple[float, float, float, float, float]:
+    """DDIM step t -> t_prev (t_prev = -1 ends at x0) in the same form as :func:`ddpm_coefficients`:
+    mean = sqrt(a') x0 + sqrt(1 - a' - s^2) eps', with eps' = (x - sqrt(a) x0) / sqrt(1 - a) the
+    noise implied by the (clipped) x0, is p x0 + q x."""
+    a = schedule.floats["alphas_cumprod"][t]
+    a_prev = schedule.floats["alphas_cumprod"][t_prev] if t_prev >= 0 else 1.0
+    sigma = eta * ((1 - a_prev) / (1 - a)) ** 0.5 * (1 - a / a_prev) ** 0.5
+    direction = max(1 - a_prev - sigma**2, 0.0) ** 0.5
+    return a**0.5, (1 - a) ** 0.5, a_prev**0.5 - direction * (a / (1 - a)) ** 0.5, direction / (1 - a) ** 0.5, \
+        float(sigma)
+
+
+def apply_step(coefficients: tuple, x: torch.Tensor, eps: torch.Tensor,
+               clip: bool = True) -> tuple[torch.Tensor, float]:
+    """(mean, std) of one step from its coefficients, with the x0 estimate clipped to [-1, 1]."""
+    sqrt_a, sqrt_1m_a, p, q, std = coefficients
+    x0 = (x - sqrt_1m_a * eps) / sqrt_a
     if clip:
         x0 = x0.clamp(-1.0, 1.0)
-    mean = f["posterior_mean_coef1"][t] * x0 + f["posterior_mean_coef2"][t] * x
-    std = f["posterior_variance"][t] ** 0.5 if t > 0 else 0.0
-    return mean, std
+    return p * x0 + q * x, std
+
+
+def ddpm_step(schedule: DDPMSchedule, x: torch.Tensor, eps: torch.Tensor, t: int, t_prev: int,
+              clip: bool = True) -> tuple[torch.Tensor, float]:
+    """Ancestral step t -> t - 1: posterior mean from the (clipped) x0 estimate, fixed_small std."""
+    return apply_step(ddpm_coefficients(schedule, t, t_prev), x, eps, clip)
 
 
 def ddim_step(schedule: DDPMSchedule, x: torch.Tensor, eps: torch.Tensor, t: int, t_prev: int,
               eta: float = 0.0, clip: bool = True) -> tuple[torch.Tensor, float]:
-    """DDIM step t -> t_prev (t_prev = -1 ends at x0): x = sqrt(a') x0 + sqrt(1 - a' - s^2) eps + s z."""
-    a = schedule.floats["alphas_cumprod"][t]
-    a_prev = schedule.floats["alphas_cumprod"][t_prev] if t_prev >= 0 else 1.0
-    x0 = (x - (1 - a) ** 0.5 * eps) / a**0.5
-    if clip:
-        x0 = x0.clamp(-1.0, 1.0)
-        eps = (x - a**0.5 * x0) / (1 - a) ** 0.5
-    sigma = eta * ((1 - a_prev) / (1 - a)) ** 0.5 * (1 - a / a_prev) ** 0.5
-    mean = a_prev**0.5 * x0 + max(1 - a_prev - sigma**2, 0.0) ** 0.5 * eps
-    return mean, float(sigma)
+    """DDIM step t -> t_prev (t_prev = -1 ends at x0)."""
+    return apply_step(ddim_coefficients(schedule, t, t_prev, eta), x, eps, clip)
 
 
 def timesteps(n_steps: int, ddim_steps: int | None = None) -> list[int]:

@@ -17,9 +17,10 @@ import torch
 
 from smelldiff.data.datamodule import map_tensor
 from smelldiff.data.frame import from_normalised, to_normalised
+from smelldiff.diffusion.fused import FusedSampler
 from smelldiff.diffusion.guidance import PAPER_ACTIVATION, PAPER_SCALE, ClearanceGuidance
 from smelldiff.diffusion.release import load_release
-from smelldiff.diffusion.sampling import ddim_step, ddpm_step, sample_loop, timesteps
+from smelldiff.diffusion.sampling import apply_step, ddim_coefficients, ddpm_coefficients, sample_loop, timesteps
 from smelldiff.diffusion.schedule import DDPMSchedule
 from smelldiff.planning.astar import AStarPlanner, _check_endpoint
 from smelldiff.planning.metrics import PathEvaluator
@@ -30,6 +31,7 @@ from smelldiff.world.paths import path_length
 from smelldiff.world.segments import path_segment_validity
 
 RULES = ("max_exposure", "first", "shortest")
+BACKENDS = ("fused", "torch")
 
 
 def checkpoint_dir(model: str) -> Path:
@@ -44,7 +46,10 @@ def checkpoint_dir(model: str) -> Path:
 class DiffusionPlanner:
     """Parameters: ``model`` (released checkpoint name under checkpoints/ or a folder), ``samples`` N,
     ``guidance`` scale (0 = off), ``activation`` m, ``ddim_steps`` (None = DDPM over all steps),
-    ``eta`` (DDIM noise), ``selection`` rule, ``seed``, ``repair`` (projection + A* repair), ``snap``."""
+    ``eta`` (DDIM noise), ``selection`` rule, ``seed``, ``repair`` (projection + A* repair), ``snap``,
+    ``backend``: ``fused`` (the whole loop in one numba function, one BLAS thread) or ``torch``
+    (:func:`~smelldiff.diffusion.sampling.sample_loop`, the reference); both give the same samples up
+    to float rounding, ``threads`` sets torch's thread count while sampling."""
 
     model: str = "v1"
     samples: int = 10
@@ -58,11 +63,14 @@ class DiffusionPlanner:
     snap: bool = False
     name: str = "diffusion"
     threads: int | None = None
+    backend: str = "fused"
     _loaded: dict = field(default_factory=dict, repr=False)
 
     def __post_init__(self):
         if self.selection not in RULES:
             raise ValueError(f"selection must be one of {RULES}, got {self.selection!r}")
+        if self.backend not in BACKENDS:
+            raise ValueError(f"backend must be one of {BACKENDS}, got {self.backend!r}")
         if self.samples < 1:
             raise ValueError(f"samples must be >= 1, got {self.samples}")
         net, meta = load_release(checkpoint_dir(self.model))
@@ -70,20 +78,31 @@ class DiffusionPlanner:
         self.schedule = DDPMSchedule(meta["diffusion_steps"], meta["beta_start"], meta["beta_end"])
         self.map_size = tuple(meta["map_size"])
         self.horizon = int(meta["network"].get("horizon", 32))
+        self.fused = FusedSampler(net) if self.backend == "fused" else None
 
     def warm_up(self) -> None:
-        maps = torch.zeros(self.samples, 3, *self.map_size)
-        z = torch.zeros(self.samples, 2)
-        sample_loop(self.net, self.schedule, z, z, maps, self.horizon, torch.Generator().manual_seed(0),
-                    steps=self._steps())
+        """One untimed proposal batch (compiles or loads the numba kernels, fills caches)."""
+        z = torch.zeros(2)
+        m = torch.zeros(3, *self.map_size)
+        gen = torch.Generator().manual_seed(0)
+        if self.fused is not None:
+            self.fused.sample(self.schedule, z, z, m, self.samples, self.horizon, gen, self._steps(),
+                              self._coefficients())
+        else:
+            sample_loop(self.net, self.schedule, z.expand(self.samples, 2), z.expand(self.samples, 2),
+                        m.expand(self.samples, -1, -1, -1), self.horizon, gen, steps=self._steps())
 
     def _steps(self) -> list[int]:
         return timesteps(self.schedule.n_steps, self.ddim_steps)
 
-    def _step_fn(self):
+    def _coefficients(self):
         if self.ddim_steps is None:
-            return ddpm_step
-        return lambda s, x, eps, t, tp: ddim_step(s, x, eps, t, tp, eta=self.eta)
+            return ddpm_coefficients
+        return lambda s, t, tp: ddim_coefficients(s, t, tp, eta=self.eta)
+
+    def _step_fn(self):
+        coefficients = self._coefficients()
+        return lambda s, x, eps, t, tp: apply_step(coefficients(s, t, tp), x, eps)
 
     def propose(self, maps: PlanningMaps, start, goal, concentration=None, auxiliary=None,
                 samples: int | None = None, seed: int | None = None) -> tuple[np.ndarray, float]:
@@ -93,17 +112,22 @@ class DiffusionPlanner:
         zeros = np.zeros(grid.shape)
         c = zeros if concentration is None else concentration
         a = zeros if auxiliary is None else auxiliary
-        m = map_tensor(c, a, maps.occupancy, self.map_size)[None].expand(n, -1, -1, -1)
+        m = map_tensor(c, a, maps.occupancy, self.map_size)
         extent = grid.extent
-        s = torch.tensor(to_normalised(start, extent), dtype=torch.float32).expand(n, 2)
-        g = torch.tensor(to_normalised(goal, extent), dtype=torch.float32).expand(n, 2)
+        s = torch.tensor(to_normalised(start, extent), dtype=torch.float32)
+        g = torch.tensor(to_normalised(goal, extent), dtype=torch.float32)
         guide = ClearanceGuidance(maps.clearance, grid, self.guidance, self.activation) if self.guidance else None
         gen = torch.Generator().manual_seed(self.seed if seed is None else seed)
         old = torch.get_num_threads()
         if self.threads:
             torch.set_num_threads(self.threads)
         t0 = time.perf_counter()
-        x = sample_loop(self.net, self.schedule, s, g, m, self.horizon, gen, self._steps(), self._step_fn(), guide)
+        if self.fused is not None:
+            x = self.fused.sample(self.schedule, s, g, m, n, self.horizon, gen, self._steps(), self._coefficients(),
+                                  guide)
+        else:
+            x = sample_loop(self.net, self.schedule, s.expand(n, 2), g.expand(n, 2), m[None].expand(n, -1, -1, -1),
+                            self.horizon, gen, self._steps(), self._step_fn(), guide)
         ms = (time.perf_counter() - t0) * 1e3
         torch.set_num_threads(old)
         return from_normalised(x.numpy(), extent), ms

@@ -6,6 +6,6 @@ defaults:
 seed: 0
 release_dir: checkpoints/v3
 trainer:
-  max_epochs: 8
+  max_epochs: 12
 data:
   batch_size: 256

@@ -12,3 +12,4 @@ selection: max_exposure   # or first, shortest
 seed: 0
 repair: true
 snap: false
+backend: fused        # fused (one numba loop) or torch (the reference sample_loop)

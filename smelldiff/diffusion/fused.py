@@ -1,0 +1,347 @@
+"""Fused CPU sampler: ``sample_loop``'s reverse diffusion (denoiser, DDPM/DDIM update, clearance
+guidance, endpoint inpainting) for N samples of one request in a single numba function over the
+denoiser's weights exported to float32 arrays.
+
+Why it exists: at 1-10 samples the torch loop is bound by operator dispatch (about 40 operators
+a step at a few microseconds each), not by arithmetic. Here matrix products go to BLAS through
+numba's ``np.dot`` (one BLAS thread) and everything else is plain loops. The request's condition
+(v1: pooled map vector and every step's block embeddings; v3: every step's block embeddings) is
+computed once in torch for the request, not once per sample. The noise is drawn beforehand from
+the same torch generator in the same order as ``sample_loop``, so both give the same samples up
+to float rounding (tested).
+"""
+
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+import torch
+from threadpoolctl import ThreadpoolController
+
+from smelldiff.diffusion.blocks import ResidualMLPBlock, ResidualTemporalBlock
+from smelldiff.diffusion.guidance import ClearanceGuidance
+from smelldiff.diffusion.models import V1, V3
+from smelldiff.diffusion.schedule import DDPMSchedule
+
+F32 = np.float32
+_BLAS = ThreadpoolController()
+
+
+def _f32(t: torch.Tensor) -> np.ndarray:
+    return np.ascontiguousarray(t.detach().cpu().numpy(), dtype=F32)
+
+
+# ---------------------------------------------------------------------------- numba kernels
+_LOG2E, _LN2_HI, _LN2_LO = np.float32(1.4426950408889634), np.float32(0.693359375), np.float32(-2.12194440e-4)
+
+
+@nb.njit(cache=True, fastmath=True)
+def _mish(v):
+    """In place, torch's Mish v tanh(softplus(v)) (= v above 20) with one exponential,
+    tanh(log(1 + e)) = n / (n + 2) for n = e (e + 2), e = exp(v). The exponential is written out
+    (2^k times a degree-6 polynomial, 2^k from the exponent bits) so that the loops vectorise;
+    relative error about 3e-7."""
+    flat = v.ravel()
+    size = flat.size
+    bits = np.empty(size, dtype=np.int32)
+    poly = np.empty(size, dtype=np.float32)
+    for i in range(size):
+        x = min(max(flat[i], np.float32(-80.0)), np.float32(20.0))
+        k = np.floor(x * _LOG2E + np.float32(0.5))
+        r = x - k * _LN2_HI - k * _LN2_LO
+        poly[i] = np.float32(1.0) + r * (np.float32(1.0) + r * (np.float32(0.5) + r * (
+            np.float32(1.6666666e-1) + r * (np.float32(4.1666667e-2) + r * (np.float32(8.333e-3)
+                                                                                + r * np.float32(1.3888e-3))))))
+        bits[i] = (np.int32(k) + np.int32(127)) << 23
+    scale = bits.view(np.float32)
+    for i in range(size):
+        e = poly[i] * scale[i]
+        n = e * (e + np.float32(2.0))
+        x = flat[i]
+        flat[i] = x if x > np.float32(20.0) else x * n / (n + np.float32(2.0))
+
+
+@nb.njit(cache=True)
+def _layer_norm(h, weight, bias):
+    """Rows of h (B, W) normalised (eps 1e-5, biased variance), then scaled and shifted."""
+    b, w = h.shape
+    out = np.empty_like(h)
+    for i in range(b):
+        mean = h[i].mean()
+        var = ((h[i] - mean) ** 2).mean()
+        inv = 1.0 / np.sqrt(var + 1e-5)
+        for j in range(w):
+            out[i, j] = (h[i, j] - mean) * inv * weight[j] + bias[j]
+    return out
+
+
+@nb.njit(cache=True)
+def _bilinear(field, xn, yn):
+    """grid_sample(field (ny, nx), align_corners=False, padding border) at normalised (xn, yn)."""
+    ny, nx = field.shape
+    ix = min(max(((xn + 1.0) * nx - 1.0) * 0.5, 0.0), nx - 1.0)
+    iy = min(max(((yn + 1.0) * ny - 1.0) * 0.5, 0.0), ny - 1.0)
+    x0, y0 = int(np.floor(ix)), int(np.floor(iy))
+    wx, wy = ix - x0, iy - y0
+    x1, y1 = min(x0 + 1, nx - 1), min(y0 + 1, ny - 1)
+    return ((1 - wy) * ((1 - wx) * field[y0, x0] + wx * field[y0, x1])
+            + wy * ((1 - wx) * field[y1, x0] + wx * field[y1, x1]))
+
+
+@nb.njit(cache=True)
+def _advance(x, eps, coef, noise, fields, guide, start, goal):
+    """One step in place: x0 estimate (clipped), mean = p x0 + q x, clearance guidance, scheduled
+    noise, endpoint inpainting. coef = (sqrt a, sqrt(1 - a), p, q, std); guide = (scale, activation,
+    2 / extent_x, 2 / extent_y), scale 0 = off."""
+    sqrt_a, sqrt_1m_a, p, q, std = coef[0], coef[1], coef[2], coef[3], coef[4]
+    b, h = x.shape[0], x.shape[1]
+    for i in range(b):
+        for k in range(h):
+            for d in range(2):
+                x0 = min(max((x[i, k, d] - sqrt_1m_a * eps[i, k, d]) / sqrt_a, -1.0), 1.0)
+                x[i, k, d] = p * x0 + q * x[i, k, d]
+            if guide[0] != 0.0:
+                clearance = _bilinear(fields[0], x[i, k, 0], x[i, k, 1])
+                gx = _bilinear(fields[1], x[i, k, 0], x[i, k, 1])
+                gy = _bilinear(fields[2], x[i, k, 0], x[i, k, 1])
+                norm = max(np.sqrt(gx * gx + gy * gy), 1e-12)
+                step = min(guide[0] * norm, max(guide[1] - clearance, 0.0)) / norm
+                x[i, k, 0] += step * gx * guide[2]
+                x[i, k, 1] += step * gy * guide[3]
+            if std != 0.0:
+                for d in range(2):
+                    x[i, k, d] += std * noise[i, k, d]
+        x[i, 0] = start
+        x[i, h - 1] = goal
+
+
+@nb.njit(cache=True)
+def _v1_eps(x, k, w_in, b_in, ln, tables, w1, b1, w2, b2, ln_out, w_out, b_out):
+    """V1's noise prediction at step index k for x (B, H, 2) -> (B, H, 2)."""
+    b, h = x.shape[0], x.shape[1]
+    z = np.dot(np.ascontiguousarray(x).reshape(b, 2 * h), w_in) + b_in
+    for j in range(tables.shape[0]):
+        u = _layer_norm(z, ln[j, 0], ln[j, 1]) + tables[j, k]
+        u = np.dot(u, w1[j]) + b1[j]
+        _mish(u)
+        z = z + np.dot(u, w2[j]) + b2[j]
+    out = np.dot(_layer_norm(z, ln_out[0], ln_out[1]), w_out) + b_out
+    return out.reshape(b, h, 2)
+
+
+@nb.njit(cache=True)
+def _sample_v1(x, noise, coefs, step_index, fields, guide, start, goal,
+               w_in, b_in, ln, tables, w1, b1, w2, b2, ln_out, w_out, b_out):
+    """The whole loop for V1; x (B, H, 2) is x_T after inpainting and is overwritten with x_0."""
+    for s in range(coefs.shape[0]):
+        eps = _v1_eps(x, step_index[s], w_in, b_in, ln, tables, w1, b1, w2, b2, ln_out, w_out, b_out)
+        _advance(x, eps, coefs[s], noise[s], fields, guide, start, goal)
+    return x
+
+
+# V3 keeps its activations channels-last in a padded layout: sample i owns rows
+# [i S, (i + 1) S) of a (B S, C) array, S = H + 2 P (P = kernel // 2), with its H waypoints in
+# the middle and zero rows around them. A convolution is then one matrix product with the taps
+# side by side, Y = Z W (C_in, kernel C_out), and a shifted sum out[r] = sum_j Y[r + j - P, tap j]:
+# no im2col copy, and padding rows give the zero padding by construction.
+@nb.njit(cache=True, fastmath=True)
+def _conv1d(z, taps, bias, b, h, kernel):
+    """Conv1d (zero padding) of the padded z (B S, C_in) with taps (C_in, kernel C_out) laid out as
+    tap j in columns [j C_out, (j + 1) C_out), plus bias; padding rows of the result are zero."""
+    pad = kernel // 2
+    size = h + 2 * pad
+    c_out = taps.shape[1] // kernel
+    y = np.dot(z, taps)
+    out = np.zeros((z.shape[0], c_out), dtype=z.dtype)
+    for i in range(b):
+        for r in range(i * size + pad, i * size + pad + h):
+            row = out[r]
+            for c in range(c_out):
+                row[c] = bias[c]
+            for j in range(kernel):
+                src = y[r + j - pad, j * c_out:(j + 1) * c_out]
+                for c in range(c_out):
+                    row[c] += src[c]
+    return out
+
+
+@nb.njit(cache=True, fastmath=True)
+def _group_norm_mish(z, affine, b, h, groups, shift_after):
+    """In place on the padded z (B S, C): GroupNorm over (C / groups channels x H waypoints) per
+    sample (eps 1e-5, statistics in float64), the per-channel affine (2, C), Mish, then plus
+    ``shift_after`` (C,) (the block's step embedding, zeros for none); padding rows stay zero."""
+    c = z.shape[1]
+    c_per = c // groups
+    pad = (z.shape[0] // b - h) // 2
+    size = h + 2 * pad
+    n = c_per * h
+    for i in range(b):
+        rows = z[i * size + pad:i * size + pad + h]
+        for g in range(groups):
+            total, square = 0.0, 0.0
+            for t in range(h):
+                for ch in range(g * c_per, (g + 1) * c_per):
+                    total += rows[t, ch]
+                    square += rows[t, ch] * rows[t, ch]
+            mean = total / n
+            inv = 1.0 / np.sqrt(max(square / n - mean * mean, 0.0) + 1e-5)
+            for ch in range(g * c_per, (g + 1) * c_per):
+                scale = np.float32(inv * affine[0, ch])
+                shift = np.float32(affine[1, ch] - mean * inv * affine[0, ch])
+                for t in range(h):
+                    rows[t, ch] = rows[t, ch] * scale + shift
+    _mish(z)
+    for i in range(b):
+        for r in range(i * size + pad, i * size + pad + h):
+            for ch in range(c):
+                z[r, ch] += shift_after[ch]
+
+
+@nb.njit(cache=True)
+def _v3_eps(x, k, maps, ends, w_in, b_in, conv1, cb1, gn1, conv2, cb2, gn2, tables, w_out, b_out,
+            kernel, groups):
+    """V3's noise prediction at step index k for x (B, H, 2) -> (B, H, 2); maps (3, my, mx);
+    w_in (9, C), conv taps (blocks, C, kernel C), w_out (C, 2)."""
+    b, h = x.shape[0], x.shape[1]
+    pad = kernel // 2
+    size = h + 2 * pad
+    feats = np.zeros((b * size, 9), dtype=x.dtype)
+    for i in range(b):
+        for t in range(h):
+            row = feats[i * size + pad + t]
+            for c in range(3):
+                row[c] = _bilinear(maps[c], x[i, t, 0], x[i, t, 1])
+            row[3] = x[i, t, 0]
+            row[4] = x[i, t, 1]
+            for c in range(4):
+                row[5 + c] = ends[c]
+    z = np.dot(feats, w_in)
+    for i in range(b):
+        for r in range(i * size + pad, i * size + pad + h):
+            z[r] += b_in
+    none = np.zeros(z.shape[1], dtype=x.dtype)
+    for j in range(tables.shape[0]):
+        u = _conv1d(z, conv1[j], cb1[j], b, h, kernel)
+        _group_norm_mish(u, gn1[j], b, h, groups, tables[j, k])
+        v = _conv1d(u, conv2[j], cb2[j], b, h, kernel)
+        _group_norm_mish(v, gn2[j], b, h, groups, none)
+        z = v + z
+    out = np.dot(z, w_out)
+    eps = np.empty_like(x)
+    for i in range(b):
+        for t in range(h):
+            for d in range(2):
+                eps[i, t, d] = out[i * size + pad + t, d] + b_out[d]
+    return eps
+
+
+@nb.njit(cache=True)
+def _sample_v3(x, noise, coefs, step_index, fields, guide, start, goal, maps, ends,
+               w_in, b_in, conv1, cb1, gn1, conv2, cb2, gn2, tables, w_out, b_out, kernel, groups):
+    """The whole loop for V3; x (B, H, 2) is x_T after inpainting and is overwritten with x_0."""
+    for s in range(coefs.shape[0]):
+        eps = _v3_eps(x, step_index[s], maps, ends, w_in, b_in, conv1, cb1, gn1, conv2, cb2, gn2, tables,
+                      w_out, b_out, kernel, groups)
+        _advance(x, eps, coefs[s], noise[s], fields, guide, start, goal)
+    return x
+
+
+# ---------------------------------------------------------------------------- weights
+def _v1_weights(net: V1) -> dict:
+    blocks: list[ResidualMLPBlock] = list(net.blocks)
+    return {
+        "w_in": _f32(net.inp.weight.T), "b_in": _f32(net.inp.bias),
+        "ln": _f32(torch.stack([torch.stack([b.norm.weight, b.norm.bias]) for b in blocks])),
+        "w1": _f32(torch.stack([b.mlp[0].weight.T for b in blocks])),
+        "b1": _f32(torch.stack([b.mlp[0].bias for b in blocks])),
+        "w2": _f32(torch.stack([b.mlp[2].weight.T for b in blocks])),
+        "b2": _f32(torch.stack([b.mlp[2].bias for b in blocks])),
+        "ln_out": _f32(torch.stack([net.out[0].weight, net.out[0].bias])),
+        "w_out": _f32(net.out[1].weight.T), "b_out": _f32(net.out[1].bias),
+    }
+
+
+def _v3_weights(net: V3) -> dict:
+    blocks: list[ResidualTemporalBlock] = list(net.blocks)
+    if any(not isinstance(b.skip, torch.nn.Identity) for b in blocks):
+        raise ValueError("the fused V3 sampler needs equal input and output channels in every block")
+
+    def conv(i):  # (C_out, C_in, kernel) -> taps side by side (C_in, kernel C_out)
+        return _f32(torch.stack([getattr(b, f"block{i}")[0].weight.permute(1, 2, 0).flatten(1) for b in blocks]))
+
+    def norm(i):
+        return _f32(torch.stack([torch.stack([getattr(b, f"block{i}")[1].weight, getattr(b, f"block{i}")[1].bias])
+                                 for b in blocks]))
+
+    return {
+        "w_in": _f32(net.inp.weight[:, :, 0].T), "b_in": _f32(net.inp.bias),
+        "conv1": conv(1), "cb1": _f32(torch.stack([b.block1[0].bias for b in blocks])), "gn1": norm(1),
+        "conv2": conv(2), "cb2": _f32(torch.stack([b.block2[0].bias for b in blocks])), "gn2": norm(2),
+        "w_out": _f32(net.out.weight[:, :, 0].T), "b_out": _f32(net.out.bias),
+        "kernel": int(blocks[0].block1[0].kernel_size[0]), "groups": int(blocks[0].block1[1].num_groups),
+    }
+
+
+def guidance_arrays(guidance: ClearanceGuidance | None) -> tuple[np.ndarray, np.ndarray]:
+    """The kernels' form of a guidance: fields [D, dD/dx, dD/dy] (3, ny, nx) and (scale, activation
+    m, 2 / extent_x, 2 / extent_y); scale 0 (or no guidance) switches it off."""
+    if guidance is None or guidance.scale == 0.0:
+        return np.zeros((3, 1, 1), dtype=F32), np.zeros(4)
+    return _f32(guidance.fields[0]), np.array([guidance.scale, guidance.activation, *guidance.to_normalised.tolist()])
+
+
+class FusedSampler:
+    """The fused loop for a V1 or V3 denoiser (weights copied at construction; eval mode)."""
+
+    def __init__(self, net: torch.nn.Module):
+        if isinstance(net, V1):
+            self.kind, self.weights = "v1", _v1_weights(net)
+        elif isinstance(net, V3):
+            self.kind, self.weights = "v3", _v3_weights(net)
+        else:
+            raise TypeError(f"the fused sampler supports V1 and V3 denoisers, got {type(net).__name__}")
+        self.net = net
+
+    @torch.inference_mode()
+    def _request(self, start: torch.Tensor, goal: torch.Tensor, maps: torch.Tensor, n_steps: int) -> tuple:
+        """The request's arrays for the kernels after x and the step data: v1 its weights with the
+        step table; v3 also the maps and endpoints."""
+        cond = self.net.condition(start.reshape(1, 2), goal.reshape(1, 2), maps[None], n_steps=n_steps)
+        tables = _f32(torch.stack([table[:, 0] for table in cond["table"]]))  # (blocks, T, C)
+        w = self.weights
+        if self.kind == "v1":
+            return (w["w_in"], w["b_in"], w["ln"], tables, w["w1"], w["b1"], w["w2"], w["b2"], w["ln_out"], w["w_out"],
+                    w["b_out"])
+        ends = np.concatenate([_f32(start.reshape(2)), _f32(goal.reshape(2))])
+        return (_f32(maps), ends, w["w_in"], w["b_in"], w["conv1"], w["cb1"], w["gn1"], w["conv2"], w["cb2"],
+                w["gn2"], tables, w["w_out"], w["b_out"], w["kernel"], w["groups"])
+
+    def denoise(self, x: np.ndarray, k: int, start: torch.Tensor, goal: torch.Tensor, maps: torch.Tensor,
+                n_steps: int = 64) -> np.ndarray:
+        """One noise prediction (B, H, 2) at step index ``k`` for waypoints x (B, H, 2), float32."""
+        eps = _v1_eps if self.kind == "v1" else _v3_eps
+        with _BLAS.limit(limits=1, user_api="blas"):
+            return eps(np.ascontiguousarray(x, dtype=F32), k, *self._request(start, goal, maps, n_steps))
+
+    @torch.inference_mode()
+    def sample(self, schedule: DDPMSchedule, start: torch.Tensor, goal: torch.Tensor, maps: torch.Tensor, n: int,
+               horizon: int, generator: torch.Generator, steps: list[int], coefficients,
+               guidance: ClearanceGuidance | None = None) -> torch.Tensor:
+        """``n`` samples (n, horizon, 2) in the normalised frame for one request: start/goal (2,),
+        maps (3, h, w); ``coefficients(schedule, t, t_prev)`` gives a step's (sqrt a, sqrt(1 - a),
+        p, q, std) (:func:`~smelldiff.diffusion.sampling.ddpm_coefficients` or a DDIM one)."""
+        coefs = np.array([coefficients(schedule, t, steps[i + 1] if i + 1 < len(steps) else -1)
+                          for i, t in enumerate(steps)], dtype=np.float64)
+        x = torch.randn((n, horizon, 2), generator=generator, dtype=torch.float32).numpy().copy()
+        noise = np.zeros((len(steps), n, horizon, 2), dtype=F32)
+        for i, std in enumerate(coefs[:, 4]):
+            if std != 0.0:  # drawn in sample_loop's order: x_T, then one draw per noisy step
+                noise[i] = torch.randn((n, horizon, 2), generator=generator, dtype=torch.float32).numpy()
+        s, g = _f32(start.reshape(2)), _f32(goal.reshape(2))
+        x[:, 0], x[:, -1] = s, g
+        fields, guide = guidance_arrays(guidance)
+        request = self._request(start, goal, maps, schedule.n_steps)
+        loop = _sample_v1 if self.kind == "v1" else _sample_v3
+        with _BLAS.limit(limits=1, user_api="blas"):
+            loop(x, noise, coefs, np.asarray(steps, dtype=np.int64), fields, guide, s, g, *request)
+        return torch.from_numpy(x)

@@ -1,0 +1,74 @@
+"""The fused numba sampler against the torch reference (``sample_loop`` and its parts).
+
+With random weights and random maps a 64-step loop is chaotic (float rounding grows step by
+step), so the parts are compared tightly on random small denoisers, and whole loops on the
+released checkpoints, where sampling is well conditioned."""
+
+import numpy as np
+import pytest
+import torch
+
+from smelldiff.diffusion import fused
+from smelldiff.diffusion.fused import FusedSampler
+from smelldiff.diffusion.guidance import ClearanceGuidance
+from smelldiff.diffusion.models import V1, V3
+from smelldiff.diffusion.sampling import apply_step, ddim_coefficients, ddpm_coefficients, inpaint
+from smelldiff.diffusion.schedule import DDPMSchedule
+from smelldiff.planning.diffusion import DiffusionPlanner
+from smelldiff.world import PlanningMaps, load_room
+
+START, GOAL = torch.tensor([-0.8, -0.6]), torch.tensor([0.8, 0.6])
+
+
+@pytest.fixture(scope="module")
+def maps():
+    return PlanningMaps(load_room("planning_map"))
+
+
+@pytest.mark.parametrize("kind", ["v1", "v3"])
+def test_fused_denoiser_matches_torch(kind):
+    torch.manual_seed(0)
+    net, hw = (V1(width=64), (60, 100)) if kind == "v1" else (V3(channels=16), (64, 64))
+    net.eval()
+    sampler = FusedSampler(net)
+    m = torch.rand(3, *hw)
+    x = torch.randn(5, 32, 2).clamp(-1, 1)
+    with torch.inference_mode():
+        cond = net.condition(START.expand(5, 2), GOAL.expand(5, 2), m[None].expand(5, -1, -1, -1), n_steps=64)
+        for k in (0, 17, 63):
+            ref = net.denoise(x, torch.full((5,), k), cond).numpy()
+            out = sampler.denoise(x.numpy().copy(), k, START, GOAL, m)
+            np.testing.assert_allclose(out, ref, atol=1e-5 * np.abs(ref).max())
+
+
+@pytest.mark.parametrize("scale", [0.0, 5.0])
+@pytest.mark.parametrize("ddim", [False, True])
+def test_fused_step_matches_torch(scale, ddim, maps):
+    schedule = DDPMSchedule()
+    coef = ddim_coefficients(schedule, 40, 32, eta=0.5) if ddim else ddpm_coefficients(schedule, 40, 39)
+    g = torch.Generator().manual_seed(2)
+    x, eps, noise = (torch.randn(4, 32, 2, generator=g) * 0.6 for _ in range(3))
+    guide = ClearanceGuidance(maps.clearance, maps.grid, scale)
+    mean, std = apply_step(coef, x, eps)
+    ref = inpaint(guide(mean, 40) + std * noise, START.expand(4, 2), GOAL.expand(4, 2))
+    out = x.numpy().copy()
+    fields, params = fused.guidance_arrays(guide)
+    fused._advance(out, eps.numpy(), np.array(coef), noise.numpy(), fields, params, START.numpy(), GOAL.numpy())
+    np.testing.assert_allclose(out, ref.numpy(), atol=1e-6)
+
+
+@pytest.mark.parametrize("model", ["v1", "v3"])
+def test_fused_loop_matches_torch_on_released_checkpoints(model, maps):
+    runs = {}
+    for backend in ("fused", "torch"):
+        planner = DiffusionPlanner(model=model, backend=backend, samples=3, guidance=5.0, seed=4)
+        runs[backend] = planner.propose(maps, [1.0, 1.0], [9.0, 5.0])[0]
+    np.testing.assert_allclose(runs["fused"], runs["torch"], atol=0.01)  # m; cells are 0.1 m
+    np.testing.assert_allclose(runs["fused"][:, 0], np.tile([1.0, 1.0], (3, 1)), atol=1e-5)
+    again = DiffusionPlanner(model=model, samples=3, guidance=5.0, seed=4).propose(maps, [1.0, 1.0], [9.0, 5.0])[0]
+    np.testing.assert_array_equal(again, runs["fused"])
+
+
+def test_fused_rejects_other_networks():
+    with pytest.raises(TypeError, match="V1 and V3"):
+        FusedSampler(torch.nn.Linear(2, 2))

@@ -61,17 +61,21 @@ def _mish(v):
         flat[i] = x if x > np.float32(20.0) else x * n / (n + np.float32(2.0))
 
 
-@nb.njit(cache=True)
-def _layer_norm(h, weight, bias):
-    """Rows of h (B, W) normalised (eps 1e-5, biased variance), then scaled and shifted."""
+@nb.njit(cache=True, fastmath=True)
+def _layer_norm(h, weight, bias, shift):
+    """Rows of h (B, W) normalised (eps 1e-5, biased variance, statistics in float64), scaled,
+    shifted, plus ``shift`` (W,) (a block's step embedding; zeros for none)."""
     b, w = h.shape
     out = np.empty_like(h)
     for i in range(b):
-        mean = h[i].mean()
-        var = ((h[i] - mean) ** 2).mean()
-        inv = 1.0 / np.sqrt(var + 1e-5)
+        total, square = 0.0, 0.0
         for j in range(w):
-            out[i, j] = (h[i, j] - mean) * inv * weight[j] + bias[j]
+            total += h[i, j]
+            square += h[i, j] * h[i, j]
+        mean = total / w
+        inv = 1.0 / np.sqrt(max(square / w - mean * mean, 0.0) + 1e-5)
+        for j in range(w):
+            out[i, j] = (h[i, j] - mean) * inv * weight[j] + bias[j] + shift[j]
     return out
 
 
@@ -121,11 +125,10 @@ def _v1_eps(x, k, w_in, b_in, ln, tables, w1, b1, w2, b2, ln_out, w_out, b_out):
     b, h = x.shape[0], x.shape[1]
     z = np.dot(np.ascontiguousarray(x).reshape(b, 2 * h), w_in) + b_in
     for j in range(tables.shape[0]):
-        u = _layer_norm(z, ln[j, 0], ln[j, 1]) + tables[j, k]
-        u = np.dot(u, w1[j]) + b1[j]
+        u = np.dot(_layer_norm(z, ln[j, 0], ln[j, 1], tables[j, k]), w1[j]) + b1[j]
         _mish(u)
         z = z + np.dot(u, w2[j]) + b2[j]
-    out = np.dot(_layer_norm(z, ln_out[0], ln_out[1]), w_out) + b_out
+    out = np.dot(_layer_norm(z, ln_out[0], ln_out[1], np.zeros_like(b_in)), w_out) + b_out
     return out.reshape(b, h, 2)
 
 

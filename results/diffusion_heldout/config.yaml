@@ -7,6 +7,7 @@ suite:
   models:
   - v1
   - v3
+  - v3_c32
   scales:
   - 0.0
   - 5.0

@@ -9,3 +9,4 @@ trainer:
   max_epochs: 12
 data:
   batch_size: 256
+threads: 2   # as the release was trained (results depend on the thread count at the last bit)

@@ -32,36 +32,50 @@ def _f32(t: torch.Tensor) -> np.ndarray:
 
 
 # ---------------------------------------------------------------------------- numba kernels
+# numpy's error model: a float division is not checked for zero (Python's check would keep loops
+# from vectorising); fastmath lets reductions vectorise.
+_kernel = nb.njit(cache=True, fastmath=True, error_model="numpy")
 _LOG2E, _LN2_HI, _LN2_LO = np.float32(1.4426950408889634), np.float32(0.693359375), np.float32(-2.12194440e-4)
 
 
-@nb.njit(cache=True, fastmath=True)
+@_kernel
+def _exp_split(x):
+    """exp(x) for x clamped to [-80, 20] as (p, bits): p a degree-6 polynomial at the reduced
+    argument and bits the int32 pattern of 2^k, so that exp = p * bits viewed as float32. Written
+    out (no libm call) so that the loops using it vectorise; relative error about 3e-7."""
+    xc = min(max(x, np.float32(-80.0)), np.float32(20.0))
+    k = np.floor(xc * _LOG2E + np.float32(0.5))
+    r = xc - k * _LN2_HI - k * _LN2_LO
+    p = np.float32(1.0) + r * (np.float32(1.0) + r * (np.float32(0.5) + r * (
+        np.float32(1.6666666e-1) + r * (np.float32(4.1666667e-2) + r * (np.float32(8.333e-3)
+                                                                            + r * np.float32(1.3888e-3))))))
+    return p, (np.int32(k) + np.int32(127)) << 23
+
+
+@_kernel
+def _tanh_softplus(p, two_k):
+    """tanh(log(1 + e)) = n / (n + 2), n = e (e + 2), for e = p 2^k from :func:`_exp_split`; it
+    rounds to 1 above 20, where torch's softplus is linear, so Mish(v) = v times this."""
+    e = p * two_k
+    n = e * (e + np.float32(2.0))
+    return n / (n + np.float32(2.0))
+
+
+@_kernel
 def _mish(v):
-    """In place, torch's Mish v tanh(softplus(v)) (= v above 20) with one exponential,
-    tanh(log(1 + e)) = n / (n + 2) for n = e (e + 2), e = exp(v). The exponential is written out
-    (2^k times a degree-6 polynomial, 2^k from the exponent bits) so that the loops vectorise;
-    relative error about 3e-7."""
+    """In place, torch's Mish v tanh(softplus(v)) over a C-contiguous array."""
     flat = v.ravel()
     size = flat.size
     bits = np.empty(size, dtype=np.int32)
     poly = np.empty(size, dtype=np.float32)
     for i in range(size):
-        x = min(max(flat[i], np.float32(-80.0)), np.float32(20.0))
-        k = np.floor(x * _LOG2E + np.float32(0.5))
-        r = x - k * _LN2_HI - k * _LN2_LO
-        poly[i] = np.float32(1.0) + r * (np.float32(1.0) + r * (np.float32(0.5) + r * (
-            np.float32(1.6666666e-1) + r * (np.float32(4.1666667e-2) + r * (np.float32(8.333e-3)
-                                                                                + r * np.float32(1.3888e-3))))))
-        bits[i] = (np.int32(k) + np.int32(127)) << 23
-    scale = bits.view(np.float32)
+        poly[i], bits[i] = _exp_split(flat[i])
+    two_k = bits.view(np.float32)
     for i in range(size):
-        e = poly[i] * scale[i]
-        n = e * (e + np.float32(2.0))
-        x = flat[i]
-        flat[i] = x if x > np.float32(20.0) else x * n / (n + np.float32(2.0))
+        flat[i] = flat[i] * _tanh_softplus(poly[i], two_k[i])
 
 
-@nb.njit(cache=True, fastmath=True)
+@_kernel
 def _layer_norm(h, weight, bias, shift):
     """Rows of h (B, W) normalised (eps 1e-5, biased variance, statistics in float64), scaled,
     shifted, plus ``shift`` (W,) (a block's step embedding; zeros for none)."""
@@ -79,7 +93,7 @@ def _layer_norm(h, weight, bias, shift):
     return out
 
 
-@nb.njit(cache=True)
+@_kernel
 def _bilinear(field, xn, yn):
     """grid_sample(field (ny, nx), align_corners=False, padding border) at normalised (xn, yn)."""
     ny, nx = field.shape
@@ -92,7 +106,7 @@ def _bilinear(field, xn, yn):
             + wy * ((1 - wx) * field[y1, x0] + wx * field[y1, x1]))
 
 
-@nb.njit(cache=True)
+@_kernel
 def _advance(x, eps, coef, noise, fields, guide, start, goal):
     """One step in place: x0 estimate (clipped), mean = p x0 + q x, clearance guidance, scheduled
     noise, endpoint inpainting. coef = (sqrt a, sqrt(1 - a), p, q, std); guide = (scale, activation,
@@ -119,7 +133,7 @@ def _advance(x, eps, coef, noise, fields, guide, start, goal):
         x[i, h - 1] = goal
 
 
-@nb.njit(cache=True)
+@_kernel
 def _v1_eps(x, k, w_in, b_in, ln, tables, w1, b1, w2, b2, ln_out, w_out, b_out):
     """V1's noise prediction at step index k for x (B, H, 2) -> (B, H, 2)."""
     b, h = x.shape[0], x.shape[1]
@@ -132,7 +146,7 @@ def _v1_eps(x, k, w_in, b_in, ln, tables, w1, b1, w2, b2, ln_out, w_out, b_out):
     return out.reshape(b, h, 2)
 
 
-@nb.njit(cache=True)
+@_kernel
 def _sample_v1(x, noise, coefs, step_index, fields, guide, start, goal,
                w_in, b_in, ln, tables, w1, b1, w2, b2, ln_out, w_out, b_out):
     """The whole loop for V1; x (B, H, 2) is x_T after inpainting and is overwritten with x_0."""
@@ -147,7 +161,7 @@ def _sample_v1(x, noise, coefs, step_index, fields, guide, start, goal,
 # the middle and zero rows around them. A convolution is then one matrix product with the taps
 # side by side, Y = Z W (C_in, kernel C_out), and a shifted sum out[r] = sum_j Y[r + j - P, tap j]:
 # no im2col copy, and padding rows give the zero padding by construction.
-@nb.njit(cache=True, fastmath=True)
+@_kernel
 def _conv1d(z, taps, bias, b, h, kernel):
     """Conv1d (zero padding) of the padded z (B S, C_in) with taps (C_in, kernel C_out) laid out as
     tap j in columns [j C_out, (j + 1) C_out), plus bias; padding rows of the result are zero."""
@@ -168,7 +182,7 @@ def _conv1d(z, taps, bias, b, h, kernel):
     return out
 
 
-@nb.njit(cache=True, fastmath=True)
+@_kernel
 def _group_norm_mish(z, affine, b, h, groups, shift_after):
     """In place on the padded z (B S, C): GroupNorm over (C / groups channels x H waypoints) per
     sample (eps 1e-5, statistics in float64), the per-channel affine (2, C), Mish, then plus
@@ -176,31 +190,40 @@ def _group_norm_mish(z, affine, b, h, groups, shift_after):
     c = z.shape[1]
     c_per = c // groups
     pad = (z.shape[0] // b - h) // 2
-    size = h + 2 * pad
-    n = c_per * h
+    n = h * c
+    flat = z.ravel()
+    total, square = np.empty(c), np.empty(c)
+    scale, shift = np.empty(c, dtype=z.dtype), np.empty(c, dtype=z.dtype)
+    bits, poly, value = np.empty(n, dtype=np.int32), np.empty(n, dtype=z.dtype), np.empty(n, dtype=z.dtype)
+    two_k = bits.view(np.float32)
     for i in range(b):
-        rows = z[i * size + pad:i * size + pad + h]
-        for g in range(groups):
-            total, square = 0.0, 0.0
-            for t in range(h):
-                for ch in range(g * c_per, (g + 1) * c_per):
-                    total += rows[t, ch]
-                    square += rows[t, ch] * rows[t, ch]
-            mean = total / n
-            inv = 1.0 / np.sqrt(max(square / n - mean * mean, 0.0) + 1e-5)
-            for ch in range(g * c_per, (g + 1) * c_per):
-                scale = np.float32(inv * affine[0, ch])
-                shift = np.float32(affine[1, ch] - mean * inv * affine[0, ch])
-                for t in range(h):
-                    rows[t, ch] = rows[t, ch] * scale + shift
-    _mish(z)
-    for i in range(b):
-        for r in range(i * size + pad, i * size + pad + h):
+        block = flat[(i * (h + 2 * pad) + pad) * c:(i * (h + 2 * pad) + pad) * c + n]  # the H waypoint rows
+        total[:] = 0.0
+        square[:] = 0.0
+        for t in range(h):
             for ch in range(c):
-                z[r, ch] += shift_after[ch]
+                v = block[t * c + ch]
+                total[ch] += v
+                square[ch] += v * v
+        for g in range(groups):
+            mean = total[g * c_per:(g + 1) * c_per].sum() / (c_per * h)
+            var = square[g * c_per:(g + 1) * c_per].sum() / (c_per * h) - mean * mean
+            inv = 1.0 / np.sqrt(max(var, 0.0) + 1e-5)
+            for ch in range(g * c_per, (g + 1) * c_per):
+                scale[ch] = inv * affine[0, ch]
+                shift[ch] = affine[1, ch] - mean * inv * affine[0, ch]
+        for t in range(h):
+            for ch in range(c):
+                y = block[t * c + ch] * scale[ch] + shift[ch]
+                value[t * c + ch] = y
+                poly[t * c + ch], bits[t * c + ch] = _exp_split(y)
+        for t in range(h):
+            for ch in range(c):
+                j = t * c + ch
+                block[j] = value[j] * _tanh_softplus(poly[j], two_k[j]) + shift_after[ch]
 
 
-@nb.njit(cache=True)
+@_kernel
 def _v3_eps(x, k, maps, ends, w_in, b_in, conv1, cb1, gn1, conv2, cb2, gn2, tables, w_out, b_out,
             kernel, groups):
     """V3's noise prediction at step index k for x (B, H, 2) -> (B, H, 2); maps (3, my, mx);
@@ -238,7 +261,7 @@ def _v3_eps(x, k, maps, ends, w_in, b_in, conv1, cb1, gn1, conv2, cb2, gn2, tabl
     return eps
 
 
-@nb.njit(cache=True)
+@_kernel
 def _sample_v3(x, noise, coefs, step_index, fields, guide, start, goal, maps, ends,
                w_in, b_in, conv1, cb1, gn1, conv2, cb2, gn2, tables, w_out, b_out, kernel, groups):
     """The whole loop for V3; x (B, H, 2) is x_T after inpainting and is overwritten with x_0."""

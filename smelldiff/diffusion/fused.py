@@ -94,16 +94,19 @@ def _layer_norm(h, weight, bias, shift):
 
 
 @_kernel
-def _bilinear(field, xn, yn):
-    """grid_sample(field (ny, nx), align_corners=False, padding border) at normalised (xn, yn)."""
-    ny, nx = field.shape
+def _bilinear(fields, xn, yn, out):
+    """grid_sample(fields (F, ny, nx), align_corners=False, padding border) at normalised (xn, yn)
+    into out (F,): one set of weights for all fields."""
+    ny, nx = fields.shape[1], fields.shape[2]
     ix = min(max(((xn + 1.0) * nx - 1.0) * 0.5, 0.0), nx - 1.0)
     iy = min(max(((yn + 1.0) * ny - 1.0) * 0.5, 0.0), ny - 1.0)
     x0, y0 = int(np.floor(ix)), int(np.floor(iy))
     wx, wy = ix - x0, iy - y0
     x1, y1 = min(x0 + 1, nx - 1), min(y0 + 1, ny - 1)
-    return ((1 - wy) * ((1 - wx) * field[y0, x0] + wx * field[y0, x1])
-            + wy * ((1 - wx) * field[y1, x0] + wx * field[y1, x1]))
+    for f in range(fields.shape[0]):
+        field = fields[f]
+        out[f] = ((1 - wy) * ((1 - wx) * field[y0, x0] + wx * field[y0, x1])
+                  + wy * ((1 - wx) * field[y1, x0] + wx * field[y1, x1]))
 
 
 @_kernel
@@ -113,15 +116,15 @@ def _advance(x, eps, coef, noise, fields, guide, start, goal):
     2 / extent_x, 2 / extent_y), scale 0 = off."""
     sqrt_a, sqrt_1m_a, p, q, std = coef[0], coef[1], coef[2], coef[3], coef[4]
     b, h = x.shape[0], x.shape[1]
+    read = np.empty(3, dtype=fields.dtype)
     for i in range(b):
         for k in range(h):
             for d in range(2):
                 x0 = min(max((x[i, k, d] - sqrt_1m_a * eps[i, k, d]) / sqrt_a, -1.0), 1.0)
                 x[i, k, d] = p * x0 + q * x[i, k, d]
             if guide[0] != 0.0:
-                clearance = _bilinear(fields[0], x[i, k, 0], x[i, k, 1])
-                gx = _bilinear(fields[1], x[i, k, 0], x[i, k, 1])
-                gy = _bilinear(fields[2], x[i, k, 0], x[i, k, 1])
+                _bilinear(fields, x[i, k, 0], x[i, k, 1], read)
+                clearance, gx, gy = read[0], read[1], read[2]
                 norm = max(np.sqrt(gx * gx + gy * gy), 1e-12)
                 step = min(guide[0] * norm, max(guide[1] - clearance, 0.0)) / norm
                 x[i, k, 0] += step * gx * guide[2]
@@ -158,35 +161,41 @@ def _sample_v1(x, noise, coefs, step_index, fields, guide, start, goal,
 
 # V3 keeps its activations channels-last in a padded layout: sample i owns rows
 # [i S, (i + 1) S) of a (B S, C) array, S = H + 2 P (P = kernel // 2), with its H waypoints in
-# the middle and zero rows around them. A convolution is then one matrix product with the taps
-# side by side, Y = Z W (C_in, kernel C_out), and a shifted sum out[r] = sum_j Y[r + j - P, tap j]:
-# no im2col copy, and padding rows give the zero padding by construction.
+# the middle and zero rows around them. A convolution is then a sum over taps j of one matrix
+# product each, out[P:R-P] += Z[j:j+R-2P] W_j, on contiguous row ranges (no im2col copy); the
+# padding rows supply the zero padding, and are zeroed again afterwards.
 @_kernel
-def _conv1d(z, taps, bias, b, h, kernel):
-    """Conv1d (zero padding) of the padded z (B S, C_in) with taps (C_in, kernel C_out) laid out as
-    tap j in columns [j C_out, (j + 1) C_out), plus bias; padding rows of the result are zero."""
+def _conv1d(z, taps, bias, b, h, product, out):
+    """Conv1d (zero padding) of the padded z (B S, C_in) with taps (kernel, C_in, C_out) plus bias,
+    into ``out`` (B S, C_out) with zero padding rows; ``product`` (B S - 2 P, C_out) is scratch."""
+    kernel = taps.shape[0]
     pad = kernel // 2
     size = h + 2 * pad
-    c_out = taps.shape[1] // kernel
-    y = np.dot(z, taps)
-    out = np.zeros((z.shape[0], c_out), dtype=z.dtype)
+    rows, c_out = out.shape
+    inner = rows - 2 * pad
+    target = out.ravel()[pad * c_out:(rows - pad) * c_out]
+    source = product.ravel()
+    target[:] = 0.0
+    for j in range(kernel):
+        np.dot(z[j:j + inner], taps[j], product)
+        for q in range(inner * c_out):
+            target[q] += source[q]
     for i in range(b):
-        for r in range(i * size + pad, i * size + pad + h):
-            row = out[r]
-            for c in range(c_out):
-                row[c] = bias[c]
-            for j in range(kernel):
-                src = y[r + j - pad, j * c_out:(j + 1) * c_out]
+        for r in range(i * size, (i + 1) * size):
+            if i * size + pad <= r < i * size + pad + h:
                 for c in range(c_out):
-                    row[c] += src[c]
-    return out
+                    out[r, c] += bias[c]
+            else:
+                for c in range(c_out):
+                    out[r, c] = 0.0
 
 
 @_kernel
-def _group_norm_mish(z, affine, b, h, groups, shift_after):
+def _group_norm_mish(z, affine, b, h, groups, shift_after, bits, poly, value):
     """In place on the padded z (B S, C): GroupNorm over (C / groups channels x H waypoints) per
     sample (eps 1e-5, statistics in float64), the per-channel affine (2, C), Mish, then plus
-    ``shift_after`` (C,) (the block's step embedding, zeros for none); padding rows stay zero."""
+    ``shift_after`` (C,) (the block's step embedding, zeros for none); padding rows stay zero.
+    ``bits`` (int32), ``poly`` and ``value`` (H C,) are scratch."""
     c = z.shape[1]
     c_per = c // groups
     pad = (z.shape[0] // b - h) // 2
@@ -194,7 +203,6 @@ def _group_norm_mish(z, affine, b, h, groups, shift_after):
     flat = z.ravel()
     total, square = np.empty(c), np.empty(c)
     scale, shift = np.empty(c, dtype=z.dtype), np.empty(c, dtype=z.dtype)
-    bits, poly, value = np.empty(n, dtype=np.int32), np.empty(n, dtype=z.dtype), np.empty(n, dtype=z.dtype)
     two_k = bits.view(np.float32)
     for i in range(b):
         block = flat[(i * (h + 2 * pad) + pad) * c:(i * (h + 2 * pad) + pad) * c + n]  # the H waypoint rows
@@ -206,9 +214,12 @@ def _group_norm_mish(z, affine, b, h, groups, shift_after):
                 total[ch] += v
                 square[ch] += v * v
         for g in range(groups):
-            mean = total[g * c_per:(g + 1) * c_per].sum() / (c_per * h)
-            var = square[g * c_per:(g + 1) * c_per].sum() / (c_per * h) - mean * mean
-            inv = 1.0 / np.sqrt(max(var, 0.0) + 1e-5)
+            s1, s2 = 0.0, 0.0
+            for ch in range(g * c_per, (g + 1) * c_per):
+                s1 += total[ch]
+                s2 += square[ch]
+            mean = s1 / (c_per * h)
+            inv = 1.0 / np.sqrt(max(s2 / (c_per * h) - mean * mean, 0.0) + 1e-5)
             for ch in range(g * c_per, (g + 1) * c_per):
                 scale[ch] = inv * affine[0, ch]
                 shift[ch] = affine[1, ch] - mean * inv * affine[0, ch]
@@ -223,35 +234,46 @@ def _group_norm_mish(z, affine, b, h, groups, shift_after):
                 block[j] = value[j] * _tanh_softplus(poly[j], two_k[j]) + shift_after[ch]
 
 
+def _v3_workspace(b, h, c, kernel):
+    """Buffers for :func:`_v3_eps` (zeros: padding rows are never written, so they stay zero)."""
+    rows = b * (h + 2 * (kernel // 2))
+    f32 = np.float32
+    return (np.zeros((rows, 9), f32), np.zeros((rows, c), f32), np.zeros((rows - 2 * (kernel // 2), c), f32),
+            np.zeros((rows, c), f32), np.zeros((rows, c), f32), np.zeros(h * c, np.int32), np.zeros(h * c, f32),
+            np.zeros(h * c, f32))
+
+
+_v3_workspace_kernel = _kernel(_v3_workspace)
+
+
 @_kernel
 def _v3_eps(x, k, maps, ends, w_in, b_in, conv1, cb1, gn1, conv2, cb2, gn2, tables, w_out, b_out,
-            kernel, groups):
+            kernel, groups, work):
     """V3's noise prediction at step index k for x (B, H, 2) -> (B, H, 2); maps (3, my, mx);
-    w_in (9, C), conv taps (blocks, C, kernel C), w_out (C, 2)."""
+    w_in (9, C), conv taps (blocks, kernel, C, C), w_out (C, 2); ``work`` from :func:`_v3_workspace`."""
+    feats, z, product, u, v, bits, poly, value = work
     b, h = x.shape[0], x.shape[1]
     pad = kernel // 2
     size = h + 2 * pad
-    feats = np.zeros((b * size, 9), dtype=x.dtype)
     for i in range(b):
         for t in range(h):
             row = feats[i * size + pad + t]
-            for c in range(3):
-                row[c] = _bilinear(maps[c], x[i, t, 0], x[i, t, 1])
+            _bilinear(maps, x[i, t, 0], x[i, t, 1], row[:3])
             row[3] = x[i, t, 0]
             row[4] = x[i, t, 1]
             for c in range(4):
                 row[5 + c] = ends[c]
-    z = np.dot(feats, w_in)
+    np.dot(feats, w_in, z)
     for i in range(b):
         for r in range(i * size + pad, i * size + pad + h):
             z[r] += b_in
     none = np.zeros(z.shape[1], dtype=x.dtype)
     for j in range(tables.shape[0]):
-        u = _conv1d(z, conv1[j], cb1[j], b, h, kernel)
-        _group_norm_mish(u, gn1[j], b, h, groups, tables[j, k])
-        v = _conv1d(u, conv2[j], cb2[j], b, h, kernel)
-        _group_norm_mish(v, gn2[j], b, h, groups, none)
-        z = v + z
+        _conv1d(z, conv1[j], cb1[j], b, h, product, u)
+        _group_norm_mish(u, gn1[j], b, h, groups, tables[j, k], bits, poly, value)
+        _conv1d(u, conv2[j], cb2[j], b, h, product, v)
+        _group_norm_mish(v, gn2[j], b, h, groups, none, bits, poly, value)
+        z += v
     out = np.dot(z, w_out)
     eps = np.empty_like(x)
     for i in range(b):
@@ -265,9 +287,10 @@ def _v3_eps(x, k, maps, ends, w_in, b_in, conv1, cb1, gn1, conv2, cb2, gn2, tabl
 def _sample_v3(x, noise, coefs, step_index, fields, guide, start, goal, maps, ends,
                w_in, b_in, conv1, cb1, gn1, conv2, cb2, gn2, tables, w_out, b_out, kernel, groups):
     """The whole loop for V3; x (B, H, 2) is x_T after inpainting and is overwritten with x_0."""
+    work = _v3_workspace_kernel(x.shape[0], x.shape[1], w_in.shape[1], kernel)
     for s in range(coefs.shape[0]):
         eps = _v3_eps(x, step_index[s], maps, ends, w_in, b_in, conv1, cb1, gn1, conv2, cb2, gn2, tables,
-                      w_out, b_out, kernel, groups)
+                      w_out, b_out, kernel, groups, work)
         _advance(x, eps, coefs[s], noise[s], fields, guide, start, goal)
     return x
 
@@ -292,8 +315,8 @@ def _v3_weights(net: V3) -> dict:
     if any(not isinstance(b.skip, torch.nn.Identity) for b in blocks):
         raise ValueError("the fused V3 sampler needs equal input and output channels in every block")
 
-    def conv(i):  # (C_out, C_in, kernel) -> taps side by side (C_in, kernel C_out)
-        return _f32(torch.stack([getattr(b, f"block{i}")[0].weight.permute(1, 2, 0).flatten(1) for b in blocks]))
+    def conv(i):  # (C_out, C_in, kernel) -> one (C_in, C_out) matrix per tap
+        return _f32(torch.stack([getattr(b, f"block{i}")[0].weight.permute(2, 1, 0) for b in blocks]))
 
     def norm(i):
         return _f32(torch.stack([torch.stack([getattr(b, f"block{i}")[1].weight, getattr(b, f"block{i}")[1].bias])
@@ -345,9 +368,12 @@ class FusedSampler:
     def denoise(self, x: np.ndarray, k: int, start: torch.Tensor, goal: torch.Tensor, maps: torch.Tensor,
                 n_steps: int = 64) -> np.ndarray:
         """One noise prediction (B, H, 2) at step index ``k`` for waypoints x (B, H, 2), float32."""
-        eps = _v1_eps if self.kind == "v1" else _v3_eps
+        x = np.ascontiguousarray(x, dtype=F32)
+        request = self._request(start, goal, maps, n_steps)
         with _BLAS.limit(limits=1, user_api="blas"):
-            return eps(np.ascontiguousarray(x, dtype=F32), k, *self._request(start, goal, maps, n_steps))
+            if self.kind == "v1":
+                return _v1_eps(x, k, *request)
+            return _v3_eps(x, k, *request, _v3_workspace(x.shape[0], x.shape[1], request[2].shape[1], request[-2]))
 
     @torch.inference_mode()
     def sample(self, schedule: DDPMSchedule, start: torch.Tensor, goal: torch.Tensor, maps: torch.Tensor, n: int,

@@ -37,3 +37,23 @@ def test_eval_multirun_writes_one_folder_per_job(tmp_path):
     for job, spacing in ((0, "0.4"), (1, "0.6")):
         assert (out / f"job_{job}" / "reference_room_maps.png").exists()
         assert f"suite.lane_spacing={spacing}" in (out / f"job_{job}" / "overrides.txt").read_text()
+
+
+def test_plan_diffusion_with_either_backend(capsys):
+    import json
+
+    import numpy as np
+
+    from smelldiff.world import PlanningMaps, load_room, path_valid
+
+    routes = {}
+    for backend in ("fused", "torch"):
+        code = main(["plan", "--world", "planning_map", "--start", "1", "1", "--goal", "9", "5", "--planner",
+                     "diffusion", "--samples", "3", "--seed", "2", "--backend", backend, "--json"])
+        result = json.loads(capsys.readouterr().out)
+        assert code == 0 and result["success"], result
+        routes[backend] = result
+    maps = PlanningMaps(load_room("planning_map"))
+    assert path_valid(maps.inflated, maps.grid.resolution, np.array(routes["fused"]["path"]))
+    raw = {k: r["raw_path"] for k, r in routes.items()}
+    assert np.abs(np.array(raw["fused"]) - np.array(raw["torch"])).max() < 0.01  # m

@@ -234,16 +234,15 @@ def _group_norm_mish(z, affine, b, h, groups, shift_after, bits, poly, value):
                 block[j] = value[j] * _tanh_softplus(poly[j], two_k[j]) + shift_after[ch]
 
 
+@_kernel
 def _v3_workspace(b, h, c, kernel):
-    """Buffers for :func:`_v3_eps` (zeros: padding rows are never written, so they stay zero)."""
+    """Buffers for :func:`_v3_eps`: features, activations z / u / v (padded rows, zeros), the
+    per-tap product and the Mish scratch."""
     rows = b * (h + 2 * (kernel // 2))
     f32 = np.float32
     return (np.zeros((rows, 9), f32), np.zeros((rows, c), f32), np.zeros((rows - 2 * (kernel // 2), c), f32),
             np.zeros((rows, c), f32), np.zeros((rows, c), f32), np.zeros(h * c, np.int32), np.zeros(h * c, f32),
             np.zeros(h * c, f32))
-
-
-_v3_workspace_kernel = _kernel(_v3_workspace)
 
 
 @_kernel
@@ -287,7 +286,7 @@ def _v3_eps(x, k, maps, ends, w_in, b_in, conv1, cb1, gn1, conv2, cb2, gn2, tabl
 def _sample_v3(x, noise, coefs, step_index, fields, guide, start, goal, maps, ends,
                w_in, b_in, conv1, cb1, gn1, conv2, cb2, gn2, tables, w_out, b_out, kernel, groups):
     """The whole loop for V3; x (B, H, 2) is x_T after inpainting and is overwritten with x_0."""
-    work = _v3_workspace_kernel(x.shape[0], x.shape[1], w_in.shape[1], kernel)
+    work = _v3_workspace(x.shape[0], x.shape[1], w_in.shape[1], kernel)
     for s in range(coefs.shape[0]):
         eps = _v3_eps(x, step_index[s], maps, ends, w_in, b_in, conv1, cb1, gn1, conv2, cb2, gn2, tables,
                       w_out, b_out, kernel, groups, work)

@@ -94,9 +94,9 @@ def _layer_norm(h, weight, bias, shift):
 
 
 @_kernel
-def _bilinear(fields, xn, yn, out):
+def _bilinear(fields, xn, yn, out, row):
     """grid_sample(fields (F, ny, nx), align_corners=False, padding border) at normalised (xn, yn)
-    into out (F,): one set of weights for all fields."""
+    into out[row, :F]: one set of weights for all fields."""
     ny, nx = fields.shape[1], fields.shape[2]
     ix = min(max(((xn + 1.0) * nx - 1.0) * 0.5, 0.0), nx - 1.0)
     iy = min(max(((yn + 1.0) * ny - 1.0) * 0.5, 0.0), ny - 1.0)
@@ -105,8 +105,8 @@ def _bilinear(fields, xn, yn, out):
     x1, y1 = min(x0 + 1, nx - 1), min(y0 + 1, ny - 1)
     for f in range(fields.shape[0]):
         field = fields[f]
-        out[f] = ((1 - wy) * ((1 - wx) * field[y0, x0] + wx * field[y0, x1])
-                  + wy * ((1 - wx) * field[y1, x0] + wx * field[y1, x1]))
+        out[row, f] = ((1 - wy) * ((1 - wx) * field[y0, x0] + wx * field[y0, x1])
+                       + wy * ((1 - wx) * field[y1, x0] + wx * field[y1, x1]))
 
 
 @_kernel
@@ -116,15 +116,15 @@ def _advance(x, eps, coef, noise, fields, guide, start, goal):
     2 / extent_x, 2 / extent_y), scale 0 = off."""
     sqrt_a, sqrt_1m_a, p, q, std = coef[0], coef[1], coef[2], coef[3], coef[4]
     b, h = x.shape[0], x.shape[1]
-    read = np.empty(3, dtype=fields.dtype)
+    read = np.empty((1, 3), dtype=fields.dtype)
     for i in range(b):
         for k in range(h):
             for d in range(2):
                 x0 = min(max((x[i, k, d] - sqrt_1m_a * eps[i, k, d]) / sqrt_a, -1.0), 1.0)
                 x[i, k, d] = p * x0 + q * x[i, k, d]
             if guide[0] != 0.0:
-                _bilinear(fields, x[i, k, 0], x[i, k, 1], read)
-                clearance, gx, gy = read[0], read[1], read[2]
+                _bilinear(fields, x[i, k, 0], x[i, k, 1], read, 0)
+                clearance, gx, gy = read[0, 0], read[0, 1], read[0, 2]
                 norm = max(np.sqrt(gx * gx + gy * gy), 1e-12)
                 step = min(guide[0] * norm, max(guide[1] - clearance, 0.0)) / norm
                 x[i, k, 0] += step * gx * guide[2]
@@ -256,12 +256,12 @@ def _v3_eps(x, k, maps, ends, w_in, b_in, conv1, cb1, gn1, conv2, cb2, gn2, tabl
     size = h + 2 * pad
     for i in range(b):
         for t in range(h):
-            row = feats[i * size + pad + t]
-            _bilinear(maps, x[i, t, 0], x[i, t, 1], row[:3])
-            row[3] = x[i, t, 0]
-            row[4] = x[i, t, 1]
+            r = i * size + pad + t  # indices, not row views: a view per waypoint costs more than the reads
+            _bilinear(maps, x[i, t, 0], x[i, t, 1], feats, r)
+            feats[r, 3] = x[i, t, 0]
+            feats[r, 4] = x[i, t, 1]
             for c in range(4):
-                row[5 + c] = ends[c]
+                feats[r, 5 + c] = ends[c]
     np.dot(feats, w_in, z)
     for i in range(b):
         for r in range(i * size + pad, i * size + pad + h):

@@ -313,6 +313,8 @@ def _v3_weights(net: V3) -> dict:
     blocks: list[ResidualTemporalBlock] = list(net.blocks)
     if any(not isinstance(b.skip, torch.nn.Identity) for b in blocks):
         raise ValueError("the fused V3 sampler needs equal input and output channels in every block")
+    if any(not (isinstance(b.emb[0], torch.nn.Mish) and isinstance(b.emb[1], torch.nn.Linear)) for b in blocks):
+        raise ValueError("the fused V3 sampler expects Mish -> Linear step projections")
 
     def conv(i):  # (C_out, C_in, kernel) -> one (C_in, C_out) matrix per tap
         return _f32(torch.stack([getattr(b, f"block{i}")[0].weight.permute(2, 1, 0) for b in blocks]))
@@ -349,17 +351,33 @@ class FusedSampler:
         else:
             raise TypeError(f"the fused sampler supports V1 and V3 denoisers, got {type(net).__name__}")
         self.net = net
+        self._time: dict[int, torch.Tensor] = {}
+
+    @torch.inference_mode()
+    def _v3_tables(self, start: torch.Tensor, goal: torch.Tensor, n_steps: int) -> np.ndarray:
+        """V3.condition's per-step block embeddings (blocks, T, C) for one request, with the step
+        embedding of every step computed once per sampler and the blocks' Mish -> Linear
+        projections as one stacked product (a quarter of the request's torch time otherwise)."""
+        net = self.net
+        if n_steps not in self._time:
+            self._time[n_steps] = net.time(torch.arange(n_steps))
+        weight = torch.cat([b.emb[1].weight for b in net.blocks])  # (blocks C, E)
+        bias = torch.cat([b.emb[1].bias for b in net.blocks])
+        e = self._time[n_steps] + net.goal(torch.cat([start.reshape(2), goal.reshape(2)]))  # (T, E)
+        table = torch.nn.functional.linear(torch.nn.functional.mish(e), weight, bias)  # (T, blocks C)
+        return _f32(table.reshape(n_steps, len(net.blocks), -1).transpose(0, 1))
 
     @torch.inference_mode()
     def _request(self, start: torch.Tensor, goal: torch.Tensor, maps: torch.Tensor, n_steps: int) -> tuple:
         """The request's arrays for the kernels after x and the step data: v1 its weights with the
         step table; v3 also the maps and endpoints."""
-        cond = self.net.condition(start.reshape(1, 2), goal.reshape(1, 2), maps[None], n_steps=n_steps)
-        tables = _f32(torch.stack([table[:, 0] for table in cond["table"]]))  # (blocks, T, C)
         w = self.weights
         if self.kind == "v1":
+            cond = self.net.condition(start.reshape(1, 2), goal.reshape(1, 2), maps[None], n_steps=n_steps)
+            tables = _f32(torch.stack([table[:, 0] for table in cond["table"]]))  # (blocks, T, C)
             return (w["w_in"], w["b_in"], w["ln"], tables, w["w1"], w["b1"], w["w2"], w["b2"], w["ln_out"], w["w_out"],
                     w["b_out"])
+        tables = self._v3_tables(start, goal, n_steps)
         ends = np.concatenate([_f32(start.reshape(2)), _f32(goal.reshape(2))])
         return (_f32(maps), ends, w["w_in"], w["b_in"], w["conv1"], w["cb1"], w["gn1"], w["conv2"], w["cb2"],
                 w["gn2"], tables, w["w_out"], w["b_out"], w["kernel"], w["groups"])

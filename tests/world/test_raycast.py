@@ -1,5 +1,5 @@
 import numpy as np
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from smelldiff.world import ray_box_distance
@@ -59,6 +59,8 @@ def rays(draw):
 
 
 @given(rays(), st.sampled_from([3.0, 8.0]))
+@example(ray=(np.array([0.0, 1.0]), np.array([1.0, -8.56395647e-200]), [(np.array([1.0, 1.0]), np.array([2.0, 2.0]))]),
+         max_range=3.0)  # starts on a face with a direction component far below float resolution
 @settings(max_examples=200, deadline=None)
 def test_slab_distance_equals_brute_force_march(ray, max_range):
     origin, direction, boxes = ray

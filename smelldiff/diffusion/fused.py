@@ -341,7 +341,8 @@ def guidance_arrays(guidance: ClearanceGuidance | None) -> tuple[np.ndarray, np.
 
 
 class FusedSampler:
-    """The fused loop for a V1 or V3 denoiser (weights copied at construction; eval mode)."""
+    """The fused loop for a V1 or V3 denoiser in eval mode (weights copied at construction, step
+    embeddings cached: the denoiser must not change afterwards)."""
 
     def __init__(self, net: torch.nn.Module):
         if isinstance(net, V1):
@@ -357,7 +358,7 @@ class FusedSampler:
     def _v3_tables(self, start: torch.Tensor, goal: torch.Tensor, n_steps: int) -> np.ndarray:
         """V3.condition's per-step block embeddings (blocks, T, C) for one request, with the step
         embedding of every step computed once per sampler and the blocks' Mish -> Linear
-        projections as one stacked product (a quarter of the request's torch time otherwise)."""
+        projections as one stacked product (about 0.1 ms a request instead of 0.65 ms)."""
         net = self.net
         if n_steps not in self._time:
             self._time[n_steps] = net.time(torch.arange(n_steps))

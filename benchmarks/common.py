@@ -7,6 +7,7 @@ import platform
 import time
 from pathlib import Path
 
+from smelldiff.eval.tables import markdown_table
 from smelldiff.planning.requests import free_pairs  # noqa: F401  (re-exported for the benchmarks)
 
 OUT = Path("results/benchmarks")
@@ -30,6 +31,5 @@ def write(name: str, rows: list[dict], markdown: str) -> None:
 
 def measure_table(title: str, measures: list[tuple[str, str, str]], notes: str = "") -> str:
     """Markdown '| measure | ours | target |' table under ``title``."""
-    lines = [f"# {title}", "", "| measure | ours | target |", "|---|---|---|"]
-    lines += [f"| {m} | {ours} | {target} |" for m, ours, target in measures]
-    return "\n".join(lines + ([ "", notes] if notes else [])) + "\n"
+    rows = [{"measure": str(m), "ours": str(ours), "target": str(target)} for m, ours, target in measures]
+    return f"# {title}\n\n" + markdown_table(rows, ["measure", "ours", "target"]) + (f"\n{notes}\n" if notes else "")

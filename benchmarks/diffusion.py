@@ -13,6 +13,7 @@ import torch
 from benchmarks.common import write
 from smelldiff.data.datamodule import ProceduralDataModule
 from smelldiff.data.frame import from_normalised
+from smelldiff.eval.tables import markdown_table
 from smelldiff.planning.diffusion import DiffusionPlanner
 from smelldiff.world.occupancy import PlanningMaps
 from smelldiff.world.room import load_room, room_from_dict
@@ -52,19 +53,21 @@ def main() -> None:
                                                 dm.arrays["occupancy"][i])
                 raw, _ = planner.propose(m, from_normalised(item["start"].numpy(), size),
                                          from_normalised(item["goal"].numpy(), size), samples=1, seed=int(k))
-                valid.append(path_segment_validity(m.inflated, 0.1, raw[0]).mean())
+                valid.append(path_segment_validity(m.inflated, m.grid.resolution, raw[0]).mean())
             rows.append({"model": model, "sampler": "DDPM-64" if steps is None else f"DDIM-{steps}", "backend": backend,
                          "one_proposal_ms": float(np.median(one)), "best_of_10_batched_ms": float(np.median(batched)),
                          "best_of_10_sequential_ms": float(np.median(seq)),
                          "raw_segment_validity": float(np.mean(valid)) if valid else None})
     lines = ["# Diffusion planner benchmark (1 CPU thread, guidance 5, after warm-up)", "",
              f"Medians of {REPEATS} runs (sequential: 5 runs of ten single-proposal loops); raw segment validity "
-             f"of one unrepaired proposal on {VALIDITY_REQUESTS} requests from held-out layouts.", "",
-             "| model | sampler | backend | one proposal (ms) | best-of-10 batched (ms) | best-of-10 sequential (ms) | "
-             "raw segment validity |", "|---|---|---|---|---|---|---|"]
-    lines += [f"| {r['model']} | {r['sampler']} | {r['backend']} | {r['one_proposal_ms']:.1f} | "
-              f"{r['best_of_10_batched_ms']:.1f} | {r['best_of_10_sequential_ms']:.1f} | "
-              + ("-" if r["raw_segment_validity"] is None else f"{r['raw_segment_validity']:.3f}") + " |" for r in rows]
+             f"of one unrepaired proposal on {VALIDITY_REQUESTS} requests from held-out layouts.", ""]
+    shown = [{"model": r["model"], "sampler": r["sampler"], "backend": r["backend"],
+              "one proposal (ms)": f"{r['one_proposal_ms']:.1f}",
+              "best-of-10 batched (ms)": f"{r['best_of_10_batched_ms']:.1f}",
+              "best-of-10 sequential (ms)": f"{r['best_of_10_sequential_ms']:.1f}",
+              "raw segment validity": None if r["raw_segment_validity"] is None else f"{r['raw_segment_validity']:.3f}"}
+             for r in rows]
+    lines.append(markdown_table(shown, list(shown[0])).rstrip("\n"))
     for model in ("v1", "v3"):
         f, t = (next(r for r in rows if r["model"] == model and r["sampler"] == "DDPM-64" and r["backend"] == b)
                 for b in ("fused", "torch"))

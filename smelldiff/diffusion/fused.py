@@ -353,6 +353,9 @@ class FusedSampler:
             raise TypeError(f"the fused sampler supports V1 and V3 denoisers, got {type(net).__name__}")
         self.net = net
         self._time: dict[int, torch.Tensor] = {}
+        if self.kind == "v3":  # the blocks' step projections stacked: (blocks C, E) and (blocks C,)
+            self._projection = (torch.cat([b.emb[1].weight for b in net.blocks]).detach(),
+                                torch.cat([b.emb[1].bias for b in net.blocks]).detach())
 
     @torch.inference_mode()
     def _v3_tables(self, start: torch.Tensor, goal: torch.Tensor, n_steps: int) -> np.ndarray:
@@ -362,10 +365,8 @@ class FusedSampler:
         net = self.net
         if n_steps not in self._time:
             self._time[n_steps] = net.time(torch.arange(n_steps))
-        weight = torch.cat([b.emb[1].weight for b in net.blocks])  # (blocks C, E)
-        bias = torch.cat([b.emb[1].bias for b in net.blocks])
         e = self._time[n_steps] + net.goal(torch.cat([start.reshape(2), goal.reshape(2)]))  # (T, E)
-        table = torch.nn.functional.linear(torch.nn.functional.mish(e), weight, bias)  # (T, blocks C)
+        table = torch.nn.functional.linear(torch.nn.functional.mish(e), *self._projection)  # (T, blocks C)
         return _f32(table.reshape(n_steps, len(net.blocks), -1).transpose(0, 1))
 
     @torch.inference_mode()

@@ -28,7 +28,7 @@ from smelldiff.data.datamodule import ProceduralDataModule
 from smelldiff.data.frame import from_normalised
 from smelldiff.dispersion.domain import FREE, OUTLET
 from smelldiff.dispersion.mean_field import MeanFieldSolver
-from smelldiff.eval.tables import write_csv, write_table
+from smelldiff.eval.tables import markdown_table, write_csv, write_table
 from smelldiff.planning.astar import AStarPlanner
 from smelldiff.planning.diffusion import DiffusionPlanner
 from smelldiff.planning.metrics import PathEvaluator
@@ -125,15 +125,14 @@ class PlannerComparisonSuite:
                     f"diffusion: {self.model}, guidance {self.guidance}, deployed routes; 1 torch thread).",
                     "tab:planner")
         write_csv(out_dir / "per_case.csv", cases)
-        lines = ["# Planner comparison: paper vs ours", "",
-                 "| planner | paper exposure | paper clearance (m) | paper length (m) | paper runtime (ms) | ours |",
-                 "|---|---|---|---|---|---|"]
-        for r in rows:
-            p = PAPER_PLANNER[r["planner"]]
-            lines.append(f"| {r['planner']} | {p[0]} | {p[1]} | {p[2]} | {p[3]} | exposure {r['exposure']}, "
-                         f"clearance {r['clearance (m)']}, length {r['length (m)']}, runtime {r['runtime (ms)']} |")
-        lines += ["", "Our map, field and pairs are this suite's config (the paper's map is not published)."]
-        (out_dir / "paper_vs_ours.md").write_text("\n".join(lines) + "\n")
+        paper_cols = ["paper exposure", "paper clearance (m)", "paper length (m)", "paper runtime (ms)"]
+        compared = [{"planner": r["planner"],
+                     **dict(zip(paper_cols, map(str, PAPER_PLANNER[r["planner"]]), strict=True)),
+                     "ours": f"exposure {r['exposure']}, clearance {r['clearance (m)']}, length {r['length (m)']}, "
+                             f"runtime {r['runtime (ms)']}"} for r in rows]
+        (out_dir / "paper_vs_ours.md").write_text(
+            "# Planner comparison: paper vs ours\n\n" + markdown_table(compared, ["planner", *paper_cols, "ours"])
+            + "\nOur map, field and pairs are this suite's config (the paper's map is not published).\n")
         return {"rows": rows}
 
     @staticmethod
@@ -143,14 +142,17 @@ class PlannerComparisonSuite:
                 "raw_valid": raw_valid, **extra}
 
 
-def repair_stats(diff: DiffusionPlanner, maps: PlanningMaps, start, goal, seed: int) -> dict:
-    """Deployed repair workload of one unselected proposal (the first draw of ``seed``)."""
-    r = diff.plan(maps, start, goal, samples=1, seed=seed)
+def repair_stats(diff: DiffusionPlanner, maps: PlanningMaps, start, goal, seed: int | None = None,
+                 concentration: np.ndarray | None = None) -> dict:
+    """Deployed repair workload of one unselected proposal (the first draw of ``seed``, the
+    planner's own seed when None), with the sampling time in ms as ``sample_ms``."""
+    r = diff.plan(maps, start, goal, concentration, samples=1, seed=seed)
     raw = np.asarray(r.info["raw_path"])
     raw_valid = path_segment_validity(maps.inflated, maps.grid.resolution, raw)
     return {"projected": r.info["projected_waypoints"], "repaired_grid_los": r.info["repaired_segments_grid_los"],
             "repaired_continuous": r.info["repaired_segments"], "raw_valid_segments": int(raw_valid.sum()),
-            "segments": len(raw_valid), "deployed_valid": bool(r.success and r.metrics.valid)}
+            "segments": len(raw_valid), "deployed_valid": bool(r.success and r.metrics.valid),
+            "sample_ms": r.runtime_ms}
 
 
 @dataclass
@@ -173,7 +175,9 @@ class GuidanceAblationSuite:
                 for scale in self.scales:
                     diff = DiffusionPlanner(model=model, samples=1, guidance=scale)
                     stats[scale] = [repair_stats(diff, maps, start, goal, s) for s in range(self.seeds)]
-                    cases += [{"scene": kind, "model": model, "scale": scale, "seed": s, **st}
+                    # timings stay out of the per-case file: same seed, same file
+                    cases += [{"scene": kind, "model": model, "scale": scale, "seed": s,
+                               **{k: v for k, v in st.items() if k != "sample_ms"}}
                               for s, st in enumerate(stats[scale])]
                 row = {"scene": kind, "model": model}
                 for scale in self.scales:
@@ -189,14 +193,15 @@ class GuidanceAblationSuite:
                     f"s.d., {self.seeds} seeds) and projected waypoints; scales share checkpoints and seeds.",
                     "tab:guidance")
         write_csv(out_dir / "per_case.csv", cases)
-        lines = ["# Guidance ablation: paper vs ours (repaired %, grid line-of-sight test)", "",
-                 "| scene | model | paper scale 0 | paper scale 5 | ours scale 0 | ours scale 5 |",
-                 "|---|---|---|---|---|---|"]
-        for r in rows:
-            p = PAPER_GUIDANCE.get((r["scene"], r["model"]), (None, None))
-            ours = [r.get(f"repaired % (grid LoS), scale {s:g}", "-") for s in (0, 5)]
-            lines.append(f"| {r['scene']} | {r['model']} | {p[0]} | {p[1]} | {ours[0]} | {ours[1]} |")
-        (out_dir / "paper_vs_ours.md").write_text("\n".join(lines) + "\n")
+        compared = [{"scene": r["scene"], "model": r["model"],
+                     **dict(zip(("paper scale 0", "paper scale 5"),
+                                [str(v) for v in PAPER_GUIDANCE.get((r["scene"], r["model"]), (None, None))],
+                                strict=True)),
+                     **{f"ours scale {s}": r.get(f"repaired % (grid LoS), scale {s:g}", "-") for s in (0, 5)}}
+                    for r in rows]
+        (out_dir / "paper_vs_ours.md").write_text(
+            "# Guidance ablation: paper vs ours (repaired %, grid line-of-sight test)\n\n"
+            + markdown_table(compared, list(compared[0])))
         return {"rows": rows}
 
 
@@ -232,24 +237,22 @@ class DiffusionHeldOutSuite:
                         item["goal"].numpy(), size)
                     c = arrays["concentration"][i]
                     diff_c = np.clip(c / max(float(c.max()), 1e-12), 0, 1)
-                    r = diff.plan(maps, start, goal, diff_c)
-                    raw = np.asarray(r.info["raw_path"])
-                    valid = path_segment_validity(maps.inflated, 0.1, raw)
-                    st.append({"model": model, "scale": scale, "request": int(k), "layout": layout,
-                               "raw_valid_segments": int(valid.sum()), "raw_valid_route": bool(valid.all()),
-                               "projected": r.info["projected_waypoints"],
-                               "repaired_continuous": r.info["repaired_segments"],
-                               "repaired_grid_los": r.info["repaired_segments_grid_los"],
-                               "deployed_valid": bool(r.success and r.metrics.valid), "sample_ms": r.runtime_ms})
-                cases += st
+                    x = repair_stats(diff, maps, start, goal, concentration=diff_c)
+                    st.append(x)
+                    cases.append({"model": model, "scale": scale, "request": int(k), "layout": layout,
+                                  "raw_valid_segments": x["raw_valid_segments"],
+                                  "raw_valid_route": x["raw_valid_segments"] == x["segments"],
+                                  **{key: x[key] for key in ("projected", "repaired_continuous", "repaired_grid_los",
+                                                             "deployed_valid", "sample_ms")}})
                 n = len(st)
                 rows.append({"model": model, "scale": scale,
-                             "raw segment-valid rate": float(np.mean([x["raw_valid_segments"] / 31 for x in st])),
-                             "raw route-valid": f"{sum(x['raw_valid_route'] for x in st)}/{n}",
+                             "raw segment-valid rate": float(np.mean([x["raw_valid_segments"] / x["segments"]
+                                                                      for x in st])),
+                             "raw route-valid": f"{sum(x['raw_valid_segments'] == x['segments'] for x in st)}/{n}",
                              "repaired segments % (continuous)": 100 * float(np.mean(
-                                 [x["repaired_continuous"] / 31 for x in st])),
+                                 [x["repaired_continuous"] / x["segments"] for x in st])),
                              "repaired segments % (grid LoS)": 100 * float(np.mean(
-                                 [x["repaired_grid_los"] / 31 for x in st])),
+                                 [x["repaired_grid_los"] / x["segments"] for x in st])),
                              "projected waypoints": pm([x["projected"] for x in st]),
                              "deployed valid": f"{sum(x['deployed_valid'] for x in st)}/{n}"})
         write_table(out_dir, rows, list(rows[0]), f"{len(picks)} held-out requests (validation layouts never seen in "

@@ -118,6 +118,14 @@ def _field(name: str, cls: str, dims: str, internal: str, patches: dict[str, str
             f"boundaryField\n{{\n{body}\n}}\n")
 
 
+def _patch(kind: str, value: str | None = None, **entries: str) -> str:
+    """One boundary patch entry: ``type kind;``, further ``key value;`` lines, then ``value uniform``."""
+    lines = [f"type {kind};", *(f"{k} {v};" for k, v in entries.items())]
+    if value is not None:
+        lines.append(f"value uniform {value};")
+    return "\n".join(f"        {line}" for line in lines)
+
+
 def write_case(room: Room, speed: float, case: Path, s: OpenFOAMSettings) -> None:
     """Write a complete simpleFoam case for ``room`` with every inlet at ``speed`` m/s."""
     if len({o.wall for o in room.inlets}) != 1:
@@ -127,33 +135,29 @@ def write_case(room: Room, speed: float, case: Path, s: OpenFOAMSettings) -> Non
     eps0 = 0.09**0.75 * k0**1.5 / s.mixing_length
     for sub in ("0", "constant", "system"):
         (case / sub).mkdir(parents=True, exist_ok=True)
-    empty = "        type empty;"
+    empty = _patch("empty")
     vec = f"({inward[0]:.9g} {inward[1]:.9g} 0)"
+    k0s, eps0s = f"{k0:.9g}", f"{eps0:.9g}"
     files = {
         "system/blockMeshDict": _block_mesh_dict(room),
         "0/U": _field("U", "volVectorField", "[0 1 -1 0 0 0 0]", "(0 0 0)", {
-            "inlet": f"        type fixedValue;\n        value uniform {vec};",
-            "outlet": "        type inletOutlet;\n        inletValue uniform (0 0 0);\n        value uniform (0 0 0);",
-            "walls": "        type noSlip;", "frontAndBack": empty}),
+            "inlet": _patch("fixedValue", vec),
+            "outlet": _patch("inletOutlet", "(0 0 0)", inletValue="uniform (0 0 0)"),
+            "walls": _patch("noSlip"), "frontAndBack": empty}),
         "0/p": _field("p", "volScalarField", "[0 2 -2 0 0 0 0]", "0", {
-            "inlet": "        type zeroGradient;", "outlet": "        type fixedValue;\n        value uniform 0;",
-            "walls": "        type zeroGradient;", "frontAndBack": empty}),
-        "0/k": _field("k", "volScalarField", "[0 2 -2 0 0 0 0]", f"{k0:.9g}", {
-            "inlet": f"        type turbulentIntensityKineticEnergyInlet;\n        intensity {s.turbulence_intensity};"
-                     f"\n        value uniform {k0:.9g};",
-            "outlet": f"        type inletOutlet;\n        inletValue uniform {k0:.9g};\n"
-                      f"        value uniform {k0:.9g};",
-            "walls": f"        type kqRWallFunction;\n        value uniform {k0:.9g};", "frontAndBack": empty}),
-        "0/epsilon": _field("epsilon", "volScalarField", "[0 2 -3 0 0 0 0]", f"{eps0:.9g}", {
-            "inlet": f"        type turbulentMixingLengthDissipationRateInlet;\n        mixingLength {s.mixing_length};"
-                     f"\n        value uniform {eps0:.9g};",
-            "outlet": f"        type inletOutlet;\n        inletValue uniform {eps0:.9g};\n"
-                      f"        value uniform {eps0:.9g};",
-            "walls": f"        type epsilonWallFunction;\n        value uniform {eps0:.9g};", "frontAndBack": empty}),
+            "inlet": _patch("zeroGradient"), "outlet": _patch("fixedValue", "0"), "walls": _patch("zeroGradient"),
+            "frontAndBack": empty}),
+        "0/k": _field("k", "volScalarField", "[0 2 -2 0 0 0 0]", k0s, {
+            "inlet": _patch("turbulentIntensityKineticEnergyInlet", k0s, intensity=str(s.turbulence_intensity)),
+            "outlet": _patch("inletOutlet", k0s, inletValue=f"uniform {k0s}"),
+            "walls": _patch("kqRWallFunction", k0s), "frontAndBack": empty}),
+        "0/epsilon": _field("epsilon", "volScalarField", "[0 2 -3 0 0 0 0]", eps0s, {
+            "inlet": _patch("turbulentMixingLengthDissipationRateInlet", eps0s, mixingLength=str(s.mixing_length)),
+            "outlet": _patch("inletOutlet", eps0s, inletValue=f"uniform {eps0s}"),
+            "walls": _patch("epsilonWallFunction", eps0s), "frontAndBack": empty}),
         "0/nut": _field("nut", "volScalarField", "[0 2 -1 0 0 0 0]", "0", {
-            "inlet": "        type calculated;\n        value uniform 0;",
-            "outlet": "        type calculated;\n        value uniform 0;",
-            "walls": "        type nutkWallFunction;\n        value uniform 0;", "frontAndBack": empty}),
+            "inlet": _patch("calculated", "0"), "outlet": _patch("calculated", "0"),
+            "walls": _patch("nutkWallFunction", "0"), "frontAndBack": empty}),
         "constant/transportProperties": _HEADER.format(cls="dictionary", obj="transportProperties")
         + f"transportModel Newtonian;\nnu {s.nu:g};\n",
         "constant/turbulenceProperties": _HEADER.format(cls="dictionary", obj="turbulenceProperties")

@@ -9,7 +9,7 @@ is segment-valid, the one with the fewest invalid segments is taken (then by the
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -64,7 +64,6 @@ class DiffusionPlanner:
     name: str = "diffusion"
     threads: int | None = None
     backend: str = "fused"
-    _loaded: dict = field(default_factory=dict, repr=False)
 
     def __post_init__(self):
         if self.selection not in RULES:
@@ -83,14 +82,17 @@ class DiffusionPlanner:
     def warm_up(self) -> None:
         """One untimed proposal batch (compiles or loads the numba kernels, fills caches)."""
         z = torch.zeros(2)
-        m = torch.zeros(3, *self.map_size)
-        gen = torch.Generator().manual_seed(0)
+        self._sample(z, z, torch.zeros(3, *self.map_size), self.samples, torch.Generator().manual_seed(0), None)
+
+    def _sample(self, start: torch.Tensor, goal: torch.Tensor, maps: torch.Tensor, n: int,
+                generator: torch.Generator, guide: ClearanceGuidance | None) -> torch.Tensor:
+        """``n`` samples (n, horizon, 2), normalised frame, for start/goal (2,) and maps (3, h, w)."""
         if self.fused is not None:
-            self.fused.sample(self.schedule, z, z, m, self.samples, self.horizon, gen, self._steps(),
-                              self._coefficients())
-        else:
-            sample_loop(self.net, self.schedule, z.expand(self.samples, 2), z.expand(self.samples, 2),
-                        m.expand(self.samples, -1, -1, -1), self.horizon, gen, steps=self._steps())
+            return self.fused.sample(self.schedule, start, goal, maps, n, self.horizon, generator, self._steps(),
+                                     self._coefficients(), guide)
+        return sample_loop(self.net, self.schedule, start.expand(n, 2), goal.expand(n, 2),
+                           maps[None].expand(n, -1, -1, -1), self.horizon, generator, self._steps(), self._step_fn(),
+                           guide)
 
     def _steps(self) -> list[int]:
         return timesteps(self.schedule.n_steps, self.ddim_steps)
@@ -122,12 +124,7 @@ class DiffusionPlanner:
         if self.threads:
             torch.set_num_threads(self.threads)
         t0 = time.perf_counter()
-        if self.fused is not None:
-            x = self.fused.sample(self.schedule, s, g, m, n, self.horizon, gen, self._steps(), self._coefficients(),
-                                  guide)
-        else:
-            x = sample_loop(self.net, self.schedule, s.expand(n, 2), g.expand(n, 2), m[None].expand(n, -1, -1, -1),
-                            self.horizon, gen, self._steps(), self._step_fn(), guide)
+        x = self._sample(s, g, m, n, gen, guide)
         ms = (time.perf_counter() - t0) * 1e3
         torch.set_num_threads(old)
         return from_normalised(x.numpy(), extent), ms

@@ -16,7 +16,8 @@ def segment_meets_square(p, q, lo, hi):
             if p[a] < lo[a] or p[a] > hi[a]:
                 return False
             continue
-        ta, tb = (lo[a] - p[a]) / d[a], (hi[a] - p[a]) / d[a]
+        with np.errstate(over="ignore"):  # a tiny d[a] gives +-inf, which clips correctly
+            ta, tb = (lo[a] - p[a]) / d[a], (hi[a] - p[a]) / d[a]
         ta, tb = min(ta, tb), max(ta, tb)
         t0, t1 = max(t0, ta), min(t1, tb)
         if t0 > t1:

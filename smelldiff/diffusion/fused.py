@@ -16,12 +16,14 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 import torch
+from einops import rearrange
 from threadpoolctl import ThreadpoolController
 
 from smelldiff.diffusion.blocks import ResidualMLPBlock, ResidualTemporalBlock
 from smelldiff.diffusion.guidance import ClearanceGuidance
 from smelldiff.diffusion.models import V1, V3
 from smelldiff.diffusion.schedule import DDPMSchedule
+from smelldiff.diffusion.simd import LANES, as_float32, conv_rows
 
 F32 = np.float32
 _BLAS = ThreadpoolController()
@@ -39,40 +41,34 @@ _LOG2E, _LN2_HI, _LN2_LO = np.float32(1.4426950408889634), np.float32(0.69335937
 
 
 @_kernel
-def _exp_split(x):
-    """exp(x) for x clamped to [-80, 20] as (p, bits): p a degree-6 polynomial at the reduced
-    argument and bits the int32 pattern of 2^k, so that exp = p * bits viewed as float32. Written
-    out (no libm call) so that the loops using it vectorise; relative error about 3e-7."""
+def _exp(x):
+    """exp(x) for x clamped to [-80, 20]: a degree-6 polynomial at the reduced argument times 2^k
+    built from its exponent bits. Written out (no libm call) so that the loops using it
+    vectorise; relative error about 3e-7."""
     xc = min(max(x, np.float32(-80.0)), np.float32(20.0))
     k = np.floor(xc * _LOG2E + np.float32(0.5))
     r = xc - k * _LN2_HI - k * _LN2_LO
     p = np.float32(1.0) + r * (np.float32(1.0) + r * (np.float32(0.5) + r * (
         np.float32(1.6666666e-1) + r * (np.float32(4.1666667e-2) + r * (np.float32(8.333e-3)
                                                                             + r * np.float32(1.3888e-3))))))
-    return p, (np.int32(k) + np.int32(127)) << 23
+    return p * as_float32((np.int32(k) + np.int32(127)) << 23)
 
 
 @_kernel
-def _tanh_softplus(p, two_k):
-    """tanh(log(1 + e)) = n / (n + 2), n = e (e + 2), for e = p 2^k from :func:`_exp_split`; it
-    rounds to 1 above 20, where torch's softplus is linear, so Mish(v) = v times this."""
-    e = p * two_k
+def _mish_value(v):
+    """torch's Mish v tanh(softplus(v)), with tanh(log(1 + e)) = n / (n + 2), n = e (e + 2), e = exp(v);
+    it rounds to v above 20, where torch's softplus is linear."""
+    e = _exp(v)
     n = e * (e + np.float32(2.0))
-    return n / (n + np.float32(2.0))
+    return v * (n / (n + np.float32(2.0)))
 
 
 @_kernel
 def _mish(v):
-    """In place, torch's Mish v tanh(softplus(v)) over a C-contiguous array."""
+    """In place, Mish over a C-contiguous array."""
     flat = v.ravel()
-    size = flat.size
-    bits = np.empty(size, dtype=np.int32)
-    poly = np.empty(size, dtype=np.float32)
-    for i in range(size):
-        poly[i], bits[i] = _exp_split(flat[i])
-    two_k = bits.view(np.float32)
-    for i in range(size):
-        flat[i] = flat[i] * _tanh_softplus(poly[i], two_k[i])
+    for i in range(flat.size):
+        flat[i] = _mish_value(flat[i])
 
 
 @_kernel
@@ -161,23 +157,41 @@ def _sample_v1(x, noise, coefs, step_index, fields, guide, start, goal,
 
 # V3 keeps its activations channels-last in a padded layout: sample i owns rows
 # [i S, (i + 1) S) of a (B S, C) array, S = H + 2 P (P = kernel // 2), with its H waypoints in
-# the middle and zero rows around them. A convolution is then a sum over taps j of one matrix
-# product each, out[P:R-P] += Z[j:j+R-2P] W_j, on contiguous row ranges (no im2col copy); the
-# padding rows supply the zero padding, and are zeroed again afterwards.
+# the middle and zero rows around them, which supply the convolutions' zero padding. The window
+# of ``kernel`` rows around a waypoint is then one contiguous run of kernel C values, and a
+# convolution is one product with the taps stacked as (kernel C_in, C_out).
+_CONV_ROWS = 8  # output rows per vector block: 8 accumulators hide the multiply-add latency
+
+
 @_kernel
 def _conv1d(z, taps, bias, b, h, product, out):
-    """Conv1d (zero padding) of the padded z (B S, C_in) with taps (kernel, C_in, C_out) plus bias,
-    into ``out`` (B S, C_out) with zero padding rows; ``product`` (B S - 2 P, C_out) is scratch."""
-    kernel = taps.shape[0]
+    """Conv1d (zero padding) of the padded z (B S, C_in) with taps (kernel C_in, C_out) (row
+    j C_in + i: input channel i at tap j) plus bias, into the waypoint rows of ``out`` (B S, C_out),
+    whose padding rows are zero and stay zero. With C_out a multiple of 16, vector blocks
+    (:func:`~smelldiff.diffusion.simd.conv_rows`); otherwise one BLAS product per tap, out[P:R-P] +=
+    Z[j:j+R-2P] W_j, on contiguous row ranges with ``product`` (B S - 2 P, C_out) as scratch."""
+    rows, c_out = out.shape
+    c_in = z.shape[1]
+    kernel = taps.shape[0] // c_in
     pad = kernel // 2
     size = h + 2 * pad
-    rows, c_out = out.shape
+    if c_out % LANES == 0:
+        for i in range(b):
+            for col in range(0, c_out, LANES):
+                t = 0
+                while t + _CONV_ROWS <= h:
+                    conv_rows(z, taps, bias, out, i * size + pad + t, pad, col, _CONV_ROWS)
+                    t += _CONV_ROWS
+                while t < h:
+                    conv_rows(z, taps, bias, out, i * size + pad + t, pad, col, 1)
+                    t += 1
+        return
     inner = rows - 2 * pad
     target = out.ravel()[pad * c_out:(rows - pad) * c_out]
     source = product.ravel()
     target[:] = 0.0
     for j in range(kernel):
-        np.dot(z[j:j + inner], taps[j], product)
+        np.dot(z[j:j + inner], taps[j * c_in:(j + 1) * c_in], product)
         for q in range(inner * c_out):
             target[q] += source[q]
     for i in range(b):
@@ -191,19 +205,18 @@ def _conv1d(z, taps, bias, b, h, product, out):
 
 
 @_kernel
-def _group_norm_mish(z, affine, b, h, groups, shift_after, bits, poly, value):
+def _group_norm_mish(z, affine, b, h, groups, shift_after, moments, scale_shift):
     """In place on the padded z (B S, C): GroupNorm over (C / groups channels x H waypoints) per
     sample (eps 1e-5, statistics in float64), the per-channel affine (2, C), Mish, then plus
     ``shift_after`` (C,) (the block's step embedding, zeros for none); padding rows stay zero.
-    ``bits`` (int32), ``poly`` and ``value`` (H C,) are scratch."""
+    ``moments`` (2, C) float64 and ``scale_shift`` (2, C) float32 are scratch."""
     c = z.shape[1]
     c_per = c // groups
     pad = (z.shape[0] // b - h) // 2
     n = h * c
     flat = z.ravel()
-    total, square = np.empty(c), np.empty(c)
-    scale, shift = np.empty(c, dtype=z.dtype), np.empty(c, dtype=z.dtype)
-    two_k = bits.view(np.float32)
+    total, square = moments[0], moments[1]
+    scale, shift = scale_shift[0], scale_shift[1]
     for i in range(b):
         block = flat[(i * (h + 2 * pad) + pad) * c:(i * (h + 2 * pad) + pad) * c + n]  # the H waypoint rows
         total[:] = 0.0
@@ -225,32 +238,26 @@ def _group_norm_mish(z, affine, b, h, groups, shift_after, bits, poly, value):
                 shift[ch] = affine[1, ch] - mean * inv * affine[0, ch]
         for t in range(h):
             for ch in range(c):
-                y = block[t * c + ch] * scale[ch] + shift[ch]
-                value[t * c + ch] = y
-                poly[t * c + ch], bits[t * c + ch] = _exp_split(y)
-        for t in range(h):
-            for ch in range(c):
                 j = t * c + ch
-                block[j] = value[j] * _tanh_softplus(poly[j], two_k[j]) + shift_after[ch]
+                block[j] = _mish_value(block[j] * scale[ch] + shift[ch]) + shift_after[ch]
 
 
 @_kernel
 def _v3_workspace(b, h, c, kernel):
     """Buffers for :func:`_v3_eps`: features, activations z / u / v (padded rows, zeros), the
-    per-tap product and the Mish scratch."""
+    per-tap product of the BLAS convolution and the GroupNorm scratch."""
     rows = b * (h + 2 * (kernel // 2))
     f32 = np.float32
     return (np.zeros((rows, 9), f32), np.zeros((rows, c), f32), np.zeros((rows - 2 * (kernel // 2), c), f32),
-            np.zeros((rows, c), f32), np.zeros((rows, c), f32), np.zeros(h * c, np.int32), np.zeros(h * c, f32),
-            np.zeros(h * c, f32))
+            np.zeros((rows, c), f32), np.zeros((rows, c), f32), np.zeros((2, c)), np.zeros((2, c), f32))
 
 
 @_kernel
 def _v3_eps(x, k, maps, ends, w_in, b_in, conv1, cb1, gn1, conv2, cb2, gn2, tables, w_out, b_out,
             kernel, groups, work):
     """V3's noise prediction at step index k for x (B, H, 2) -> (B, H, 2); maps (3, my, mx);
-    w_in (9, C), conv taps (blocks, kernel, C, C), w_out (C, 2); ``work`` from :func:`_v3_workspace`."""
-    feats, z, product, u, v, bits, poly, value = work
+    w_in (9, C), conv taps (blocks, kernel C, C), w_out (C, 2); ``work`` from :func:`_v3_workspace`."""
+    feats, z, product, u, v, moments, scale_shift = work
     b, h = x.shape[0], x.shape[1]
     pad = kernel // 2
     size = h + 2 * pad
@@ -269,9 +276,9 @@ def _v3_eps(x, k, maps, ends, w_in, b_in, conv1, cb1, gn1, conv2, cb2, gn2, tabl
     none = np.zeros(z.shape[1], dtype=x.dtype)
     for j in range(tables.shape[0]):
         _conv1d(z, conv1[j], cb1[j], b, h, product, u)
-        _group_norm_mish(u, gn1[j], b, h, groups, tables[j, k], bits, poly, value)
+        _group_norm_mish(u, gn1[j], b, h, groups, tables[j, k], moments, scale_shift)
         _conv1d(u, conv2[j], cb2[j], b, h, product, v)
-        _group_norm_mish(v, gn2[j], b, h, groups, none, bits, poly, value)
+        _group_norm_mish(v, gn2[j], b, h, groups, none, moments, scale_shift)
         z += v
     out = np.dot(z, w_out)
     eps = np.empty_like(x)
@@ -316,8 +323,8 @@ def _v3_weights(net: V3) -> dict:
     if any(not (isinstance(b.emb[0], torch.nn.Mish) and isinstance(b.emb[1], torch.nn.Linear)) for b in blocks):
         raise ValueError("the fused V3 sampler expects Mish -> Linear step projections")
 
-    def conv(i):  # (C_out, C_in, kernel) -> one (C_in, C_out) matrix per tap
-        return _f32(torch.stack([getattr(b, f"block{i}")[0].weight.permute(2, 1, 0) for b in blocks]))
+    def conv(i):  # (C_out, C_in, kernel) -> (kernel C_in, C_out): the (C_in, C_out) matrices of the taps stacked
+        return _f32(torch.stack([rearrange(getattr(b, f"block{i}")[0].weight, "o i k -> (k i) o") for b in blocks]))
 
     def norm(i):
         return _f32(torch.stack([torch.stack([getattr(b, f"block{i}")[1].weight, getattr(b, f"block{i}")[1].bias])

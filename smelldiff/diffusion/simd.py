@@ -1,0 +1,98 @@
+"""Explicit-vector building blocks for the fused sampler's numba kernels, written as numba
+intrinsics (LLVM IR), for the two places where numba's auto-vectoriser falls short.
+
+- :func:`as_float32`: an int32 bit pattern read as a float32 (``2^k`` from its exponent bits),
+  so that a written-out exponential stays one vectorisable expression.
+- :func:`conv_rows`: ``rows`` output rows of a 1-D convolution over a channels-last layout, 16
+  output channels at a time, held in vector registers for the whole reduction (one broadcast
+  multiply-add per input value and row). LLVM's own vectoriser either keeps such accumulators in
+  memory or vectorises the reduction axis with gathers; BLAS at these sizes (16 x 16 matrices per
+  tap) spends more on packing and calls than on arithmetic. ``<16 x float>`` is lowered to one
+  AVX-512 register, two AVX2 ones or four SSE ones, whichever the CPU has.
+"""
+
+from __future__ import annotations
+
+from llvmlite import ir
+from numba import types
+from numba.core import cgutils
+from numba.extending import intrinsic
+
+LANES = 16
+"""Output channels per vector in :func:`conv_rows`; layers whose width is a multiple use it."""
+
+
+@intrinsic
+def as_float32(typingctx, bits):
+    """The float32 whose IEEE bit pattern is the low 32 bits of the integer ``bits``."""
+    if not isinstance(bits, types.Integer):
+        return None
+
+    def codegen(context, builder, signature, args):
+        value = args[0]
+        if bits.bitwidth > 32:
+            value = builder.trunc(value, ir.IntType(32))
+        elif bits.bitwidth < 32:
+            value = builder.sext(value, ir.IntType(32)) if bits.signed else builder.zext(value, ir.IntType(32))
+        return builder.bitcast(value, ir.FloatType())
+
+    return types.float32(bits), codegen
+
+
+@intrinsic
+def conv_rows(typingctx, z, taps, bias, out, row, pad, col, rows):
+    """One block of a zero-padded 1-D convolution over a channels-last layout, in place:
+
+    ``out[row + i, col:col + 16] = bias[col:col + 16]
+    + sum_q z.flat[(row + i - pad) C_in + q] * taps[q, col:col + 16]``
+
+    for ``i < rows`` (a literal int) and ``q < taps.shape[0]`` (= kernel C_in: the window of
+    ``kernel`` consecutive rows of z is contiguous). z (R, C_in), taps (kernel C_in, C_out),
+    bias (C_out,), out (R, C_out): float32, C-contiguous; ``col + 16 <= C_out``. No bounds checks:
+    the caller keeps ``row - pad`` to ``row + rows - 1 + pad`` inside z.
+    """
+    f32_arrays = (z, taps, bias, out)
+    if not all(isinstance(a, types.Array) and a.dtype == types.float32 and a.layout == "C" for a in f32_arrays):
+        return None
+    if not (isinstance(rows, types.IntegerLiteral) and all(isinstance(t, types.Integer) for t in (row, pad, col))):
+        return None
+    n_rows = rows.literal_value
+    signature = types.void(z, taps, bias, out, row, pad, col, rows)
+
+    def codegen(context, builder, sig, args):
+        za, ta, ba, oa = (context.make_array(t)(context, builder, v) for t, v in zip(sig.args[:4], args[:4]))
+        intp = context.get_value_type(types.intp)
+        vec = ir.VectorType(ir.FloatType(), LANES)
+        first, padding, column = (context.cast(builder, v, t, types.intp) for v, t in zip(args[4:7], sig.args[4:7]))
+        c_in = cgutils.unpack_tuple(builder, za.shape)[1]
+        n_q = cgutils.unpack_tuple(builder, ta.shape)[0]
+        c_out = cgutils.unpack_tuple(builder, oa.shape)[1]
+        fma = cgutils.get_or_insert_function(builder.module, ir.FunctionType(vec, [vec, vec, vec]),
+                                             f"llvm.fma.v{LANES}f32")
+        splat = ir.Constant(ir.VectorType(ir.IntType(32), LANES), [0] * LANES)
+
+        def vector_at(data, index):
+            return builder.bitcast(builder.gep(data, [index]), vec.as_pointer())
+
+        start = builder.load(vector_at(ba.data, column), align=4)
+        accumulators = []
+        for _ in range(n_rows):  # allocas of whole vectors: promoted to registers by LLVM
+            slot = cgutils.alloca_once(builder, vec)
+            builder.store(start, slot)
+            accumulators.append(slot)
+        window = builder.mul(builder.sub(first, padding), c_in)  # flat index of row 0's window in z
+        with cgutils.for_range(builder, n_q) as loop:
+            q = loop.index
+            weights = builder.load(vector_at(ta.data, builder.add(builder.mul(q, c_out), column)), align=4)
+            for i, slot in enumerate(accumulators):
+                index = builder.add(builder.add(window, builder.mul(ir.Constant(intp, i), c_in)), q)
+                value = builder.load(builder.gep(za.data, [index]))
+                lane0 = builder.insert_element(ir.Constant(vec, ir.Undefined), value, ir.Constant(ir.IntType(32), 0))
+                broadcast = builder.shuffle_vector(lane0, ir.Constant(vec, ir.Undefined), splat)
+                builder.store(builder.call(fma, [broadcast, weights, builder.load(slot)]), slot)
+        for i, slot in enumerate(accumulators):
+            target = builder.add(builder.mul(builder.add(first, ir.Constant(intp, i)), c_out), column)
+            builder.store(builder.load(slot), vector_at(oa.data, target), align=4)
+        return context.get_dummy_value()
+
+    return signature, codegen

@@ -14,6 +14,7 @@ to float rounding (tested).
 from __future__ import annotations
 
 import numba as nb
+from numba import literally
 import numpy as np
 import torch
 from einops import rearrange
@@ -23,7 +24,7 @@ from smelldiff.diffusion.blocks import ResidualMLPBlock, ResidualTemporalBlock
 from smelldiff.diffusion.guidance import ClearanceGuidance
 from smelldiff.diffusion.models import V1, V3
 from smelldiff.diffusion.schedule import DDPMSchedule
-from smelldiff.diffusion.simd import LANES, as_float32, conv_rows
+from smelldiff.diffusion.simd import EXP_CLAMP, EXP_LN2_HI, EXP_LN2_LO, EXP_LOG2E, EXP_POLY, LANES, affine_mish, as_float32, conv_rows
 
 F32 = np.float32
 _BLAS = ThreadpoolController()
@@ -37,20 +38,19 @@ def _f32(t: torch.Tensor) -> np.ndarray:
 # numpy's error model: a float division is not checked for zero (Python's check would keep loops
 # from vectorising); fastmath lets reductions vectorise.
 _kernel = nb.njit(cache=True, fastmath=True, error_model="numpy")
-_LOG2E, _LN2_HI, _LN2_LO = np.float32(1.4426950408889634), np.float32(0.693359375), np.float32(-2.12194440e-4)
+_LOW, _HIGH = np.float32(EXP_CLAMP[0]), np.float32(EXP_CLAMP[1])
+_LOG2E, _LN2_HI, _LN2_LO = np.float32(EXP_LOG2E), np.float32(EXP_LN2_HI), np.float32(EXP_LN2_LO)
+_POLY = tuple(np.float32(c) for c in EXP_POLY)
 
 
 @_kernel
 def _exp(x):
-    """exp(x) for x clamped to [-80, 20]: a degree-6 polynomial at the reduced argument times 2^k
-    built from its exponent bits. Written out (no libm call) so that the loops using it
-    vectorise; relative error about 3e-7."""
-    xc = min(max(x, np.float32(-80.0)), np.float32(20.0))
+    """exp(x) for x clamped to EXP_CLAMP (:data:`~smelldiff.diffusion.simd.EXP_POLY`): written out
+    (no libm call) so that the loops using it vectorise."""
+    xc = min(max(x, _LOW), _HIGH)
     k = np.floor(xc * _LOG2E + np.float32(0.5))
     r = xc - k * _LN2_HI - k * _LN2_LO
-    p = np.float32(1.0) + r * (np.float32(1.0) + r * (np.float32(0.5) + r * (
-        np.float32(1.6666666e-1) + r * (np.float32(4.1666667e-2) + r * (np.float32(8.333e-3)
-                                                                            + r * np.float32(1.3888e-3))))))
+    p = _POLY[0] + r * (_POLY[1] + r * (_POLY[2] + r * (_POLY[3] + r * (_POLY[4] + r * (_POLY[5] + r * _POLY[6])))))
     return p * as_float32((np.int32(k) + np.int32(127)) << 23)
 
 
@@ -205,20 +205,23 @@ def _conv1d(z, taps, bias, b, h, product, out):
 
 
 @_kernel
-def _group_norm_mish(z, affine, b, h, groups, shift_after, moments, scale_shift):
-    """In place on the padded z (B S, C): GroupNorm over (C / groups channels x H waypoints) per
-    sample (eps 1e-5, statistics in float64), the per-channel affine (2, C), Mish, then plus
-    ``shift_after`` (C,) (the block's step embedding, zeros for none); padding rows stay zero.
-    ``moments`` (2, C) float64 and ``scale_shift`` (2, C) float32 are scratch."""
+def _group_norm_mish(z, affine, b, h, groups, shift_after, moments, scale_shift, out, accumulate):
+    """GroupNorm of the padded z (B S, C) over (C / groups channels x H waypoints) per sample (eps
+    1e-5, statistics in float64), the per-channel affine (2, C), Mish, plus ``shift_after`` (C,)
+    (the block's step embedding, zeros for none), into the waypoint rows of ``out`` (B S, C; may
+    be z), or added to them when ``accumulate`` (a literal bool: the residual sum). Padding rows
+    are not touched. ``moments`` (2, C) float64 and ``scale_shift`` (2, C) float32 are scratch."""
+    literally(accumulate)
     c = z.shape[1]
     c_per = c // groups
     pad = (z.shape[0] // b - h) // 2
     n = h * c
-    flat = z.ravel()
+    flat, target = z.ravel(), out.ravel()
     total, square = moments[0], moments[1]
     scale, shift = scale_shift[0], scale_shift[1]
     for i in range(b):
-        block = flat[(i * (h + 2 * pad) + pad) * c:(i * (h + 2 * pad) + pad) * c + n]  # the H waypoint rows
+        begin = (i * (h + 2 * pad) + pad) * c
+        block = flat[begin:begin + n]  # the H waypoint rows (a slice: the sums below vectorise over it)
         total[:] = 0.0
         square[:] = 0.0
         for t in range(h):
@@ -236,19 +239,25 @@ def _group_norm_mish(z, affine, b, h, groups, shift_after, moments, scale_shift)
             for ch in range(g * c_per, (g + 1) * c_per):
                 scale[ch] = inv * affine[0, ch]
                 shift[ch] = affine[1, ch] - mean * inv * affine[0, ch]
+        if c % LANES == 0:
+            for t in range(h):
+                for col in range(0, c, LANES):
+                    affine_mish(flat, begin + t * c + col, scale, shift, shift_after, col, target, accumulate)
+            continue
         for t in range(h):
             for ch in range(c):
-                j = t * c + ch
-                block[j] = _mish_value(block[j] * scale[ch] + shift[ch]) + shift_after[ch]
+                j = begin + t * c + ch
+                value = _mish_value(flat[j] * scale[ch] + shift[ch]) + shift_after[ch]
+                target[j] = target[j] + value if accumulate else value
 
 
 @_kernel
 def _v3_workspace(b, h, c, kernel):
-    """Buffers for :func:`_v3_eps`: features, activations z / u / v (padded rows, zeros), the
+    """Buffers for :func:`_v3_eps`: map reads, activations z / u / v (padded rows, zeros), the
     per-tap product of the BLAS convolution and the GroupNorm scratch."""
     rows = b * (h + 2 * (kernel // 2))
     f32 = np.float32
-    return (np.zeros((rows, 9), f32), np.zeros((rows, c), f32), np.zeros((rows - 2 * (kernel // 2), c), f32),
+    return (np.zeros((rows, 3), f32), np.zeros((rows, c), f32), np.zeros((rows - 2 * (kernel // 2), c), f32),
             np.zeros((rows, c), f32), np.zeros((rows, c), f32), np.zeros((2, c)), np.zeros((2, c), f32))
 
 
@@ -259,33 +268,35 @@ def _v3_eps(x, k, maps, ends, w_in, b_in, conv1, cb1, gn1, conv2, cb2, gn2, tabl
     w_in (9, C), conv taps (blocks, kernel C, C), w_out (C, 2); ``work`` from :func:`_v3_workspace`."""
     feats, z, product, u, v, moments, scale_shift = work
     b, h = x.shape[0], x.shape[1]
+    c = z.shape[1]
     pad = kernel // 2
     size = h + 2 * pad
+    constant = b_in.copy()  # bias plus the share of the start/goal features, the same at every waypoint
+    for e in range(4):
+        constant += ends[e] * w_in[5 + e]
+    zf = z.ravel()
     for i in range(b):
         for t in range(h):
-            r = i * size + pad + t  # indices, not row views: a view per waypoint costs more than the reads
+            r = i * size + pad + t  # flat indices, not row views: a view per waypoint costs more than the work
             _bilinear(maps, x[i, t, 0], x[i, t, 1], feats, r)
-            feats[r, 3] = x[i, t, 0]
-            feats[r, 4] = x[i, t, 1]
-            for c in range(4):
-                feats[r, 5 + c] = ends[c]
-    np.dot(feats, w_in, z)
-    for i in range(b):
-        for r in range(i * size + pad, i * size + pad + h):
-            z[r] += b_in
-    none = np.zeros(z.shape[1], dtype=x.dtype)
+            for ch in range(c):
+                zf[r * c + ch] = (constant[ch] + feats[r, 0] * w_in[0, ch] + feats[r, 1] * w_in[1, ch]
+                                  + feats[r, 2] * w_in[2, ch] + x[i, t, 0] * w_in[3, ch] + x[i, t, 1] * w_in[4, ch])
+    none = np.zeros(c, dtype=x.dtype)
     for j in range(tables.shape[0]):
         _conv1d(z, conv1[j], cb1[j], b, h, product, u)
-        _group_norm_mish(u, gn1[j], b, h, groups, tables[j, k], moments, scale_shift)
+        _group_norm_mish(u, gn1[j], b, h, groups, tables[j, k], moments, scale_shift, u, False)
         _conv1d(u, conv2[j], cb2[j], b, h, product, v)
-        _group_norm_mish(v, gn2[j], b, h, groups, none, moments, scale_shift)
-        z += v
-    out = np.dot(z, w_out)
+        _group_norm_mish(v, gn2[j], b, h, groups, none, moments, scale_shift, z, True)  # z += block(z)
     eps = np.empty_like(x)
     for i in range(b):
         for t in range(h):
+            r = i * size + pad + t
             for d in range(2):
-                eps[i, t, d] = out[i * size + pad + t, d] + b_out[d]
+                total = b_out[d]
+                for ch in range(c):
+                    total += zf[r * c + ch] * w_out[ch, d]
+                eps[i, t, d] = total
     return eps
 
 

@@ -3,6 +3,9 @@ intrinsics (LLVM IR), for the two places where numba's auto-vectoriser falls sho
 
 - :func:`as_float32`: an int32 bit pattern read as a float32 (``2^k`` from its exponent bits),
   so that a written-out exponential stays one vectorisable expression.
+- :func:`affine_mish`: GroupNorm's per-channel affine, Mish, the step embedding and (optionally)
+  the residual sum for 16 consecutive values at once (the auto-vectorised loop runs 8 lanes and
+  re-checks aliasing every 16 values).
 - :func:`conv_rows`: ``rows`` output rows of a 1-D convolution over a channels-last layout, 16
   output channels at a time, held in vector registers for the whole reduction (one broadcast
   multiply-add per input value and row). LLVM's own vectoriser either keeps such accumulators in
@@ -19,7 +22,15 @@ from numba.core import cgutils
 from numba.extending import intrinsic
 
 LANES = 16
-"""Output channels per vector in :func:`conv_rows`; layers whose width is a multiple use it."""
+"""Channels per vector in :func:`conv_rows` and :func:`affine_mish`; layers whose width is a
+multiple of it use them."""
+
+EXP_CLAMP = (-80.0, 20.0)
+EXP_LOG2E, EXP_LN2_HI, EXP_LN2_LO = 1.4426950408889634, 0.693359375, -2.12194440e-4
+EXP_POLY = (1.0, 1.0, 0.5, 1.6666666e-1, 4.1666667e-2, 8.333e-3, 1.3888e-3)
+"""exp(x) = p(r) 2^k with k = floor(x log2 e + 1/2), r = x - k ln 2 (ln 2 split in two for
+precision), p the degree-6 polynomial with these coefficients (degree 0 first); relative error
+about 3e-7 for x in EXP_CLAMP."""
 
 
 @intrinsic
@@ -93,6 +104,67 @@ def conv_rows(typingctx, z, taps, bias, out, row, pad, col, rows):
         for i, slot in enumerate(accumulators):
             target = builder.add(builder.mul(builder.add(first, ir.Constant(intp, i)), c_out), column)
             builder.store(builder.load(slot), vector_at(oa.data, target), align=4)
+        return context.get_dummy_value()
+
+    return signature, codegen
+
+
+def _vector_mish(builder, vec, y):
+    """IR for Mish over the float vector y, the same arithmetic as the scalar kernel's
+    (:data:`EXP_POLY` exponential, tanh(softplus(y)) = n / (n + 2) with n = e (e + 2))."""
+    module = builder.module
+    i32 = ir.VectorType(ir.IntType(32), vec.count)
+
+    def const(value):
+        return ir.Constant(vec, [float(value)] * vec.count)
+
+    def call(name, *args):
+        fn = cgutils.get_or_insert_function(module, ir.FunctionType(vec, [vec] * len(args)), f"llvm.{name}.v{vec.count}f32")
+        return builder.call(fn, args)
+
+    clamped = call("minnum", call("maxnum", y, const(EXP_CLAMP[0])), const(EXP_CLAMP[1]))
+    k = call("floor", call("fma", clamped, const(EXP_LOG2E), const(0.5)))
+    r = call("fma", k, const(-EXP_LN2_LO), call("fma", k, const(-EXP_LN2_HI), clamped))
+    p = const(EXP_POLY[-1])
+    for coefficient in EXP_POLY[-2::-1]:
+        p = call("fma", p, r, const(coefficient))
+    exponent = builder.shl(builder.add(builder.fptosi(k, i32), ir.Constant(i32, [127] * vec.count)),
+                           ir.Constant(i32, [23] * vec.count))
+    e = builder.fmul(p, builder.bitcast(exponent, vec))
+    n = builder.fmul(e, builder.fadd(e, const(2.0)))
+    ratio = builder.fdiv(n, builder.fadd(n, const(2.0)))
+    ratio.flags.append("fast")  # as in the fastmath scalar kernels: reciprocal estimate + Newton step, not a full divide
+    return builder.fmul(y, ratio)
+
+
+@intrinsic
+def affine_mish(typingctx, z, index, scale, shift, after, col, out, accumulate):
+    """16 consecutive values of the 1-D z from ``index``:
+    ``value = mish(z * scale[col:col+16] + shift[col:col+16]) + after[col:col+16]``, stored at the
+    same place of the 1-D ``out`` (which may be z), or added to it when ``accumulate`` (a literal
+    bool) is true; float32, contiguous, no bounds checks."""
+    if not all(isinstance(a, types.Array) and a.ndim == 1 and a.dtype == types.float32
+               for a in (z, scale, shift, after, out)):
+        return None
+    if not (isinstance(index, types.Integer) and isinstance(col, types.Integer)
+            and isinstance(accumulate, types.BooleanLiteral)):
+        return None
+    add_to_out = accumulate.literal_value
+    signature = types.void(z, index, scale, shift, after, col, out, accumulate)
+
+    def codegen(context, builder, sig, args):
+        arrays = [context.make_array(sig.args[i])(context, builder, args[i]) for i in (0, 2, 3, 4, 6)]
+        start, column = (context.cast(builder, args[i], sig.args[i], types.intp) for i in (1, 5))
+        vec = ir.VectorType(ir.FloatType(), LANES)
+        pointers = [builder.bitcast(builder.gep(a.data, [at]), vec.as_pointer())
+                    for a, at in zip(arrays, (start, column, column, column, start))]
+        value, factor, offset, added = (builder.load(ptr, align=4) for ptr in pointers[:4])
+        y = builder.call(cgutils.get_or_insert_function(builder.module, ir.FunctionType(vec, [vec] * 3),
+                                                        f"llvm.fma.v{LANES}f32"), [value, factor, offset])
+        result = builder.fadd(_vector_mish(builder, vec, y), added)
+        if add_to_out:
+            result = builder.fadd(builder.load(pointers[4], align=4), result)
+        builder.store(result, pointers[4], align=4)
         return context.get_dummy_value()
 
     return signature, codegen

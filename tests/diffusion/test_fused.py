@@ -25,14 +25,17 @@ def maps():
     return PlanningMaps(load_room("planning_map"))
 
 
-@pytest.mark.parametrize("kind", ["v1", "v3"])
-def test_fused_denoiser_matches_torch(kind):
+@pytest.mark.parametrize("kind, network", [("v1", {"width": 64}), ("v3", {"channels": 16}),
+                                           # 8 channels: the BLAS / scalar paths; 32: two vector columns;
+                                           # horizon 20: a partial block of convolution rows
+                                           ("v3", {"channels": 8, "horizon": 20}), ("v3", {"channels": 32, "horizon": 20})])
+def test_fused_denoiser_matches_torch(kind, network):
     torch.manual_seed(0)
-    net, hw = (V1(width=64), (60, 100)) if kind == "v1" else (V3(channels=16), (64, 64))
+    net, hw = (V1(**network), (60, 100)) if kind == "v1" else (V3(**network), (64, 64))
     net.eval()
     sampler = FusedSampler(net)
     m = torch.rand(3, *hw)
-    x = torch.randn(5, 32, 2).clamp(-1, 1)
+    x = torch.randn(5, net.horizon, 2).clamp(-1, 1)
     with torch.inference_mode():
         cond = net.condition(START.expand(5, 2), GOAL.expand(5, 2), m[None].expand(5, -1, -1, -1), n_steps=64)
         for k in (0, 17, 63):

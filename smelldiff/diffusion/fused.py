@@ -24,7 +24,7 @@ from smelldiff.diffusion.blocks import ResidualMLPBlock, ResidualTemporalBlock
 from smelldiff.diffusion.guidance import ClearanceGuidance
 from smelldiff.diffusion.models import V1, V3
 from smelldiff.diffusion.schedule import DDPMSchedule
-from smelldiff.diffusion.simd import EXP_CLAMP, EXP_LN2_HI, EXP_LN2_LO, EXP_LOG2E, EXP_POLY, LANES, affine_mish, as_float32, conv_rows
+from smelldiff.diffusion.simd import EXP_CLAMP, EXP_LN2_HI, EXP_LN2_LO, EXP_LOG2E, EXP_POLY, LANES, affine_mish, as_float32, channel_moments, conv_rows
 
 F32 = np.float32
 _BLAS = ThreadpoolController()
@@ -207,10 +207,11 @@ def _conv1d(z, taps, bias, b, h, product, out):
 @_kernel
 def _group_norm_mish(z, affine, b, h, groups, shift_after, moments, scale_shift, out, accumulate):
     """GroupNorm of the padded z (B S, C) over (C / groups channels x H waypoints) per sample (eps
-    1e-5, statistics in float64), the per-channel affine (2, C), Mish, plus ``shift_after`` (C,)
-    (the block's step embedding, zeros for none), into the waypoint rows of ``out`` (B S, C; may
-    be z), or added to them when ``accumulate`` (a literal bool: the residual sum). Padding rows
-    are not touched. ``moments`` (2, C) float64 and ``scale_shift`` (2, C) float32 are scratch."""
+    1e-5; per-channel sums over the waypoints in float32, as torch's CPU kernel, the rest in
+    float64), the per-channel affine (2, C), Mish, plus ``shift_after`` (C,) (the block's step
+    embedding, zeros for none), into the waypoint rows of ``out`` (B S, C; may be z), or added to
+    them when ``accumulate`` (a literal bool: the residual sum). Padding rows are not touched.
+    ``moments`` and ``scale_shift`` (2, C) float32 are scratch."""
     literally(accumulate)
     c = z.shape[1]
     c_per = c // groups
@@ -221,16 +222,19 @@ def _group_norm_mish(z, affine, b, h, groups, shift_after, moments, scale_shift,
     scale, shift = scale_shift[0], scale_shift[1]
     for i in range(b):
         begin = (i * (h + 2 * pad) + pad) * c
-        block = flat[begin:begin + n]  # the H waypoint rows (a slice: the sums below vectorise over it)
-        total[:] = 0.0
-        square[:] = 0.0
-        for t in range(h):
-            for ch in range(c):
-                v = block[t * c + ch]
-                total[ch] += v
-                square[ch] += v * v
+        if c % LANES == 0:
+            channel_moments(flat, begin, h, moments)
+        else:
+            block = flat[begin:begin + n]  # the H waypoint rows (a slice: the sums below vectorise over it)
+            total[:] = 0.0
+            square[:] = 0.0
+            for t in range(h):
+                for ch in range(c):
+                    v = block[t * c + ch]
+                    total[ch] += v
+                    square[ch] += v * v
         for g in range(groups):
-            s1, s2 = 0.0, 0.0
+            s1, s2 = 0.0, 0.0  # float64 from here on
             for ch in range(g * c_per, (g + 1) * c_per):
                 s1 += total[ch]
                 s2 += square[ch]
@@ -258,7 +262,7 @@ def _v3_workspace(b, h, c, kernel):
     rows = b * (h + 2 * (kernel // 2))
     f32 = np.float32
     return (np.zeros((rows, 3), f32), np.zeros((rows, c), f32), np.zeros((rows - 2 * (kernel // 2), c), f32),
-            np.zeros((rows, c), f32), np.zeros((rows, c), f32), np.zeros((2, c)), np.zeros((2, c), f32))
+            np.zeros((rows, c), f32), np.zeros((rows, c), f32), np.zeros((2, c), f32), np.zeros((2, c), f32))
 
 
 @_kernel

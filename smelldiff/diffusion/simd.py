@@ -6,6 +6,8 @@ intrinsics (LLVM IR), for the two places where numba's auto-vectoriser falls sho
 - :func:`affine_mish`: GroupNorm's per-channel affine, Mish, the step embedding and (optionally)
   the residual sum for 16 consecutive values at once (the auto-vectorised loop runs 8 lanes and
   re-checks aliasing every 16 values).
+- :func:`channel_moments`: per-channel sums and sums of squares over a run of rows (GroupNorm's
+  statistics), 16 channels in registers.
 - :func:`conv_rows`: ``rows`` output rows of a 1-D convolution over a channels-last layout, 16
   output channels at a time, held in vector registers for the whole reduction (one broadcast
   multiply-add per input value and row). LLVM's own vectoriser either keeps such accumulators in
@@ -165,6 +167,48 @@ def affine_mish(typingctx, z, index, scale, shift, after, col, out, accumulate):
         if add_to_out:
             result = builder.fadd(builder.load(pointers[4], align=4), result)
         builder.store(result, pointers[4], align=4)
+        return context.get_dummy_value()
+
+    return signature, codegen
+
+
+@intrinsic
+def channel_moments(typingctx, z, begin, rows, moments):
+    """Per-channel sum and sum of squares of the ``rows`` rows of C values that start at flat index
+    ``begin`` of the 1-D z (C = moments.shape[1], a multiple of 16) into ``moments`` (2, C):
+    float32 accumulation over the rows (a few tens here), no bounds checks."""
+    if not (isinstance(z, types.Array) and z.ndim == 1 and z.dtype == types.float32 and isinstance(moments, types.Array)
+            and moments.ndim == 2 and moments.dtype == types.float32 and moments.layout == "C"):
+        return None
+    if not (isinstance(begin, types.Integer) and isinstance(rows, types.Integer)):
+        return None
+    signature = types.void(z, begin, rows, moments)
+
+    def codegen(context, builder, sig, args):
+        za, ma = context.make_array(sig.args[0])(context, builder, args[0]), context.make_array(sig.args[3])(
+            context, builder, args[3])
+        first, n_rows = (context.cast(builder, args[i], sig.args[i], types.intp) for i in (1, 2))
+        intp = context.get_value_type(types.intp)
+        vec = ir.VectorType(ir.FloatType(), LANES)
+        c = cgutils.unpack_tuple(builder, ma.shape)[1]
+        fma = cgutils.get_or_insert_function(builder.module, ir.FunctionType(vec, [vec] * 3), f"llvm.fma.v{LANES}f32")
+
+        def vector_at(data, index):
+            return builder.bitcast(builder.gep(data, [index]), vec.as_pointer())
+
+        n_cols = builder.sdiv(c, ir.Constant(intp, LANES))
+        with cgutils.for_range(builder, n_cols) as columns:
+            col = builder.mul(columns.index, ir.Constant(intp, LANES))
+            total, square = cgutils.alloca_once(builder, vec), cgutils.alloca_once(builder, vec)
+            builder.store(ir.Constant(vec, [0.0] * LANES), total)
+            builder.store(ir.Constant(vec, [0.0] * LANES), square)
+            with cgutils.for_range(builder, n_rows) as loop:
+                value = builder.load(vector_at(za.data, builder.add(builder.add(first, builder.mul(loop.index, c)), col)),
+                                     align=4)
+                builder.store(builder.fadd(builder.load(total), value), total)
+                builder.store(builder.call(fma, [value, value, builder.load(square)]), square)
+            builder.store(builder.load(total), vector_at(ma.data, col), align=4)
+            builder.store(builder.load(square), vector_at(ma.data, builder.add(c, col)), align=4)
         return context.get_dummy_value()
 
     return signature, codegen

@@ -207,7 +207,7 @@ def _conv1d(z, taps, bias, b, h, product, out):
 @_kernel
 def _group_norm_mish(z, affine, b, h, groups, shift_after, moments, scale_shift, out, accumulate):
     """GroupNorm of the padded z (B S, C) over (C / groups channels x H waypoints) per sample (eps
-    1e-5; per-channel sums over the waypoints in float32, as torch's CPU kernel, the rest in
+    1e-5; per-channel sums over the H waypoints in float32, the group statistics in
     float64), the per-channel affine (2, C), Mish, plus ``shift_after`` (C,) (the block's step
     embedding, zeros for none), into the waypoint rows of ``out`` (B S, C; may be z), or added to
     them when ``accumulate`` (a literal bool: the residual sum). Padding rows are not touched.

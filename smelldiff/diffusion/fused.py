@@ -90,37 +90,35 @@ def _layer_norm(h, weight, bias, shift):
 
 
 @_kernel
-def _bilinear(fields, xn, yn, out, row):
-    """grid_sample(fields (F, ny, nx), align_corners=False, padding border) at normalised (xn, yn)
-    into out[row, :F]: one set of weights for all fields."""
+def _bilinear3(fields, xn, yn):
+    """grid_sample(fields (3, ny, nx), align_corners=False, padding border) at normalised (xn, yn):
+    the three values, with one set of weights for all fields."""
     ny, nx = fields.shape[1], fields.shape[2]
     ix = min(max(((xn + 1.0) * nx - 1.0) * 0.5, 0.0), nx - 1.0)
     iy = min(max(((yn + 1.0) * ny - 1.0) * 0.5, 0.0), ny - 1.0)
-    x0, y0 = int(np.floor(ix)), int(np.floor(iy))
+    x0, y0 = int(ix), int(iy)  # ix, iy >= 0: truncation is the floor
     wx, wy = ix - x0, iy - y0
     x1, y1 = min(x0 + 1, nx - 1), min(y0 + 1, ny - 1)
-    for f in range(fields.shape[0]):
-        field = fields[f]
-        out[row, f] = ((1 - wy) * ((1 - wx) * field[y0, x0] + wx * field[y0, x1])
-                       + wy * ((1 - wx) * field[y1, x0] + wx * field[y1, x1]))
+    w00, w01, w10, w11 = (1 - wy) * (1 - wx), (1 - wy) * wx, wy * (1 - wx), wy * wx
+    return (w00 * fields[0, y0, x0] + w01 * fields[0, y0, x1] + w10 * fields[0, y1, x0] + w11 * fields[0, y1, x1],
+            w00 * fields[1, y0, x0] + w01 * fields[1, y0, x1] + w10 * fields[1, y1, x0] + w11 * fields[1, y1, x1],
+            w00 * fields[2, y0, x0] + w01 * fields[2, y0, x1] + w10 * fields[2, y1, x0] + w11 * fields[2, y1, x1])
 
 
 @_kernel
 def _advance(x, eps, coef, noise, fields, guide, start, goal):
     """One step in place: x0 estimate (clipped), mean = p x0 + q x, clearance guidance, scheduled
     noise, endpoint inpainting. coef = (sqrt a, sqrt(1 - a), p, q, std); guide = (scale, activation,
-    2 / extent_x, 2 / extent_y), scale 0 = off."""
+    2 / extent_x, 2 / extent_y), scale 0 = off; fields [D, dD/dx, dD/dy] (3, ny, nx)."""
     sqrt_a, sqrt_1m_a, p, q, std = coef[0], coef[1], coef[2], coef[3], coef[4]
     b, h = x.shape[0], x.shape[1]
-    read = np.empty((1, 3), dtype=fields.dtype)
     for i in range(b):
         for k in range(h):
             for d in range(2):
                 x0 = min(max((x[i, k, d] - sqrt_1m_a * eps[i, k, d]) / sqrt_a, -1.0), 1.0)
                 x[i, k, d] = p * x0 + q * x[i, k, d]
             if guide[0] != 0.0:
-                _bilinear(fields, x[i, k, 0], x[i, k, 1], read, 0)
-                clearance, gx, gy = read[0, 0], read[0, 1], read[0, 2]
+                clearance, gx, gy = _bilinear3(fields, x[i, k, 0], x[i, k, 1])
                 norm = max(np.sqrt(gx * gx + gy * gy), 1e-12)
                 step = min(guide[0] * norm, max(guide[1] - clearance, 0.0)) / norm
                 x[i, k, 0] += step * gx * guide[2]
@@ -128,8 +126,9 @@ def _advance(x, eps, coef, noise, fields, guide, start, goal):
             if std != 0.0:
                 for d in range(2):
                     x[i, k, d] += std * noise[i, k, d]
-        x[i, 0] = start
-        x[i, h - 1] = goal
+        for d in range(2):
+            x[i, 0, d] = start[d]
+            x[i, h - 1, d] = goal[d]
 
 
 @_kernel
@@ -257,11 +256,11 @@ def _group_norm_mish(z, affine, b, h, groups, shift_after, moments, scale_shift,
 
 @_kernel
 def _v3_workspace(b, h, c, kernel):
-    """Buffers for :func:`_v3_eps`: map reads, activations z / u / v (padded rows, zeros), the
+    """Buffers for :func:`_v3_eps`: activations z / u / v (padded rows, zeros), the
     per-tap product of the BLAS convolution and the GroupNorm scratch."""
     rows = b * (h + 2 * (kernel // 2))
     f32 = np.float32
-    return (np.zeros((rows, 3), f32), np.zeros((rows, c), f32), np.zeros((rows - 2 * (kernel // 2), c), f32),
+    return (np.zeros((rows, c), f32), np.zeros((rows - 2 * (kernel // 2), c), f32),
             np.zeros((rows, c), f32), np.zeros((rows, c), f32), np.zeros((2, c), f32), np.zeros((2, c), f32))
 
 
@@ -270,7 +269,7 @@ def _v3_eps(x, k, maps, ends, w_in, b_in, conv1, cb1, gn1, conv2, cb2, gn2, tabl
             kernel, groups, work):
     """V3's noise prediction at step index k for x (B, H, 2) -> (B, H, 2); maps (3, my, mx);
     w_in (9, C), conv taps (blocks, kernel C, C), w_out (C, 2); ``work`` from :func:`_v3_workspace`."""
-    feats, z, product, u, v, moments, scale_shift = work
+    z, product, u, v, moments, scale_shift = work
     b, h = x.shape[0], x.shape[1]
     c = z.shape[1]
     pad = kernel // 2
@@ -282,10 +281,10 @@ def _v3_eps(x, k, maps, ends, w_in, b_in, conv1, cb1, gn1, conv2, cb2, gn2, tabl
     for i in range(b):
         for t in range(h):
             r = i * size + pad + t  # flat indices, not row views: a view per waypoint costs more than the work
-            _bilinear(maps, x[i, t, 0], x[i, t, 1], feats, r)
+            f0, f1, f2 = _bilinear3(maps, x[i, t, 0], x[i, t, 1])
             for ch in range(c):
-                zf[r * c + ch] = (constant[ch] + feats[r, 0] * w_in[0, ch] + feats[r, 1] * w_in[1, ch]
-                                  + feats[r, 2] * w_in[2, ch] + x[i, t, 0] * w_in[3, ch] + x[i, t, 1] * w_in[4, ch])
+                zf[r * c + ch] = (constant[ch] + f0 * w_in[0, ch] + f1 * w_in[1, ch] + f2 * w_in[2, ch]
+                                  + x[i, t, 0] * w_in[3, ch] + x[i, t, 1] * w_in[4, ch])
     none = np.zeros(c, dtype=x.dtype)
     for j in range(tables.shape[0]):
         _conv1d(z, conv1[j], cb1[j], b, h, product, u)

@@ -14,17 +14,28 @@ to float rounding (tested).
 from __future__ import annotations
 
 import numba as nb
-from numba import literally
 import numpy as np
 import torch
 from einops import rearrange
+from numba import literally
 from threadpoolctl import ThreadpoolController
 
 from smelldiff.diffusion.blocks import ResidualMLPBlock, ResidualTemporalBlock
 from smelldiff.diffusion.guidance import ClearanceGuidance
 from smelldiff.diffusion.models import V1, V3
 from smelldiff.diffusion.schedule import DDPMSchedule
-from smelldiff.diffusion.simd import EXP_CLAMP, EXP_LN2_HI, EXP_LN2_LO, EXP_LOG2E, EXP_POLY, LANES, affine_mish, as_float32, channel_moments, conv_rows
+from smelldiff.diffusion.simd import (
+    EXP_CLAMP,
+    EXP_LN2_HI,
+    EXP_LN2_LO,
+    EXP_LOG2E,
+    EXP_POLY,
+    LANES,
+    affine_mish,
+    as_float32,
+    channel_moments,
+    conv_rows,
+)
 
 F32 = np.float32
 _BLAS = ThreadpoolController()

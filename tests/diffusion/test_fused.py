@@ -25,10 +25,10 @@ def maps():
     return PlanningMaps(load_room("planning_map"))
 
 
+# v3 with 8 channels: the BLAS / scalar paths; 32: two vector columns; horizon 20: a partial block of rows
 @pytest.mark.parametrize("kind, network", [("v1", {"width": 64}), ("v3", {"channels": 16}),
-                                           # 8 channels: the BLAS / scalar paths; 32: two vector columns;
-                                           # horizon 20: a partial block of convolution rows
-                                           ("v3", {"channels": 8, "horizon": 20}), ("v3", {"channels": 32, "horizon": 20})])
+                                           ("v3", {"channels": 8, "horizon": 20}),
+                                           ("v3", {"channels": 32, "horizon": 20})])
 def test_fused_denoiser_matches_torch(kind, network):
     torch.manual_seed(0)
     net, hw = (V1(**network), (60, 100)) if kind == "v1" else (V3(**network), (64, 64))

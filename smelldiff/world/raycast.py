@@ -43,10 +43,11 @@ def ray_box_distance(
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         t1 = (lo - o) / dvec
         t2 = (hi - o) / dvec
-    # A direction component that moves the ray less than 1e-12 m over its whole range is parallel:
-    # coordinates along it do not change in floating point, and a ray starting on a face would
-    # otherwise be counted as leaving the closed box at once.
-    parallel = np.abs(dvec) * max(max_range, 1.0) < 1e-12
+    # A direction component that leaves its coordinate unchanged in floating point over the whole
+    # range is parallel (a ray starting on a face would otherwise be counted as leaving the closed
+    # box at once); any other component, however small, gets its exact slab times.
+    with np.errstate(over="ignore"):
+        parallel = o + dvec * max(max_range, 1.0) == o
     inside_slab = (o >= lo) & (o <= hi)
     # A ray parallel to a slab either lies within it for all t or never meets it.
     t_near_axis = np.where(parallel, np.where(inside_slab, -np.inf, np.inf), np.minimum(t1, t2))

@@ -37,7 +37,8 @@ def chord(origin, direction, lo, hi, max_range):
             if not lo[a] <= origin[a] <= hi[a]:
                 return 0.0
             continue
-        ta, tb = sorted(((lo[a] - origin[a]) / direction[a], (hi[a] - origin[a]) / direction[a]))
+        with np.errstate(over="ignore"):  # a tiny component sends the far slab time to infinity
+            ta, tb = sorted(((lo[a] - origin[a]) / direction[a], (hi[a] - origin[a]) / direction[a]))
         t0, t1 = max(t0, ta), min(t1, tb)
     return max(0.0, t1 - t0)
 
@@ -59,20 +60,29 @@ def rays(draw):
 
 
 @given(rays(), st.sampled_from([3.0, 8.0]))
+# on a face with a direction component far below the float resolution of its coordinate (parallel) ...
 @example(ray=(np.array([0.0, 1.0]), np.array([1.0, -8.56395647e-200]), [(np.array([1.0, 1.0]), np.array([2.0, 2.0]))]),
-         max_range=3.0)  # starts on a face with a direction component far below float resolution
+         max_range=3.0)
+# ... and a tiny component that does move a zero coordinate into a face equally close to zero (not parallel)
+@example(ray=(np.array([0.0, 1.0]), np.array([5.91613153e-128, -1.0]), [(np.array([5.91613153e-128, 0.0]),
+                                                                          np.array([1.0, 1.0]))]), max_range=3.0)
+# a corner grazed on the way to a farther box, which the march steps over
+@example(ray=(np.array([0.0, 1.0]), np.array([0.70710678, 0.70710678]),
+              [(np.array([1.0, 3.0]), np.array([3.0, 4.0])), (np.array([1.0, 0.0]), np.array([2.0, 2.0]))]), max_range=3.0)
 @settings(max_examples=200, deadline=None)
 def test_slab_distance_equals_brute_force_march(ray, max_range):
     origin, direction, boxes = ray
     arr = np.stack([np.stack(b) for b in boxes])
     got = ray_box_distance(origin[None], direction[None], arr, max_range)[0]
     want = march(origin, direction, boxes, max_range)
-    if np.isfinite(want):
-        assert abs(got - want) < 1e-6
-    else:
-        # a march can only miss a hit whose chord through the box is shorter than its step
-        grazing = max(chord(origin, direction, lo, hi, max_range) for lo, hi in boxes) < 2e-3
-        assert np.isinf(got) or grazing
+    if got == want or abs(got - want) < 1e-6:  # the same distance, or both misses
+        return
+    # otherwise the march stepped over a contact whose chord through its box is shorter than the
+    # step (a corner or an edge grazed): the slab hit is nearer, and it is that grazing contact
+    assert got < want
+    assert any(chord(origin, direction, lo, hi, max_range) < 2e-3
+               and abs(ray_box_distance(origin[None], direction[None], np.stack([lo, hi])[None], max_range)[0] - got)
+               < 1e-6 for lo, hi in boxes)
 
 
 def test_simple_cases():

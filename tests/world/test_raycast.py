@@ -68,7 +68,8 @@ def rays(draw):
                                                                           np.array([1.0, 1.0]))]), max_range=3.0)
 # a corner grazed on the way to a farther box, which the march steps over
 @example(ray=(np.array([0.0, 1.0]), np.array([0.70710678, 0.70710678]),
-              [(np.array([1.0, 3.0]), np.array([3.0, 4.0])), (np.array([1.0, 0.0]), np.array([2.0, 2.0]))]), max_range=3.0)
+              [(np.array([1.0, 3.0]), np.array([3.0, 4.0])), (np.array([1.0, 0.0]), np.array([2.0, 2.0]))]),
+         max_range=3.0)
 @settings(max_examples=200, deadline=None)
 def test_slab_distance_equals_brute_force_march(ray, max_range):
     origin, direction, boxes = ray

@@ -3,8 +3,11 @@ guidance, endpoint inpainting) for N samples of one request in a single numba fu
 denoiser's weights exported to float32 arrays.
 
 Why it exists: at 1-10 samples the torch loop is bound by operator dispatch (about 40 operators
-a step at a few microseconds each), not by arithmetic. Here matrix products go to BLAS through
-numba's ``np.dot`` (one BLAS thread) and everything else is plain loops. The request's condition
+a step at a few microseconds each), not by arithmetic. Here V1's matrix products go to BLAS
+through numba's ``np.dot`` (one BLAS thread); V3's convolutions and GroupNorm + Mish, whose
+16 x 16 matrices are too small for BLAS to pay, run as 16-lane vector code
+(:mod:`smelldiff.diffusion.simd`) whenever the width is a multiple of 16 (BLAS per tap
+otherwise); everything else is plain loops. The request's condition
 (v1: pooled map vector and every step's block embeddings; v3: every step's block embeddings) is
 computed once in torch for the request, not once per sample. The noise is drawn beforehand from
 the same torch generator in the same order as ``sample_loop``, so both give the same samples up

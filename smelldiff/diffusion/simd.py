@@ -8,7 +8,7 @@ plain numba loop or the BLAS product it replaces, in the whole sampler).
   output channels at a time, held in vector registers for the whole reduction (one broadcast
   multiply-add per input value and row). LLVM's own vectoriser keeps such accumulators in memory
   or vectorises the reduction axis with gathers; one BLAS product per tap (16 x 16 matrices) took
-  1.6-2 times as long in the same runs.
+  about 1.6-1.7 times as long in the same runs.
 - :func:`affine_mish`: GroupNorm's per-channel affine, Mish, the step embedding and (optionally)
   the residual sum for 16 consecutive values (the auto-vectorised loop ran 8 lanes and checked
   aliasing again every 16 values).

@@ -12,11 +12,11 @@ import torch
 
 from benchmarks.common import write
 from smelldiff.data.datamodule import ProceduralDataModule
-from smelldiff.data.frame import from_normalised
+from smelldiff.eval.diffusion_planning import held_out_requests
 from smelldiff.eval.tables import markdown_table
 from smelldiff.planning.diffusion import DiffusionPlanner
 from smelldiff.world.occupancy import PlanningMaps
-from smelldiff.world.room import load_room, room_from_dict
+from smelldiff.world.room import load_room
 from smelldiff.world.segments import path_segment_validity
 
 REPEATS = 20
@@ -31,11 +31,8 @@ def main() -> None:
     torch.set_num_threads(1)
     maps = PlanningMaps(load_room("planning_map"))
     a, b = np.array([1.0, 1.0]), np.array([9.0, 5.0])
-    dm = ProceduralDataModule("data/procedural_paper", map_size=(60, 100), augment=False)
-    dm.setup()
-    slot = {int(k): i for i, k in enumerate(dm.arrays["layout_index"])}
-    size = dm.manifest["config"]["size"]
-    picks = np.random.default_rng(0).choice(len(dm.val_set), VALIDITY_REQUESTS, replace=False)
+    requests = held_out_requests(ProceduralDataModule("data/procedural_paper", map_size=(60, 100), augment=False),
+                                 VALIDITY_REQUESTS, 0)
     rows = []
     for model in ("v1", "v3"):
         for steps, backend in ((None, "fused"), (None, "torch"), (16, "fused"), (8, "fused")):
@@ -46,14 +43,9 @@ def main() -> None:
             batched = [timed(planner, maps, a, b, 10, s) for s in range(REPEATS)]
             seq = [sum(timed(planner, maps, a, b, 1, 100 * s + k) for k in range(10)) for s in range(5)]
             valid = []
-            for k in picks if backend == "fused" else []:
-                item = dm.val_set[int(k)]
-                i = slot[int(item["layout"])]
-                m = PlanningMaps.from_occupancy(room_from_dict({"name": "v", "size": size, "resolution": 0.1}),
-                                                dm.arrays["occupancy"][i])
-                raw, _ = planner.propose(m, from_normalised(item["start"].numpy(), size),
-                                         from_normalised(item["goal"].numpy(), size), samples=1, seed=int(k))
-                valid.append(path_segment_validity(m.inflated, m.grid.resolution, raw[0]).mean())
+            for q in requests if backend == "fused" else []:
+                raw, _ = planner.propose(q.maps, q.start, q.goal, samples=1, seed=q.index)
+                valid.append(path_segment_validity(q.maps.inflated, q.maps.grid.resolution, raw[0]).mean())
             rows.append({"model": model, "sampler": "DDPM-64" if steps is None else f"DDIM-{steps}", "backend": backend,
                          "one_proposal_ms": float(np.median(one)), "best_of_10_batched_ms": float(np.median(batched)),
                          "best_of_10_sequential_ms": float(np.median(seq)),

@@ -42,15 +42,20 @@ def read_npz(path: str | Path, fmt: str, version: int, keys: tuple[str, ...], er
     return header, arrays
 
 
-def read_json(path: str | Path, fmt: str, version: int, error: type[Exception], what: str) -> dict:
-    """A JSON document whose "format" and "version" keys must equal ``fmt`` and ``version``."""
+def read_json_document(path: str | Path, error: type[Exception], what: str):
+    """The parsed JSON of ``path``; ``error`` names a missing file or invalid JSON."""
     path = Path(path)
     if not path.exists():
         raise error(f"{what} file {str(path)!r} does not exist")
     try:
-        data = json.loads(path.read_text())
+        return json.loads(path.read_text())
     except (json.JSONDecodeError, UnicodeDecodeError) as err:
         raise error(f"{path}: not valid JSON ({err})") from None
+
+
+def read_json(path: str | Path, fmt: str, version: int, error: type[Exception], what: str) -> dict:
+    """A JSON document whose "format" and "version" keys must equal ``fmt`` and ``version``."""
+    data = read_json_document(path, error, what)
     if not isinstance(data, dict) or data.get("format") != fmt or data.get("version") != version:
         got = (data.get("format"), data.get("version")) if isinstance(data, dict) else (None, None)
         raise error(f"{path}: format {got[0]!r} v{got[1]} is not {fmt!r} v{version}")

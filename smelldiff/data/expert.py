@@ -22,7 +22,6 @@ from smelldiff.planning.astar import AStarPlanner, astar_grid
 from smelldiff.planning.shortcut import shortcut_path
 from smelldiff.world.layouts import procedural_room
 from smelldiff.world.occupancy import PlanningMaps
-from smelldiff.world.paths import path_length
 from smelldiff.world.segments import path_valid
 
 
@@ -143,7 +142,3 @@ def make_layout(index: int, seed: int, cfg: ExpertConfig) -> LayoutSample:
     return LayoutSample(kind, maps.occupancy, maps.inflated, conc, aux,
                         np.asarray(paths, dtype=np.float32).reshape(-1, cfg.waypoints, 2),
                         np.asarray(kinds, dtype=np.int8), dropped, skipped)
-
-
-def route_length(paths: np.ndarray) -> np.ndarray:
-    return np.array([path_length(p) for p in paths])

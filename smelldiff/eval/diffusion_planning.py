@@ -36,7 +36,6 @@ from smelldiff.planning.requests import free_pairs
 from smelldiff.world.layouts import procedural_room
 from smelldiff.world.occupancy import PlanningMaps
 from smelldiff.world.room import load_room, room_from_dict
-from smelldiff.world.segments import path_segment_validity
 
 PAPER_PLANNER = {"A*": (0.0302, 0.442, 5.76, 15.2), "gas A*": (0.0455, 0.446, 5.78, 72.3),
                  "guided diff., 1": (0.0313, 0.589, 8.00, 41.7), "guided diff., best 10": (0.0476, 0.547, 9.71, 407.7)}
@@ -147,12 +146,45 @@ def repair_stats(diff: DiffusionPlanner, maps: PlanningMaps, start, goal, seed: 
     """Deployed repair workload of one unselected proposal (the first draw of ``seed``, the
     planner's own seed when None), with the sampling time in ms as ``sample_ms``."""
     r = diff.plan(maps, start, goal, concentration, samples=1, seed=seed)
-    raw = np.asarray(r.info["raw_path"])
-    raw_valid = path_segment_validity(maps.inflated, maps.grid.resolution, raw)
+    segments = r.info["segments"]
     return {"projected": r.info["projected_waypoints"], "repaired_grid_los": r.info["repaired_segments_grid_los"],
-            "repaired_continuous": r.info["repaired_segments"], "raw_valid_segments": int(raw_valid.sum()),
-            "segments": len(raw_valid), "deployed_valid": bool(r.success and r.metrics.valid),
-            "sample_ms": r.runtime_ms}
+            "repaired_continuous": r.info["repaired_segments"],
+            "raw_valid_segments": segments - r.info["raw_invalid_segments"][r.info["selected"]],
+            "segments": segments, "deployed_valid": bool(r.success and r.metrics.valid), "sample_ms": r.runtime_ms}
+
+
+@dataclass
+class HeldOutRequest:
+    """One request of the validation split: its index there, layout, maps, endpoints (m) and the
+    layout's concentration scaled to [0, 1]."""
+
+    index: int
+    layout: int
+    maps: PlanningMaps
+    start: np.ndarray
+    goal: np.ndarray
+    concentration: np.ndarray
+
+
+def held_out_requests(dm: ProceduralDataModule, n: int, seed: int) -> list[HeldOutRequest]:
+    """``n`` requests drawn (seeded, without replacement) from ``dm``'s validation split, which
+    holds layouts never seen in training; the maps of each are built once."""
+    dm.setup()
+    arrays, config = dm.arrays, dm.manifest["config"]
+    slot = {int(k): i for i, k in enumerate(arrays["layout_index"])}
+    picks = np.random.default_rng(seed).choice(len(dm.val_set), size=min(n, len(dm.val_set)), replace=False)
+    requests = []
+    for k in picks:
+        item = dm.val_set[int(k)]
+        layout = int(item["layout"])
+        i = slot[layout]
+        room = room_from_dict({"name": f"layout_{layout}", "size": config["size"], "resolution": config["resolution"]})
+        c = arrays["concentration"][i]
+        requests.append(HeldOutRequest(int(k), layout, PlanningMaps.from_occupancy(room, arrays["occupancy"][i]),
+                                       from_normalised(item["start"].numpy(), config["size"]),
+                                       from_normalised(item["goal"].numpy(), config["size"]),
+                                       np.clip(c / max(float(c.max()), 1e-12), 0, 1)))
+    return requests
 
 
 @dataclass
@@ -166,6 +198,8 @@ class GuidanceAblationSuite:
     def run(self, out_dir):
         out_dir = Path(out_dir)
         cases, rows = [], []
+        planners = {(model, scale): DiffusionPlanner(model=model, samples=1, guidance=scale)
+                    for model in self.models for scale in self.scales}
         for kind, layout_seed in self.scenes.items():
             room = procedural_room(kind, layout_seed)
             maps = PlanningMaps(room)
@@ -173,7 +207,7 @@ class GuidanceAblationSuite:
             for model in self.models:
                 stats = {}
                 for scale in self.scales:
-                    diff = DiffusionPlanner(model=model, samples=1, guidance=scale)
+                    diff = planners[model, scale]
                     stats[scale] = [repair_stats(diff, maps, start, goal, s) for s in range(self.seeds)]
                     # timings stay out of the per-case file: same seed, same file
                     cases += [{"scene": kind, "model": model, "scale": scale, "seed": s,
@@ -215,31 +249,17 @@ class DiffusionHeldOutSuite:
 
     def run(self, out_dir):
         out_dir = Path(out_dir)
-        dm = ProceduralDataModule(**self.data, map_size=(60, 100), augment=False)
-        dm.setup()
-        arrays = dm.arrays
-        slot = {int(k): i for i, k in enumerate(arrays["layout_index"])}
-        rng = np.random.default_rng(self.seed)
-        picks = rng.choice(len(dm.val_set), size=min(self.requests, len(dm.val_set)), replace=False)
-        size = dm.manifest["config"]["size"]
+        requests = held_out_requests(ProceduralDataModule(**self.data, map_size=(60, 100), augment=False),
+                                     self.requests, self.seed)
         rows, cases = [], []
         for model in self.models:
             for scale in self.scales:
                 diff = DiffusionPlanner(model=model, samples=1, guidance=scale, seed=self.seed)
                 st = []
-                for k in picks:
-                    item = dm.val_set[int(k)]
-                    layout = int(item["layout"])
-                    i = slot[layout]
-                    room = room_from_dict({"name": f"layout_{layout}", "size": size, "resolution": 0.1})
-                    maps = PlanningMaps.from_occupancy(room, arrays["occupancy"][i])
-                    start, goal = from_normalised(item["start"].numpy(), size), from_normalised(
-                        item["goal"].numpy(), size)
-                    c = arrays["concentration"][i]
-                    diff_c = np.clip(c / max(float(c.max()), 1e-12), 0, 1)
-                    x = repair_stats(diff, maps, start, goal, concentration=diff_c)
+                for q in requests:
+                    x = repair_stats(diff, q.maps, q.start, q.goal, concentration=q.concentration)
                     st.append(x)
-                    cases.append({"model": model, "scale": scale, "request": int(k), "layout": layout,
+                    cases.append({"model": model, "scale": scale, "request": q.index, "layout": q.layout,
                                   "raw_valid_segments": x["raw_valid_segments"],
                                   "raw_valid_route": x["raw_valid_segments"] == x["segments"],
                                   **{key: x[key] for key in ("projected", "repaired_continuous", "repaired_grid_los",
@@ -255,7 +275,7 @@ class DiffusionHeldOutSuite:
                                  [x["repaired_grid_los"] / x["segments"] for x in st])),
                              "projected waypoints": pm([x["projected"] for x in st]),
                              "deployed valid": f"{sum(x['deployed_valid'] for x in st)}/{n}"})
-        write_table(out_dir, rows, list(rows[0]), f"{len(picks)} held-out requests (validation layouts never seen in "
-                    "training): raw validity, repair workload and deployed validity.", "tab:heldout")
+        write_table(out_dir, rows, list(rows[0]), f"{len(requests)} held-out requests (validation layouts never seen "
+                    "in training): raw validity, repair workload and deployed validity.", "tab:heldout")
         write_csv(out_dir / "per_case.csv", cases)
         return {"rows": rows}

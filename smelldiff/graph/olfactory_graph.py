@@ -19,6 +19,7 @@ from smelldiff.graph.encoders import TextEncoder
 from smelldiff.graph.grounding import AIR, Scorer, language_config, named_gases
 from smelldiff.mapping.estimators import SourceEstimate
 from smelldiff.mapping.zones import Zone
+from smelldiff.npz_files import read_json_document
 from smelldiff.world.room import Room
 
 GRAPH_SCHEMA = "smelldiff.olfactory_graph"
@@ -149,12 +150,7 @@ def _require(cond: bool, path, msg: str) -> None:
 def load_graph(path: str | Path) -> OlfactoryGraph:
     """Read and validate a graph JSON; :class:`GraphFileError` names the file and the problem."""
     path = Path(path)
-    if not path.exists():
-        raise GraphFileError(f"graph file {str(path)!r} does not exist")
-    try:
-        data = json.loads(path.read_text())
-    except (json.JSONDecodeError, UnicodeDecodeError) as err:
-        raise GraphFileError(f"{path}: not valid JSON ({err})") from None
+    data = read_json_document(path, GraphFileError, "graph")
     _require(isinstance(data, dict) and data.get("schema") == GRAPH_SCHEMA, path, f"not a {GRAPH_SCHEMA} file")
     _require(data.get("version") == GRAPH_VERSION, path,
              f"schema version {data.get('version')} is not supported ({GRAPH_VERSION})")

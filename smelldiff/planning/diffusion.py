@@ -123,10 +123,12 @@ class DiffusionPlanner:
         old = torch.get_num_threads()
         if self.threads:
             torch.set_num_threads(self.threads)
-        t0 = time.perf_counter()
-        x = self._sample(s, g, m, n, gen, guide)
-        ms = (time.perf_counter() - t0) * 1e3
-        torch.set_num_threads(old)
+        try:
+            t0 = time.perf_counter()
+            x = self._sample(s, g, m, n, gen, guide)
+            ms = (time.perf_counter() - t0) * 1e3
+        finally:
+            torch.set_num_threads(old)
         return from_normalised(x.numpy(), extent), ms
 
     def select(self, proposals: np.ndarray, maps: PlanningMaps, evaluator: PathEvaluator) -> tuple[int, dict]:

@@ -16,7 +16,10 @@ plain numba loop or the BLAS product it replaces, in the whole sampler).
   statistics), 16 channels in registers.
 
 ``<16 x float>`` is lowered to one AVX-512 register, two AVX2 ones or four SSE ones, whichever the
-CPU has. numba's on-disk cache keys a kernel on its own source file, not on the intrinsics it
+CPU has. Every multiply that feeds an add, and every running sum, is an explicit ``llvm.fma``: a
+plain ``fmul``/``fadd`` pair here was fused (or a sum chain reordered) differently by the kernel
+compiled in the running process and the same kernel loaded from numba's cache, so the first run
+after a compile gave results a rounding apart from every later one. numba's on-disk cache keys a kernel on its own source file, not on the intrinsics it
 inlines: after editing this file, delete ``smelldiff/diffusion/__pycache__``.
 """
 
@@ -144,9 +147,9 @@ def conv_rows(typingctx, z, taps, bias, out, row, pad, col, rows):
     return types.void(z, taps, bias, out, row, pad, col, rows), codegen
 
 
-def _vector_mish(builder, y):
-    """IR for Mish over the 16-float vector y, the scalar kernels' arithmetic (:data:`EXP_POLY`
-    exponential; tanh(softplus(y)) = n / (n + 2) with n = e (e + 2))."""
+def _vector_mish_add(builder, y, added):
+    """IR for Mish over the 16-float vector y plus ``added``, the scalar kernels' arithmetic
+    (:data:`EXP_POLY` exponential; tanh(softplus(y)) = n / (n + 2) with n = e (e + 2))."""
     clamped = _llvm(builder, "minnum", _llvm(builder, "maxnum", y, _splat(EXP_CLAMP[0])), _splat(EXP_CLAMP[1]))
     k = _llvm(builder, "floor", _llvm(builder, "fma", clamped, _splat(EXP_LOG2E), _splat(0.5)))
     r = _llvm(builder, "fma", k, _splat(-EXP_LN2_LO), _llvm(builder, "fma", k, _splat(-EXP_LN2_HI), clamped))
@@ -154,13 +157,14 @@ def _vector_mish(builder, y):
     for coefficient in EXP_POLY[-2::-1]:
         p = _llvm(builder, "fma", p, r, _splat(coefficient))
     ints = ir.VectorType(_I32, LANES)
-    exponent = builder.shl(builder.add(builder.fptosi(k, ints), ir.Constant(ints, [127] * LANES)),
-                           ir.Constant(ints, [23] * LANES))
-    e = builder.fmul(p, builder.bitcast(exponent, _VEC))
-    n = builder.fmul(e, builder.fadd(e, _splat(2.0)))
-    ratio = builder.fdiv(n, builder.fadd(n, _splat(2.0)))
+    exponent = builder.bitcast(builder.shl(builder.add(builder.fptosi(k, ints), ir.Constant(ints, [127] * LANES)),
+                                           ir.Constant(ints, [23] * LANES)), _VEC)
+    e = builder.fmul(p, exponent)
+    e_plus_2 = _llvm(builder, "fma", p, exponent, _splat(2.0))
+    n = builder.fmul(e, e_plus_2)
+    ratio = builder.fdiv(n, _llvm(builder, "fma", e, e_plus_2, _splat(2.0)))
     ratio.flags.append("fast")  # as in the fastmath scalar kernels: a reciprocal estimate and a Newton step
-    return builder.fmul(y, ratio)
+    return _llvm(builder, "fma", y, ratio, added)
 
 
 @intrinsic
@@ -178,7 +182,7 @@ def affine_mish(typingctx, z, index, scale, shift, after, col, out, accumulate):
         za, start, sa, ha, aa, column, oa, _ = _unpack(context, builder, sig, args)
         value, factor, offset, added = (builder.load(_at(builder, a.data, at), align=4)
                                         for a, at in ((za, start), (sa, column), (ha, column), (aa, column)))
-        result = builder.fadd(_vector_mish(builder, _llvm(builder, "fma", value, factor, offset)), added)
+        result = _vector_mish_add(builder, _llvm(builder, "fma", value, factor, offset), added)
         target = _at(builder, oa.data, start)
         if add_to_out:
             result = builder.fadd(builder.load(target, align=4), result)
@@ -209,7 +213,7 @@ def channel_moments(typingctx, z, begin, rows, moments):
             with cgutils.for_range(builder, n_rows) as loop:
                 at = builder.add(builder.add(first, builder.mul(loop.index, c)), col)
                 value = builder.load(_at(builder, za.data, at), align=4)
-                builder.store(builder.fadd(builder.load(total), value), total)
+                builder.store(_llvm(builder, "fma", value, _splat(1.0), builder.load(total)), total)
                 builder.store(_llvm(builder, "fma", value, value, builder.load(square)), square)
             builder.store(builder.load(total), _at(builder, ma.data, col), align=4)
             builder.store(builder.load(square), _at(builder, ma.data, builder.add(c, col)), align=4)

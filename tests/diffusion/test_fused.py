@@ -4,6 +4,11 @@ With random weights and random maps a 64-step loop is chaotic (float rounding gr
 step), so the parts are compared tightly on random small denoisers, and whole loops on the
 released checkpoints, where sampling is well conditioned."""
 
+import os
+import subprocess
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 import torch
@@ -75,3 +80,23 @@ def test_fused_loop_matches_torch_on_released_checkpoints(model, maps):
 def test_fused_rejects_other_networks():
     with pytest.raises(TypeError, match="V1 and V3"):
         FusedSampler(torch.nn.Linear(2, 2))
+
+
+_DENOISE_ONCE = """
+import sys, torch
+from smelldiff.diffusion.fused import FusedSampler
+from smelldiff.diffusion.models import V3
+torch.manual_seed(0)
+net = V3(channels=16).eval()
+x = torch.randn(4, 32, 2).clamp(-1, 1).numpy()
+out = FusedSampler(net).denoise(x, 17, torch.tensor([-0.8, -0.6]), torch.tensor([0.8, 0.6]), torch.rand(3, 64, 64))
+sys.stdout.write(out.tobytes().hex())
+"""
+
+
+def test_fused_kernels_compiled_and_cached_give_identical_results(tmp_path):
+    # the first process compiles the kernels into an empty numba cache, the second loads them from it
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}
+    runs = [subprocess.run([sys.executable, "-c", _DENOISE_ONCE], env=env, capture_output=True, text=True, check=True,
+                           cwd=Path(__file__).resolve().parents[2]).stdout for _ in range(2)]
+    assert runs[0] and runs[0] == runs[1]

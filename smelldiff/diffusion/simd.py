@@ -16,11 +16,13 @@ plain numba loop or the BLAS product it replaces, in the whole sampler).
   statistics), 16 channels in registers.
 
 ``<16 x float>`` is lowered to one AVX-512 register, two AVX2 ones or four SSE ones, whichever the
-CPU has. Every multiply that feeds an add, and every running sum, is an explicit ``llvm.fma``: a
-plain ``fmul``/``fadd`` pair here was fused (or a sum chain reordered) differently by the kernel
-compiled in the running process and the same kernel loaded from numba's cache, so the first run
-after a compile gave results a rounding apart from every later one. numba's on-disk cache keys a kernel on its own source file, not on the intrinsics it
-inlines: after editing this file, delete ``smelldiff/diffusion/__pycache__``.
+CPU has. Every running sum, and every multiply that feeds an add, is an explicit ``llvm.fma``:
+with a plain ``fadd`` running sum in :func:`channel_moments`, the kernel compiled in the running
+process and the same kernel loaded from numba's cache differed by a rounding (so the first run
+after a compile gave other results than every later one); the fma form is the same in both, and
+the other multiply-add pairs were written the same way so that nothing is left for the compiler
+to fuse one way or the other. numba's on-disk cache keys a kernel on its own source file, not on
+the intrinsics it inlines: after editing this file, delete ``smelldiff/diffusion/__pycache__``.
 """
 
 from __future__ import annotations

@@ -94,7 +94,10 @@ def generate(out_dir: str | Path, n_layouts: int, seed: int, expert: dict, shard
 
 @hydra.main(version_base="1.3", config_path="../conf", config_name="generate")
 def main(cfg: DictConfig) -> dict:
-    d = OmegaConf.to_container(cfg.data, resolve=True)
+    # only the generation keys: the data config's loader keys (map_size) refer to a model group
+    # that generation does not compose
+    d = {k: OmegaConf.to_container(cfg.data[k], resolve=True) if OmegaConf.is_config(cfg.data[k]) else cfg.data[k]
+         for k in ("out_dir", "n_layouts", "seed", "expert", "shard_size", "workers")}
     manifest = generate(d["out_dir"], d["n_layouts"], d["seed"], d["expert"], d["shard_size"], d["workers"])
     print(json.dumps({"out_dir": d["out_dir"], **manifest["counts"], "dataset_hash": manifest["dataset_hash"],
                       "generation_s": round(manifest["generation_s"], 2)}))

@@ -1,8 +1,12 @@
 import json
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
 import torch
+import yaml
 
 from smelldiff.data.datamodule import ProceduralDataModule, adapt_concentration, split_layouts
 from smelldiff.data.expert import ExpertConfig, make_layout, resample_route
@@ -114,3 +118,16 @@ def test_frame_and_adapter():
     train, val = split_layouts(np.arange(10), 0.2, 0)
     assert len(val) == 2 and not set(train) & set(val)
     assert json.dumps(Grid(0.1, (2, 2)).shape)
+
+
+def test_generate_command_composes_the_data_config(tmp_path):
+    # the documented entry point, on the committed tiny config cut to two layouts
+    out = tmp_path / "cli"
+    subprocess.run([sys.executable, "-m", "smelldiff.data.generate", "data=procedural_tiny", f"data.out_dir={out}",
+                    "data.n_layouts=2", f"hydra.run.dir={tmp_path / 'run'}"], check=True, capture_output=True,
+                   cwd=Path(__file__).resolve().parents[2])
+    manifest = json.loads((out / "manifest.json").read_text())
+    expert = yaml.safe_load((Path(__file__).resolve().parents[2] / "conf/data/procedural_tiny.yaml").read_text())
+    direct = generate(tmp_path / "api", n_layouts=2, seed=expert["seed"], expert=expert["expert"],
+                      shard_size=expert["shard_size"], workers=1, progress=False)
+    assert manifest["counts"]["layouts"] == 2 and manifest["dataset_hash"] == direct["dataset_hash"]

@@ -11,7 +11,7 @@ import numpy as np
 import torch
 
 from benchmarks.common import write
-from smelldiff.data.datamodule import ProceduralDataModule
+from smelldiff.diffusion.datamodule import ProceduralDataModule
 from smelldiff.eval.diffusion_planning import held_out_requests
 from smelldiff.eval.tables import markdown_table
 from smelldiff.planning.diffusion import DiffusionPlanner

@@ -11,13 +11,16 @@ import lightning as L
 import torch
 from omegaconf import DictConfig, OmegaConf
 
+from smelldiff.diffusion.inputs import PAPER_INPUTS
+
 
 class TrainConfigError(ValueError):
     """A train config that names no model or no data."""
 
 
 def _history(trainer) -> dict:
-    """Per-epoch validation metrics recorded by the CSV logger (if any)."""
+    """Validation and per-epoch training metrics recorded by the CSV logger (if any), as
+    [training step, value] pairs."""
     logger = trainer.logger
     path = Path(getattr(logger, "log_dir", "") or "") / "metrics.csv"
     if not path.exists():
@@ -29,7 +32,7 @@ def _history(trainer) -> dict:
         for row in csv.DictReader(fh):
             for key in ("val/loss", "val/raw_segment_validity", "train/loss_epoch"):
                 if row.get(key):
-                    out.setdefault(key, []).append([int(row["epoch"]), float(row[key])])
+                    out.setdefault(key, []).append([int(row["step"]), float(row[key])])
     return out
 
 
@@ -59,7 +62,8 @@ def train(cfg: DictConfig) -> dict:
 
         m = cfg.model
         meta = {"diffusion_steps": int(m.n_steps), "beta_start": float(m.beta_start), "beta_end": float(m.beta_end),
-                "map_size": list(m.map_size), "training_steps": int(trainer.global_step),
+                "map_size": list(m.map_size),
+                "map_inputs": list(m.get("map_inputs") or PAPER_INPUTS), "training_steps": int(trainer.global_step),
                 "epochs": int(trainer.current_epoch), **datamodule.counts(), "seed": int(cfg.seed),
                 "training_time_s": seconds,
                 "hardware": {"machine": platform.machine(), "processor": platform.processor() or platform.machine(),

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from smelldiff.dispersion.domain import FREE, OUTLET
-from smelldiff.dispersion.mean_field import MeanFieldSolver
+from smelldiff.dispersion.mean_field import MeanFieldSolver, SingularFieldError
 from smelldiff.planning.astar import AStarPlanner, astar_grid
 from smelldiff.planning.shortcut import shortcut_path
 from smelldiff.world.layouts import procedural_room
@@ -80,15 +80,23 @@ def resample_route(path: np.ndarray, n: int) -> np.ndarray:
     return np.vstack(points + [path[-1:]])
 
 
-def gas_channel(maps: PlanningMaps, rng: np.random.Generator, cfg: ExpertConfig) -> np.ndarray:
-    """Steady 2-D mean-field concentration from one random free source in uniform wind."""
+def gas_channel(maps: PlanningMaps, rng: np.random.Generator, cfg: ExpertConfig, attempts: int = 8) -> np.ndarray:
+    """Steady 2-D mean-field concentration from one random free source in uniform wind. Uniform
+    wind is not divergence-free next to obstacles; when it blows into a dead end so hard that the
+    operator is singular, another wind is drawn (from the same generator, so deterministic)."""
     kind = np.where(maps.occupancy, 1, FREE).astype(np.int8)
     kind[0, :] = kind[-1, :] = kind[:, 0] = kind[:, -1] = OUTLET  # open boundaries
-    angle = rng.uniform(0, 2 * np.pi)
-    speed = rng.uniform(*cfg.wind_speed)
-    wind = np.zeros(maps.grid.shape + (2,))
-    wind[kind == FREE] = speed * np.array([np.cos(angle), np.sin(angle)])
-    solver = MeanFieldSolver(maps.grid, kind, wind, cfg.diffusivity)
+    for attempt in range(attempts):
+        angle = rng.uniform(0, 2 * np.pi)
+        speed = rng.uniform(*cfg.wind_speed)
+        wind = np.zeros(maps.grid.shape + (2,))
+        wind[kind == FREE] = speed * np.array([np.cos(angle), np.sin(angle)])
+        try:
+            solver = MeanFieldSolver(maps.grid, kind, wind, cfg.diffusivity)
+            break
+        except SingularFieldError:
+            if attempt == attempts - 1:
+                raise
     free = np.argwhere(~maps.inflated & (solver.kind == FREE))  # robot-reachable and open to the boundary
     if len(free) == 0:
         return np.zeros(maps.grid.shape, dtype=np.float32)

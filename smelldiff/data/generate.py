@@ -58,6 +58,12 @@ def _shard_job(args) -> dict:
             "content_sha256": content_hash(arrays), **counts}
 
 
+def dataset_key(n_layouts: int, seed: int, expert: dict, shard_size: int) -> str:
+    """The key a data set made from these generation settings carries in its manifest."""
+    cfg = ExpertConfig(**{k: tuple(v) if isinstance(v, list) else v for k, v in expert.items()})
+    return config_key(asdict(cfg), seed, n_layouts, shard_size, DATA_VERSION)
+
+
 def generate(out_dir: str | Path, n_layouts: int, seed: int, expert: dict, shard_size: int = 25,
              workers: int = 2, progress: bool = True) -> dict:
     """Make (or resume) the data set in ``out_dir``; return the manifest."""
@@ -67,7 +73,7 @@ def generate(out_dir: str | Path, n_layouts: int, seed: int, expert: dict, shard
     folder = Path(out_dir)
     folder.mkdir(parents=True, exist_ok=True)
     cfg_dict = asdict(cfg)
-    key = config_key(cfg_dict, seed, n_layouts, shard_size, DATA_VERSION)
+    key = dataset_key(n_layouts, seed, expert, shard_size)
     jobs = [(str(folder), s, lo, min(lo + shard_size, n_layouts), seed, cfg_dict, key)
             for s, lo in enumerate(range(0, n_layouts, shard_size))]
     t0 = time.perf_counter()

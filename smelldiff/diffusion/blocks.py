@@ -57,3 +57,19 @@ class ResidualTemporalBlock(nn.Module):
         """``projected`` = ``self.emb(e)`` when the caller has it precomputed (sampling)."""
         h = self.block1(x) + (self.emb(e) if projected is None else projected)[:, :, None]
         return self.block2(h) + self.skip(x)
+
+
+class ResidualDilatedBlock(nn.Module):
+    """(B, C, H, W) -> (B, C, H, W): two 3x3 convolutions of dilation ``dilation``, each GroupNorm ->
+    Mish, plus the input. Stacked with growing dilations the receptive field grows geometrically."""
+
+    def __init__(self, channels: int, dilation: int, groups: int = 8):
+        super().__init__()
+        self.body = nn.Sequential(
+            nn.Conv2d(channels, channels, 3, padding=dilation, dilation=dilation), nn.GroupNorm(groups, channels),
+            nn.Mish(),
+            nn.Conv2d(channels, channels, 3, padding=dilation, dilation=dilation), nn.GroupNorm(groups, channels),
+            nn.Mish())
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return x + self.body(x)

@@ -1,6 +1,7 @@
 """Training the denoisers with Lightning: the paper's noise-prediction loss, endpoint inpainting of
 x_t (as in diffuser; the inpainted waypoints are left out of the loss), AdamW with linear warm-up
-and cosine decay, EMA weights (used for validation, sampling and release), and a periodic raw
+and cosine decay, EMA weights updated after every optimizer step (used for validation, sampling
+and release), and a periodic raw
 sample validity rate on a fixed small validation batch. A non-finite loss stops training with a
 clear error before any checkpoint of that state is written.
 """
@@ -14,7 +15,8 @@ import lightning as L
 import numpy as np
 import torch
 
-from smelldiff.data.frame import from_normalised
+from smelldiff.world.frame import from_normalised
+from smelldiff.diffusion.inputs import PAPER_INPUTS
 from smelldiff.diffusion.models import MODELS
 from smelldiff.diffusion.sampling import inpaint, sample_loop
 from smelldiff.diffusion.schedule import DDPMSchedule
@@ -32,7 +34,7 @@ class DiffusionPlannerModule(L.LightningModule):
                  beta_start: float = 1e-4, beta_end: float = 0.02, lr: float = 3e-4, weight_decay: float = 1e-4,
                  warmup_steps: int = 200, ema_decay: float = 0.995, inpaint_training: bool = True,
                  sample_every_n_epochs: int = 1, val_sample_size: int = 64, seed: int = 0,
-                 map_size: tuple = (60, 100)):
+                 map_size: tuple = (60, 100), map_inputs: tuple = PAPER_INPUTS):
         super().__init__()
         self.save_hyperparameters()
         if architecture not in MODELS:
@@ -55,7 +57,7 @@ class DiffusionPlannerModule(L.LightningModule):
         if self.hparams.inpaint_training:
             x_t = inpaint(x_t, batch["start"], batch["goal"])
             weight[:, 0] = weight[:, -1] = 0.0
-        eps = net(x_t, t, batch["start"], batch["goal"], batch["maps"])
+        eps = net(x_t, t, batch["start"], batch["goal"], batch["maps"], batch.get("map_index"))
         return ((eps - noise) ** 2 * weight).sum() / weight.sum()
 
     def training_step(self, batch, batch_idx):
@@ -67,7 +69,8 @@ class DiffusionPlannerModule(L.LightningModule):
         self.log("train/loss", loss, prog_bar=True, on_step=True, on_epoch=True, batch_size=batch["x0"].shape[0])
         return loss
 
-    def on_train_batch_end(self, outputs, batch, batch_idx):
+    def optimizer_step(self, *args, **kwargs):
+        super().optimizer_step(*args, **kwargs)
         decay = self.hparams.ema_decay
         with torch.no_grad():
             for e, p in zip(self.ema.parameters(), self.model.parameters(), strict=True):
@@ -90,18 +93,21 @@ class DiffusionPlannerModule(L.LightningModule):
     @torch.no_grad()
     def raw_validity(self, dm) -> float:
         """Fraction of valid segments (continuous checker, inflated map) of unguided EMA samples on
-        the first ``val_sample_size`` validation requests."""
+        ``val_sample_size`` validation requests spread evenly over the validation set (so over its
+        layouts), sampled on the module's device and checked on the CPU at the data set's resolution."""
         n = min(self.hparams.val_sample_size, len(dm.val_set))
-        items = [dm.val_set[i] for i in range(n)]
-        batch = {k: torch.stack([it[k] for it in items]).to(self.device) for k in ("start", "goal", "maps")}
-        g = torch.Generator().manual_seed(self.hparams.seed)
-        x = sample_loop(self.ema, self.schedule, batch["start"].cpu(), batch["goal"].cpu(), batch["maps"].cpu(),
-                        self.horizon, g)
+        picks = np.linspace(0, len(dm.val_set) - 1, n).round().astype(int)
+        batch = dm.val_set.collate([dm.val_set[int(i)] for i in picks])
+        maps = batch["maps"][batch["map_index"]].to(self.device)
+        g = torch.Generator(device=self.device).manual_seed(self.hparams.seed)
+        x = sample_loop(self.ema, self.schedule, batch["start"].to(self.device), batch["goal"].to(self.device), maps,
+                        self.horizon, g).cpu().numpy()
         slot = {int(k): i for i, k in enumerate(dm.arrays["layout_index"])}
+        resolution = float(dm.manifest["config"]["resolution"])
         valid = []
-        for it, path in zip(items, x.numpy(), strict=True):
-            inflated = dm.arrays["inflated"][slot[int(it["layout"])]]
-            valid.append(path_segment_validity(inflated, 0.1, from_normalised(path, dm.extent)))
+        for layout, path in zip(batch["layout"].tolist(), x, strict=True):
+            inflated = dm.arrays["inflated"][slot[int(layout)]]
+            valid.append(path_segment_validity(inflated, resolution, from_normalised(path, dm.extent)))
         return float(np.mean(valid))
 
     def configure_optimizers(self):

@@ -81,18 +81,19 @@ def timesteps(n_steps: int, ddim_steps: int | None = None) -> list[int]:
 def sample_loop(model, schedule: DDPMSchedule, start: torch.Tensor, goal: torch.Tensor,
                 maps: torch.Tensor, horizon: int, generator: torch.Generator, steps: list[int] | None = None,
                 step_fn: Callable = ddpm_step, guide_fn: Callable | None = None,
-                conditioning: Callable = inpaint) -> torch.Tensor:
+                conditioning: Callable = inpaint, map_index: torch.Tensor | None = None) -> torch.Tensor:
     """Reverse diffusion for a batch of requests; returns x_0 (B, horizon, 2) in the normalised frame.
 
     ``model`` is a denoiser with ``condition(start, goal, maps)`` (computed once) and
     ``denoise(x, t, cond)`` predicting the noise; ``guide_fn(mean, t)`` returns a displaced mean
-    (normalised frame); ``step_fn(schedule, x, eps, t, t_prev)`` returns (mean, std).
+    (normalised frame); ``step_fn(schedule, x, eps, t, t_prev)`` returns (mean, std). ``map_index``
+    (B,) names each request's row of ``maps`` (several samples of one request share its map).
     """
     steps = list(range(schedule.n_steps - 1, -1, -1)) if steps is None else steps
     b = start.shape[0]
-    cond = model.condition(start, goal, maps, n_steps=schedule.n_steps)
-    t_batch = {t: torch.full((b,), t, dtype=torch.long) for t in steps}
-    x = torch.randn((b, horizon, 2), generator=generator, dtype=start.dtype)
+    cond = model.condition(start, goal, maps, n_steps=schedule.n_steps, map_index=map_index)
+    t_batch = {t: torch.full((b,), t, dtype=torch.long, device=start.device) for t in steps}
+    x = torch.randn((b, horizon, 2), generator=generator, dtype=start.dtype, device=start.device)
     x = conditioning(x, start, goal)
     for i, t in enumerate(steps):
         t_prev = steps[i + 1] if i + 1 < len(steps) else -1
@@ -103,6 +104,6 @@ def sample_loop(model, schedule: DDPMSchedule, start: torch.Tensor, goal: torch.
         if isinstance(std, float) and std == 0.0:
             x = conditioning(mean, start, goal)
         else:
-            noise = torch.randn(mean.shape, generator=generator, dtype=mean.dtype)
+            noise = torch.randn(mean.shape, generator=generator, dtype=mean.dtype, device=mean.device)
             x = conditioning(mean + std * noise, start, goal)
     return x

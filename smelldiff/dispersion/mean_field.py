@@ -61,6 +61,12 @@ def _coarsen(domain: DispersionDomain, factor: int) -> tuple[Grid, np.ndarray, n
     return Grid(domain.grid.resolution * factor, shape), kind, wind
 
 
+class SingularFieldError(ValueError):
+    """The steady operator cannot be factorised: some free pocket receives more advective inflow
+    than it can lose (a wind field that is not divergence-free blowing into a dead end faster than
+    diffusion leaves it), so no finite steady concentration exists in floating point."""
+
+
 class MeanFieldSolver:
     """Factorised steady advection-diffusion operator on a 2-D or 3-D grid of cell kinds.
 
@@ -141,7 +147,14 @@ class MeanFieldSolver:
             raise ValueError("degenerate mean-field operator")
         entries = (np.concatenate([np.arange(n), *rows]), np.concatenate([np.arange(n), *cols]))
         self.matrix = sparse.csc_matrix((np.concatenate([diag, *vals]), entries), shape=(n, n))
-        self._lu = splinalg.splu(self.matrix)
+        try:
+            self._lu = splinalg.splu(self.matrix)
+        except RuntimeError as err:  # SuperLU: "Factor is exactly singular"
+            peclet = float(np.abs(wind).max()) * h / diffusivity
+            raise SingularFieldError(
+                f"mean-field operator is singular ({err}): the wind (max {np.abs(wind).max():.3g} m/s, cell Peclet "
+                f"number {peclet:.3g}) blows into a closed pocket faster than diffusion "
+                f"({diffusivity:.3g} m^2/s) leaves it") from None
 
     def solve(self, sources, strength: float) -> np.ndarray:
         """Steady concentration (ppm) on the solver grid (nz', ny', nx') for point sources (S, 3) m,

@@ -24,8 +24,8 @@ from pathlib import Path
 
 import numpy as np
 
-from smelldiff.data.datamodule import ProceduralDataModule
-from smelldiff.data.frame import from_normalised
+from smelldiff.diffusion.datamodule import ProceduralDataModule
+from smelldiff.world.frame import from_normalised
 from smelldiff.dispersion.domain import FREE, OUTLET
 from smelldiff.dispersion.mean_field import MeanFieldSolver
 from smelldiff.eval.tables import markdown_table, write_csv, write_table

@@ -15,8 +15,8 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from smelldiff.data.datamodule import map_tensor
-from smelldiff.data.frame import from_normalised, to_normalised
+from smelldiff.diffusion.inputs import map_tensor
+from smelldiff.world.frame import from_normalised, to_normalised
 from smelldiff.diffusion.fused import FusedSampler
 from smelldiff.diffusion.guidance import PAPER_ACTIVATION, PAPER_SCALE, ClearanceGuidance
 from smelldiff.diffusion.release import load_release

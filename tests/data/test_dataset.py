@@ -8,12 +8,13 @@ import pytest
 import torch
 import yaml
 
-from smelldiff.data.datamodule import ProceduralDataModule, adapt_concentration, split_layouts
+from smelldiff.diffusion.datamodule import LayoutBatchSampler, ProceduralDataModule, split_layouts
+from smelldiff.diffusion.inputs import adapt_concentration
 from smelldiff.data.expert import ExpertConfig, make_layout, resample_route
-from smelldiff.data.frame import from_normalised, to_normalised
+from smelldiff.world.frame import from_normalised, to_normalised
 from smelldiff.data.generate import generate
 from smelldiff.data.store import DatasetFileError, load_dataset
-from smelldiff.world import Grid, path_valid
+from smelldiff.world import path_valid
 from smelldiff.world.segments import segment_valid
 
 TINY = {"trajectories_per_layout": 20}
@@ -90,7 +91,8 @@ def test_datamodule_splits_by_layout_and_shapes(tiny):
         dm.setup()
         assert not set(dm.train_layouts) & set(dm.val_layouts)
         batch = next(iter(dm.train_dataloader()))
-        assert batch["x0"].shape == (8, 32, 2) and batch["maps"].shape == (8, 3, *size)
+        assert batch["x0"].shape == (8, 32, 2) and batch["maps"].shape[1:] == (3, *size)
+        assert batch["map_index"].shape == (8,) and int(batch["map_index"].max()) == len(batch["maps"]) - 1
         assert torch.all(batch["x0"].abs() <= 1) and torch.equal(batch["start"], batch["x0"][:, 0])
         counts = dm.counts()
         assert counts["dataset_hash"] == manifest["dataset_hash"]
@@ -99,14 +101,43 @@ def test_datamodule_splits_by_layout_and_shapes(tiny):
 
 def test_reflection_augmentation_keeps_paths_valid(tiny):
     folder, _ = tiny
-    dm = ProceduralDataModule(str(folder), map_size=(60, 100), val_fraction=0.34, batch_size=4, augment=True)
+    dm = ProceduralDataModule(str(folder), map_size=(60, 100), val_fraction=0.34, batch_size=8, augment=True,
+                              group_size=4)
     dm.setup()
-    extent = dm.extent
-    for i in range(len(dm.train_set)):
-        item = dm.train_set[i]
-        occ = item["maps"][2].numpy() > 0.5  # the (flipped) uninflated occupancy
-        path = from_normalised(item["x0"].numpy(), extent)
-        assert path_valid(occ, 0.1, path)
+    flips = set()
+    for batch in dm.train_dataloader():
+        for x0, row in zip(batch["x0"], batch["map_index"], strict=True):
+            occ = batch["maps"][row, 2].numpy() > 0.5  # the (flipped) uninflated occupancy
+            assert path_valid(occ, 0.1, from_normalised(x0.numpy(), dm.extent))
+    for epoch in range(4):
+        dm.train_dataloader().batch_sampler.set_epoch(epoch)
+        flips |= {f for _, f in dm.train_dataloader().batch_sampler._keys()}
+    assert len(flips) > 1  # reflections are drawn
+
+
+def test_layout_batches_cover_each_trajectory_once_and_repeat_per_epoch(tiny):
+    folder, _ = tiny
+    dm = ProceduralDataModule(str(folder), map_size=(60, 100), val_fraction=0.34, batch_size=8, augment=True,
+                              group_size=4)
+    dm.setup()
+    sampler = dm.train_dataloader().batch_sampler
+    sampler.set_epoch(3)
+    first = list(sampler)
+    indices = [i for batch in first for i, _ in batch]
+    assert sorted(indices) == list(range(len(dm.train_set)))
+    slots = dm.train_set.slot.numpy()
+    for batch in first:  # groups of one layout with one reflection
+        for k in range(0, len(batch), 4):
+            group = batch[k:k + 4]
+            assert len({int(slots[i]) for i, _ in group}) == 1 and len({f for _, f in group}) == 1
+    again = LayoutBatchSampler(dm.train_set.slot, 8, 4, True, True, dm.seed, drop_last=True)
+    again.set_epoch(3)
+    assert list(again) == first  # a resumed run draws the same batches
+    again.set_epoch(4)
+    assert list(again) != first
+    batch = dm.train_set.collate([dm.train_set[key] for key in first[0]])
+    assert batch["maps"].shape[0] == len({(int(slots[i]), f) for i, f in first[0]})  # one map per (layout, flip)
+    assert batch["maps"].shape[0] < len(first[0])
 
 
 def test_frame_and_adapter():
@@ -117,7 +148,6 @@ def test_frame_and_adapter():
     assert a.max() == 1.0 and a.min() == 0.0
     train, val = split_layouts(np.arange(10), 0.2, 0)
     assert len(val) == 2 and not set(train) & set(val)
-    assert json.dumps(Grid(0.1, (2, 2)).shape)
 
 
 def test_generate_command_composes_the_data_config(tmp_path):

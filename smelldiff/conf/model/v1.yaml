@@ -5,6 +5,7 @@
 _target_: smelldiff.diffusion.lightning_module.DiffusionPlannerModule
 architecture: v1
 map_size: [60, 100]
+map_inputs: [concentration, auxiliary, occupancy]
 network: {horizon: 32, width: 256, map_channels: [16, 32, 64], pool: [3, 5], cond_dim: 128, time_dim: 64, n_blocks: 3}
 n_steps: ${diffusion.n_steps}
 beta_start: ${diffusion.beta_start}

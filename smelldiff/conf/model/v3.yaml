@@ -6,6 +6,7 @@
 _target_: smelldiff.diffusion.lightning_module.DiffusionPlannerModule
 architecture: v3
 map_size: [64, 64]
+map_inputs: [concentration, auxiliary, occupancy]
 network: {horizon: 32, channels: 16, time_dim: 64, emb_dim: 128, n_blocks: 6, kernel: 5}
 n_steps: ${diffusion.n_steps}
 beta_start: ${diffusion.beta_start}

@@ -21,7 +21,7 @@ def _plan(args: argparse.Namespace) -> int:
 
     overrides = {}
     if args.planner == "diffusion":
-        overrides = {k: v for k, v in {"model": args.model, "samples": args.samples, "guidance": args.guidance,
+        overrides = {k: v for k, v in {"model": args.model, "samples": args.samples, "guidance.scale": args.guidance,
                                        "ddim_steps": args.ddim_steps, "seed": args.seed,
                                        "backend": args.backend}.items() if v is not None}
     result = plan_request(args.world, args.start, args.goal, args.planner, args.field, overrides)

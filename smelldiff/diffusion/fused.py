@@ -379,6 +379,8 @@ class FusedSampler:
     """The fused loop for a V1 or V3 denoiser in eval mode (weights copied at construction, step
     embeddings cached: the denoiser must not change afterwards)."""
 
+    ARCHITECTURES = ("v1", "v3")
+
     def __init__(self, net: torch.nn.Module):
         if isinstance(net, V1):
             self.kind, self.weights = "v1", _v1_weights(net)

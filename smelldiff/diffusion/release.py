@@ -56,3 +56,36 @@ def load_release(folder: str | Path) -> tuple[torch.nn.Module, dict]:
                               f"(missing {missing[:3]}, unexpected {unexpected[:3]})")
     model.eval()
     return model, meta
+
+
+def load_training_checkpoint(path: str | Path) -> tuple[torch.nn.Module, dict, int]:
+    """The EMA denoiser of a Lightning training checkpoint, its module hyper-parameters and its
+    global step. Read with ``torch.load(weights_only=True)``: tensors and plain containers only."""
+    path = Path(path)
+    if not path.is_file():
+        raise CheckpointError(f"{path}: no such training checkpoint")
+    try:
+        ckpt = torch.load(path, map_location="cpu", weights_only=True)
+        hp, state = dict(ckpt["hyper_parameters"]), ckpt["state_dict"]
+        step = int(ckpt["global_step"])
+    except Exception as err:  # torch raises several types for truncated or foreign files
+        raise CheckpointError(f"{path}: not a readable training checkpoint ({type(err).__name__}: {err})") from None
+    if hp.get("architecture") not in MODELS:
+        raise CheckpointError(f"{path}: unknown architecture {hp.get('architecture')!r}")
+    model = MODELS[hp["architecture"]](**(hp.get("network") or {}))
+    ema = {k[len("ema."):]: v for k, v in state.items() if k.startswith("ema.")}
+    missing, unexpected = model.load_state_dict(ema, strict=False)
+    if missing or unexpected:
+        raise CheckpointError(f"{path}: EMA tensors do not match the {hp['architecture']} architecture "
+                              f"(missing {missing[:3]}, unexpected {unexpected[:3]})")
+    return model.eval(), hp, step
+
+
+def release_training_checkpoint(path: str | Path, folder: str | Path, meta: dict | None = None) -> Path:
+    """Write the EMA weights of a training checkpoint as a release (for an intermediate step)."""
+    model, hp, step = load_training_checkpoint(path)
+    base = {"diffusion_steps": int(hp["n_steps"]), "beta_start": float(hp["beta_start"]),
+            "beta_end": float(hp["beta_end"]), "map_size": list(hp["map_size"]),
+            "map_inputs": list(hp.get("map_inputs") or ()), "training_steps": step,
+            "source_checkpoint": str(path), "config": hp}
+    return save_release(folder, model, hp["architecture"], dict(hp.get("network") or {}), {**base, **(meta or {})})

@@ -25,12 +25,23 @@ def inpaint(x: torch.Tensor, start: torch.Tensor, goal: torch.Tensor) -> torch.T
 
 
 def ddpm_coefficients(schedule: DDPMSchedule, t: int, t_prev: int) -> tuple[float, float, float, float, float]:
-    """Ancestral step t -> t - 1 as (sqrt(a), sqrt(1 - a), p, q, std) with a = alpha_bar_t: x0 =
-    (x - sqrt(1 - a) eps) / sqrt(a), mean = p x0 + q x, and the "fixed_small" std (0 at t = 0)."""
+    """Ancestral step t -> t_prev as (sqrt(a), sqrt(1 - a), p, q, std) with a = alpha_bar_t: x0 =
+    (x - sqrt(1 - a) eps) / sqrt(a), mean = p x0 + q x, and the "fixed_small" std (0 at t_prev < 0).
+    A strided step (t_prev < t - 1) uses the posterior q(x_t_prev | x_t, x0) of that jump: with
+    a' = alpha_bar_t_prev and b = 1 - a / a', p = sqrt(a') b / (1 - a), q = sqrt(a / a') (1 - a') / (1 - a)
+    and variance (1 - a') / (1 - a) b; for t_prev = t - 1 these are the schedule's tables."""
     f = schedule.floats
     a = f["alphas_cumprod"][t]
-    std = f["posterior_variance"][t] ** 0.5 if t > 0 else 0.0
-    return a**0.5, (1.0 - a) ** 0.5, f["posterior_mean_coef1"][t], f["posterior_mean_coef2"][t], std
+    if t_prev == t - 1:
+        std = f["posterior_variance"][t] ** 0.5 if t > 0 else 0.0
+        return a**0.5, (1.0 - a) ** 0.5, f["posterior_mean_coef1"][t], f["posterior_mean_coef2"][t], std
+    if not -1 <= t_prev < t:
+        raise ValueError(f"a DDPM step goes from t to an earlier t_prev >= -1, got {t} -> {t_prev}")
+    a_prev = f["alphas_cumprod"][t_prev] if t_prev >= 0 else 1.0
+    b = 1.0 - a / a_prev
+    std = max((1.0 - a_prev) / (1.0 - a) * b, 1e-20) ** 0.5 if t_prev >= 0 else 0.0
+    return (a**0.5, (1.0 - a) ** 0.5, a_prev**0.5 * b / (1.0 - a), (a / a_prev) ** 0.5 * (1.0 - a_prev) / (1.0 - a),
+            std)
 
 
 def ddim_coefficients(schedule: DDPMSchedule, t: int, t_prev: int,

@@ -11,9 +11,7 @@ endpoints, both models, scales 0 and 5, ten paired seeds; original segments need
 31, after projection, by the deployed half-cell grid line-of-sight test and by the continuous
 checker) and projected waypoints.
 
-``diffusion_heldout``: requests from data-set layouts never seen in training (the validation
-split), both models, scales 0 and 5: raw segment-valid rate, repaired-segment share, projected
-waypoints, and deployed validity.
+``diffusion_heldout`` lives in :mod:`smelldiff.eval.diffusion_heldout`.
 """
 
 from __future__ import annotations
@@ -24,10 +22,9 @@ from pathlib import Path
 
 import numpy as np
 
-from smelldiff.diffusion.datamodule import ProceduralDataModule
-from smelldiff.world.frame import from_normalised
 from smelldiff.dispersion.domain import FREE, OUTLET
 from smelldiff.dispersion.mean_field import MeanFieldSolver
+from smelldiff.diffusion.guidance import Guidance
 from smelldiff.eval.tables import markdown_table, write_csv, write_table
 from smelldiff.planning.astar import AStarPlanner
 from smelldiff.planning.diffusion import DiffusionPlanner
@@ -35,7 +32,7 @@ from smelldiff.planning.metrics import PathEvaluator
 from smelldiff.planning.requests import free_pairs
 from smelldiff.world.layouts import procedural_room
 from smelldiff.world.occupancy import PlanningMaps
-from smelldiff.world.room import load_room, room_from_dict
+from smelldiff.world.room import load_room
 
 PAPER_PLANNER = {"A*": (0.0302, 0.442, 5.76, 15.2), "gas A*": (0.0455, 0.446, 5.78, 72.3),
                  "guided diff., 1": (0.0313, 0.589, 8.00, 41.7), "guided diff., best 10": (0.0476, 0.547, 9.71, 407.7)}
@@ -71,7 +68,7 @@ class PlannerComparisonSuite:
     diffusivity: float = 0.1
     model: str = "v1"
     samples: int = 10
-    guidance: float = 5.0
+    guidance: Guidance = field(default_factory=Guidance)
     seed: int = 0
 
     def run(self, out_dir):
@@ -121,7 +118,8 @@ class PlannerComparisonSuite:
         cols = ["planner", "success", "exposure", "clearance (m)", "length (m)", "runtime (ms)", "raw segment-valid",
                 "best-10 sequential (ms)"]
         write_table(out_dir, rows, cols, f"Controlled planner comparison on {room.name} (mean ± s.d. over successes; "
-                    f"diffusion: {self.model}, guidance {self.guidance}, deployed routes; 1 torch thread).",
+                    f"diffusion: {self.model}, guidance scale {self.guidance.scale:g}"
+                    f"{', segment-aware' if self.guidance.segment_points else ''}, deployed routes; 1 torch thread).",
                     "tab:planner")
         write_csv(out_dir / "per_case.csv", cases)
         paper_cols = ["paper exposure", "paper clearance (m)", "paper length (m)", "paper runtime (ms)"]
@@ -154,128 +152,55 @@ def repair_stats(diff: DiffusionPlanner, maps: PlanningMaps, start, goal, seed: 
 
 
 @dataclass
-class HeldOutRequest:
-    """One request of the validation split: its index there, layout, maps, endpoints (m) and the
-    layout's concentration scaled to [0, 1]."""
-
-    index: int
-    layout: int
-    maps: PlanningMaps
-    start: np.ndarray
-    goal: np.ndarray
-    concentration: np.ndarray
-
-
-def held_out_requests(dm: ProceduralDataModule, n: int, seed: int) -> list[HeldOutRequest]:
-    """``n`` requests drawn (seeded, without replacement) from ``dm``'s validation split, which
-    holds layouts never seen in training; the maps of each are built once."""
-    dm.setup()
-    arrays, config = dm.arrays, dm.manifest["config"]
-    slot = {int(k): i for i, k in enumerate(arrays["layout_index"])}
-    picks = np.random.default_rng(seed).choice(len(dm.val_set), size=min(n, len(dm.val_set)), replace=False)
-    requests = []
-    for k in picks:
-        item = dm.val_set[int(k)]
-        layout = int(item["layout"])
-        i = slot[layout]
-        room = room_from_dict({"name": f"layout_{layout}", "size": config["size"], "resolution": config["resolution"]})
-        c = arrays["concentration"][i]
-        requests.append(HeldOutRequest(int(k), layout, PlanningMaps.from_occupancy(room, arrays["occupancy"][i]),
-                                       from_normalised(item["start"].numpy(), config["size"]),
-                                       from_normalised(item["goal"].numpy(), config["size"]),
-                                       np.clip(c / max(float(c.max()), 1e-12), 0, 1)))
-    return requests
-
-
-@dataclass
 class GuidanceAblationSuite:
+    """``guidance``: name -> :class:`~smelldiff.diffusion.guidance.Guidance` (``conf/guidance/``);
+    paired draws ``seed * 1000 + k``, k < ``seeds``, shared by every guidance."""
+
     scenes: dict = field(default_factory=lambda: {"scattered": 11, "cluttered": 12})  # layout kind: seed
     models: list = field(default_factory=lambda: ["v1", "v3"])
-    scales: list = field(default_factory=lambda: [0.0, 5.0])
+    guidance: dict = field(default_factory=lambda: {"unguided": Guidance(scale=0.0), "paper": Guidance()})
     seeds: int = 10
+    seed: int = 0
     min_distance: float = 6.0
 
     def run(self, out_dir):
         out_dir = Path(out_dir)
         cases, rows = [], []
-        planners = {(model, scale): DiffusionPlanner(model=model, samples=1, guidance=scale)
-                    for model in self.models for scale in self.scales}
+        planners = {(model, name): DiffusionPlanner(model=model, samples=1, guidance=g)
+                    for model in self.models for name, g in self.guidance.items()}
+        draws = [self.seed * 1000 + k for k in range(self.seeds)]
         for kind, layout_seed in self.scenes.items():
             room = procedural_room(kind, layout_seed)
             maps = PlanningMaps(room)
             start, goal = free_pairs(maps, 1, self.min_distance, layout_seed)[0]
             for model in self.models:
-                stats = {}
-                for scale in self.scales:
-                    diff = planners[model, scale]
-                    stats[scale] = [repair_stats(diff, maps, start, goal, s) for s in range(self.seeds)]
-                    # timings stay out of the per-case file: same seed, same file
-                    cases += [{"scene": kind, "model": model, "scale": scale, "seed": s,
-                               **{k: v for k, v in st.items() if k != "sample_ms"}}
-                              for s, st in enumerate(stats[scale])]
                 row = {"scene": kind, "model": model}
-                for scale in self.scales:
-                    st = stats[scale]
-                    row[f"repaired % (grid LoS), scale {scale:g}"] = pm(
+                for name in self.guidance:
+                    st = [repair_stats(planners[model, name], maps, start, goal, s) for s in draws]
+                    # timings stay out of the per-case file: same seed, same file
+                    cases += [{"scene": kind, "model": model, "guidance": name, "seed": s,
+                               **{k: v for k, v in x.items() if k != "sample_ms"}} for s, x in zip(draws, st,
+                                                                                                   strict=True)]
+                    row[f"repaired % (grid LoS), {name}"] = pm(
                         [100 * x["repaired_grid_los"] / x["segments"] for x in st])
-                    row[f"repaired % (continuous), scale {scale:g}"] = pm(
+                    row[f"repaired % (continuous), {name}"] = pm(
                         [100 * x["repaired_continuous"] / x["segments"] for x in st])
-                    row[f"projected waypoints, scale {scale:g}"] = pm([x["projected"] for x in st])
-                    row[f"deployed valid, scale {scale:g}"] = f"{sum(x['deployed_valid'] for x in st)}/{len(st)}"
+                    row[f"projected waypoints, {name}"] = pm([x["projected"] for x in st])
+                    row[f"deployed valid, {name}"] = f"{sum(x['deployed_valid'] for x in st)}/{len(st)}"
                 rows.append(row)
         write_table(out_dir, rows, list(rows[0]), "Guidance ablation: original segments requiring repair (%, mean ± "
-                    f"s.d., {self.seeds} seeds) and projected waypoints; scales share checkpoints and seeds.",
-                    "tab:guidance")
+                    f"s.d., {self.seeds} seeds) and projected waypoints; guidance settings share checkpoints and "
+                    "seeds.", "tab:guidance")
         write_csv(out_dir / "per_case.csv", cases)
+        paired = {"paper scale 0": next((n for n, g in self.guidance.items() if g.scale == 0.0), None),
+                  "paper scale 5": next((n for n, g in self.guidance.items() if g == Guidance()), None)}
         compared = [{"scene": r["scene"], "model": r["model"],
-                     **dict(zip(("paper scale 0", "paper scale 5"),
-                                [str(v) for v in PAPER_GUIDANCE.get((r["scene"], r["model"]), (None, None))],
+                     **dict(zip(paired, [str(v) for v in PAPER_GUIDANCE.get((r["scene"], r["model"]), (None, None))],
                                 strict=True)),
-                     **{f"ours scale {s}": r.get(f"repaired % (grid LoS), scale {s:g}", "-") for s in (0, 5)}}
+                     **{f"ours ({name})": r.get(f"repaired % (grid LoS), {name}", "-") for name in self.guidance}}
                     for r in rows]
         (out_dir / "paper_vs_ours.md").write_text(
             "# Guidance ablation: paper vs ours (repaired %, grid line-of-sight test)\n\n"
-            + markdown_table(compared, list(compared[0])))
-        return {"rows": rows}
-
-
-@dataclass
-class DiffusionHeldOutSuite:
-    data: dict = field(default_factory=lambda: {"out_dir": "data/procedural_paper", "val_fraction": 0.1, "seed": 0})
-    models: list = field(default_factory=lambda: ["v1", "v3"])
-    scales: list = field(default_factory=lambda: [0.0, 5.0])
-    requests: int = 100
-    seed: int = 0
-
-    def run(self, out_dir):
-        out_dir = Path(out_dir)
-        requests = held_out_requests(ProceduralDataModule(**self.data, map_size=(60, 100), augment=False),
-                                     self.requests, self.seed)
-        rows, cases = [], []
-        for model in self.models:
-            for scale in self.scales:
-                diff = DiffusionPlanner(model=model, samples=1, guidance=scale, seed=self.seed)
-                st = []
-                for q in requests:
-                    x = repair_stats(diff, q.maps, q.start, q.goal, concentration=q.concentration)
-                    st.append(x)
-                    cases.append({"model": model, "scale": scale, "request": q.index, "layout": q.layout,
-                                  "raw_valid_segments": x["raw_valid_segments"],
-                                  "raw_valid_route": x["raw_valid_segments"] == x["segments"],
-                                  **{key: x[key] for key in ("projected", "repaired_continuous", "repaired_grid_los",
-                                                             "deployed_valid", "sample_ms")}})
-                n = len(st)
-                rows.append({"model": model, "scale": scale,
-                             "raw segment-valid rate": float(np.mean([x["raw_valid_segments"] / x["segments"]
-                                                                      for x in st])),
-                             "raw route-valid": f"{sum(x['raw_valid_segments'] == x['segments'] for x in st)}/{n}",
-                             "repaired segments % (continuous)": 100 * float(np.mean(
-                                 [x["repaired_continuous"] / x["segments"] for x in st])),
-                             "repaired segments % (grid LoS)": 100 * float(np.mean(
-                                 [x["repaired_grid_los"] / x["segments"] for x in st])),
-                             "projected waypoints": pm([x["projected"] for x in st]),
-                             "deployed valid": f"{sum(x['deployed_valid'] for x in st)}/{n}"})
-        write_table(out_dir, rows, list(rows[0]), f"{len(requests)} held-out requests (validation layouts never seen "
-                    "in training): raw validity, repair workload and deployed validity.", "tab:heldout")
-        write_csv(out_dir / "per_case.csv", cases)
+            f"Ours for the paper's scale 0 is {paired['paper scale 0']!r}, for its scale 5 {paired['paper scale 5']!r}."
+            "\n\n" + markdown_table(compared, list(compared[0])))
         return {"rows": rows}

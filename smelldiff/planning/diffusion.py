@@ -18,7 +18,8 @@ import torch
 from smelldiff.diffusion.inputs import map_tensor
 from smelldiff.world.frame import from_normalised, to_normalised
 from smelldiff.diffusion.fused import FusedSampler
-from smelldiff.diffusion.guidance import PAPER_ACTIVATION, PAPER_SCALE, ClearanceGuidance
+from smelldiff.diffusion.guidance import ClearanceGuidance, Guidance
+from smelldiff.diffusion.inputs import PAPER_INPUTS
 from smelldiff.diffusion.release import load_release
 from smelldiff.diffusion.sampling import apply_step, ddim_coefficients, ddpm_coefficients, sample_loop, timesteps
 from smelldiff.diffusion.schedule import DDPMSchedule
@@ -31,7 +32,7 @@ from smelldiff.world.paths import path_length
 from smelldiff.world.segments import path_segment_validity
 
 RULES = ("max_exposure", "first", "shortest")
-BACKENDS = ("fused", "torch")
+BACKENDS = ("auto", "fused", "torch")
 
 
 def checkpoint_dir(model: str) -> Path:
@@ -45,16 +46,17 @@ def checkpoint_dir(model: str) -> Path:
 @dataclass
 class DiffusionPlanner:
     """Parameters: ``model`` (released checkpoint name under checkpoints/ or a folder), ``samples`` N,
-    ``guidance`` scale (0 = off), ``activation`` m, ``ddim_steps`` (None = DDPM over all steps),
+    ``guidance`` (a :class:`~smelldiff.diffusion.guidance.Guidance`, ``conf/guidance/``; a number is
+    the paper's guidance at that scale, 0 = off), ``ddim_steps`` (None = DDPM over all steps),
     ``eta`` (DDIM noise), ``selection`` rule, ``seed``, ``repair`` (projection + A* repair), ``snap``,
-    ``backend``: ``fused`` (the whole loop in one numba function, one BLAS thread) or ``torch``
-    (:func:`~smelldiff.diffusion.sampling.sample_loop`, the reference); both give the same samples up
-    to float rounding, ``threads`` sets torch's thread count while sampling."""
+    ``backend``: ``fused`` (the whole loop in one numba function, one BLAS thread; v1 and v3 with
+    the paper's form of guidance), ``torch`` (:func:`~smelldiff.diffusion.sampling.sample_loop`, the
+    reference, every model) or ``auto`` (fused where it applies); fused and torch give the same
+    samples up to float rounding, ``threads`` sets torch's thread count while sampling."""
 
     model: str = "v1"
     samples: int = 10
-    guidance: float = PAPER_SCALE
-    activation: float = PAPER_ACTIVATION
+    guidance: Guidance | float = Guidance()
     ddim_steps: int | None = None
     eta: float = 0.0
     selection: str = "max_exposure"
@@ -63,9 +65,11 @@ class DiffusionPlanner:
     snap: bool = False
     name: str = "diffusion"
     threads: int | None = None
-    backend: str = "fused"
+    backend: str = "auto"
 
     def __post_init__(self):
+        if not isinstance(self.guidance, Guidance):
+            self.guidance = Guidance(scale=float(self.guidance))
         if self.selection not in RULES:
             raise ValueError(f"selection must be one of {RULES}, got {self.selection!r}")
         if self.backend not in BACKENDS:
@@ -76,13 +80,19 @@ class DiffusionPlanner:
         self.net, self.meta = net, meta
         self.schedule = DDPMSchedule(meta["diffusion_steps"], meta["beta_start"], meta["beta_end"])
         self.map_size = tuple(meta["map_size"])
+        self.map_inputs = tuple(meta.get("map_inputs", PAPER_INPUTS))
         self.horizon = int(meta["network"].get("horizon", 32))
-        self.fused = FusedSampler(net) if self.backend == "fused" else None
+        fusable = meta["architecture"] in FusedSampler.ARCHITECTURES and self.guidance.paper_form
+        if self.backend == "fused" and not fusable:
+            raise ValueError(f"backend 'fused' runs v1 / v3 with the paper's form of guidance; model "
+                             f"{meta['architecture']!r} with {self.guidance} needs backend 'torch' or 'auto'")
+        self.fused = FusedSampler(net) if self.backend == "fused" or (self.backend == "auto" and fusable) else None
 
     def warm_up(self) -> None:
         """One untimed proposal batch (compiles or loads the numba kernels, fills caches)."""
         z = torch.zeros(2)
-        self._sample(z, z, torch.zeros(3, *self.map_size), self.samples, torch.Generator().manual_seed(0), None)
+        self._sample(z, z, torch.zeros(len(self.map_inputs), *self.map_size), self.samples,
+                     torch.Generator().manual_seed(0), None)
 
     def _sample(self, start: torch.Tensor, goal: torch.Tensor, maps: torch.Tensor, n: int,
                 generator: torch.Generator, guide: ClearanceGuidance | None) -> torch.Tensor:
@@ -90,9 +100,9 @@ class DiffusionPlanner:
         if self.fused is not None:
             return self.fused.sample(self.schedule, start, goal, maps, n, self.horizon, generator, self._steps(),
                                      self._coefficients(), guide)
-        return sample_loop(self.net, self.schedule, start.expand(n, 2), goal.expand(n, 2),
-                           maps[None].expand(n, -1, -1, -1), self.horizon, generator, self._steps(), self._step_fn(),
-                           guide)
+        return sample_loop(self.net, self.schedule, start.expand(n, 2), goal.expand(n, 2), maps[None], self.horizon,
+                           generator, self._steps(), self._step_fn(), guide,
+                           map_index=torch.zeros(n, dtype=torch.long))
 
     def _steps(self) -> list[int]:
         return timesteps(self.schedule.n_steps, self.ddim_steps)
@@ -114,11 +124,11 @@ class DiffusionPlanner:
         zeros = np.zeros(grid.shape)
         c = zeros if concentration is None else concentration
         a = zeros if auxiliary is None else auxiliary
-        m = map_tensor(c, a, maps.occupancy, self.map_size)
+        m = map_tensor(c, a, maps.occupancy, self.map_size, self.map_inputs, grid.resolution)
         extent = grid.extent
         s = torch.tensor(to_normalised(start, extent), dtype=torch.float32)
         g = torch.tensor(to_normalised(goal, extent), dtype=torch.float32)
-        guide = ClearanceGuidance(maps.clearance, grid, self.guidance, self.activation) if self.guidance else None
+        guide = self.guidance.for_map(maps.clearance, grid, self.schedule.n_steps)
         gen = torch.Generator().manual_seed(self.seed if seed is None else seed)
         old = torch.get_num_threads()
         if self.threads:
@@ -168,7 +178,7 @@ class DiffusionPlanner:
         info = {"raw_path": raw.round(6).tolist(), "selected": best, "samples": len(proposals),
                 "raw_valid": bool(sel["raw_invalid_segments"][best] == 0), **sel,
                 "start_snapped": s_snap, "goal_snapped": g_snap, "model": self.meta["architecture"],
-                "guidance": self.guidance, "ddim_steps": self.ddim_steps}
+                "guidance": self.guidance.scale, "ddim_steps": self.ddim_steps}
         if not self.repair:
             return PlanResult(self.name, info["raw_valid"], "ok" if info["raw_valid"] else "raw route invalid",
                               raw, evaluator(raw), ms, info)

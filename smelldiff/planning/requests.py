@@ -6,7 +6,6 @@ from pathlib import Path
 
 import hydra
 import numpy as np
-import yaml
 
 from smelldiff.planning.result import PlanResult
 from smelldiff.world.fields import load_field
@@ -33,14 +32,22 @@ def free_pairs(maps: PlanningMaps, n: int, min_distance: float = 3.0, seed: int 
     return pairs
 
 
-def planner_config(name: str) -> dict:
-    """The committed planner config ``conf/planner/<name>.yaml`` as a dict."""
+def planner_config(name: str, overrides: dict | None = None) -> dict:
+    """The committed planner config ``conf/planner/<name>.yaml``, composed by Hydra (defaults lists
+    included), with ``overrides`` (dotted keys, e.g. ``{"guidance.scale": 5}``) applied."""
+    from hydra import compose, initialize_config_dir
+    from omegaconf import OmegaConf
+
     folder = world_dir().parent / "planner"
-    path = folder / f"{name}.yaml"
-    if not path.exists():
+    if not (folder / f"{name}.yaml").exists():
         known = sorted(p.stem for p in folder.glob("*.yaml"))
         raise ValueError(f"planner {name!r} is unknown; choose one of {known}")
-    return yaml.safe_load(path.read_text())
+    with initialize_config_dir(config_dir=str(folder.parent.resolve()), version_base="1.3"):
+        cfg = compose(config_name=f"planner/{name}").planner
+    OmegaConf.set_struct(cfg, False)  # a guidance override may set a key its config leaves at the default
+    for key, value in (overrides or {}).items():
+        OmegaConf.update(cfg, key, value, merge=False)
+    return OmegaConf.to_container(cfg, resolve=True)
 
 
 def plan_request(world: str, start, goal, planner: str = "astar", field: str | Path | None = None,
@@ -57,6 +64,6 @@ def plan_request(world: str, start, goal, planner: str = "astar", field: str | P
                 f"{room.name!r} ({maps.grid.shape} at {maps.grid.resolution} m)"
             )
         concentration = gf.normalised()
-    model = hydra.utils.instantiate({**planner_config(planner), **(overrides or {})})
+    model = hydra.utils.instantiate(planner_config(planner, overrides))
     model.warm_up()
     return model.plan(maps, start, goal, concentration)

@@ -1,4 +1,7 @@
 # Paper Table "Controlled planner comparison" (12 pairs, seed 0, planning_map, v1, guidance 5).
+defaults:
+  - /guidance@guidance: paper
+  - _self_
 _target_: smelldiff.eval.diffusion_planning.PlannerComparisonSuite
 world: planning_map
 pairs: 12
@@ -9,5 +12,4 @@ wind: [0.5, -0.1]           # m/s
 diffusivity: 0.1            # m^2/s, room-scale turbulent mixing for the common field
 model: v1
 samples: 10
-guidance: 5.0
 seed: ${seed}

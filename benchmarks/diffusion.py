@@ -1,9 +1,12 @@
-"""Diffusion planner speed, one CPU thread (torch and BLAS), after an untimed warm-up, all in one
-run: one proposal; best-of-10 batched vs ten sequential single-proposal loops; v1 and v3; DDIM
-with 8 and 16 steps vs DDPM-64 in time and raw segment validity (on requests from held-out
-layouts); the fused numba sampler (the planner's default) against the torch reference loop on the
-same requests (DDPM-64). Targets: one v1 proposal <= 10 ms, batched best-of-10 <= 20 ms (paper:
-41.7 ms and 407.7 ms for v1)."""
+"""Diffusion planner speed, one CPU thread, after an untimed warm-up, all in one run: one proposal,
+best-of-10 batched and ten sequential single-proposal loops, for every released model and every
+sampling backend: the fused numba loop (v1 / v3 only), and ``sample_loop`` with the step in torch
+eager, ONNX Runtime and ``torch.compile``; DDPM-64 and DDIM with 16 and 8 steps. Raw segment
+validity of one guided proposal (paper guidance) on requests from held-out layouts goes beside each
+sampler, so speed is never read without quality. Targets (issue: latency a constraint, quality
+first): one proposal <= 41.7 ms, best-of-10 batched <= 40.8 ms (paper: 41.7 ms and 407.7 ms
+sequential, v1). The hand-written fused kernels stay only where they are >= 2x faster than the
+best library backend and that backend misses the target; the summary states it per model."""
 
 from __future__ import annotations
 
@@ -12,7 +15,7 @@ import torch
 
 from benchmarks.common import write
 from smelldiff.diffusion.datamodule import ProceduralDataModule
-from smelldiff.eval.diffusion_planning import held_out_requests
+from smelldiff.eval.diffusion_heldout import held_out_requests
 from smelldiff.eval.tables import markdown_table
 from smelldiff.planning.diffusion import DiffusionPlanner
 from smelldiff.world.occupancy import PlanningMaps
@@ -21,6 +24,12 @@ from smelldiff.world.segments import path_segment_validity
 
 REPEATS = 20
 VALIDITY_REQUESTS = 50
+TARGET_ONE_MS, TARGET_BATCHED_MS = 41.7, 40.8
+SAMPLERS = {"v1": [(None, "fused"), (None, "torch"), (None, "onnx"), (None, "compile"), (16, "fused"), (8, "fused")],
+            "v3": [(None, "fused"), (None, "torch"), (None, "onnx"), (None, "compile"), (16, "fused"), (8, "fused")],
+            "v4": [(None, "torch"), (None, "onnx"), (None, "compile"), (16, "torch"), (16, "onnx"), (8, "torch"),
+                   (8, "onnx")]}
+LIBRARY = ("torch", "onnx", "compile")
 
 
 def timed(planner, maps, a, b, samples, seed):
@@ -34,40 +43,48 @@ def main() -> None:
     requests = held_out_requests(ProceduralDataModule("data/procedural_paper", map_size=(60, 100), augment=False),
                                  VALIDITY_REQUESTS, 0)
     rows = []
-    for model in ("v1", "v3"):
-        for steps, backend in ((None, "fused"), (None, "torch"), (16, "fused"), (8, "fused")):
+    for model, samplers in SAMPLERS.items():
+        for steps, backend in samplers:
             planner = DiffusionPlanner(model=model, samples=10, guidance=5.0, ddim_steps=steps, threads=1,
                                        backend=backend)
-            planner.warm_up()
+            for n in (1, 10):  # compile specialises on the batch size: warm both
+                planner.propose(maps, a, b, samples=n, seed=0)
             one = [timed(planner, maps, a, b, 1, s) for s in range(REPEATS)]
             batched = [timed(planner, maps, a, b, 10, s) for s in range(REPEATS)]
             seq = [sum(timed(planner, maps, a, b, 1, 100 * s + k) for k in range(10)) for s in range(5)]
             valid = []
-            for q in requests if backend == "fused" else []:
-                raw, _ = planner.propose(q.maps, q.start, q.goal, samples=1, seed=q.index)
+            for q in requests:
+                raw, _ = planner.propose(q.maps, q.start, q.goal, q.concentration, samples=1, seed=q.index)
                 valid.append(path_segment_validity(q.maps.inflated, q.maps.grid.resolution, raw[0]).mean())
             rows.append({"model": model, "sampler": "DDPM-64" if steps is None else f"DDIM-{steps}", "backend": backend,
                          "one_proposal_ms": float(np.median(one)), "best_of_10_batched_ms": float(np.median(batched)),
                          "best_of_10_sequential_ms": float(np.median(seq)),
-                         "raw_segment_validity": float(np.mean(valid)) if valid else None})
-    lines = ["# Diffusion planner benchmark (1 CPU thread, guidance 5, after warm-up)", "",
+                         "raw_segment_validity": float(np.mean(valid))})
+            print(rows[-1], flush=True)
+    lines = ["# Diffusion planner benchmark (1 CPU thread, paper guidance, after warm-up)", "",
              f"Medians of {REPEATS} runs (sequential: 5 runs of ten single-proposal loops); raw segment validity "
-             f"of one unrepaired proposal on {VALIDITY_REQUESTS} requests from held-out layouts.", ""]
+             f"of one unrepaired guided proposal on {VALIDITY_REQUESTS} requests from held-out layouts.", ""]
     shown = [{"model": r["model"], "sampler": r["sampler"], "backend": r["backend"],
               "one proposal (ms)": f"{r['one_proposal_ms']:.1f}",
               "best-of-10 batched (ms)": f"{r['best_of_10_batched_ms']:.1f}",
               "best-of-10 sequential (ms)": f"{r['best_of_10_sequential_ms']:.1f}",
-              "raw segment validity": None if r["raw_segment_validity"] is None else f"{r['raw_segment_validity']:.3f}"}
-             for r in rows]
+              "raw segment validity": f"{r['raw_segment_validity']:.3f}"} for r in rows]
     lines.append(markdown_table(shown, list(shown[0])).rstrip("\n"))
-    for model in ("v1", "v3"):
-        f, t = (next(r for r in rows if r["model"] == model and r["sampler"] == "DDPM-64" and r["backend"] == b)
-                for b in ("fused", "torch"))
-        lines.append(f"\n{model} DDPM-64, torch time / fused time: one proposal "
-                     f"{t['one_proposal_ms'] / f['one_proposal_ms']:.1f}x, best-of-10 batched "
-                     f"{t['best_of_10_batched_ms'] / f['best_of_10_batched_ms']:.1f}x.")
-    lines += ["", "Paper (v1): one proposal 41.7 ms, best-of-ten sequential 407.7 ms. Targets: <= 10 ms and "
-              "batched <= 20 ms."]
+    lines += ["", "## Hand-written kernels against the best library backend (DDPM-64)", ""]
+    for model in SAMPLERS:
+        ddpm = [r for r in rows if r["model"] == model and r["sampler"] == "DDPM-64"]
+        lib = min((r for r in ddpm if r["backend"] in LIBRARY), key=lambda r: r["best_of_10_batched_ms"])
+        fused = next((r for r in ddpm if r["backend"] == "fused"), None)
+        misses = lib["one_proposal_ms"] > TARGET_ONE_MS or lib["best_of_10_batched_ms"] > TARGET_BATCHED_MS
+        line = (f"- {model}: best library backend {lib['backend']} ({lib['one_proposal_ms']:.1f} ms one, "
+                f"{lib['best_of_10_batched_ms']:.1f} ms batched; {'misses' if misses else 'meets'} the targets)")
+        if fused is not None:
+            ratio = lib["best_of_10_batched_ms"] / fused["best_of_10_batched_ms"]
+            line += (f"; fused {fused['best_of_10_batched_ms']:.1f} ms batched, {ratio:.1f}x faster: "
+                     f"{'kept' if ratio >= 2 and misses else 'not justified'}")
+        lines.append(line + ".")
+    lines += ["", f"Paper (v1): one proposal 41.7 ms, best-of-ten sequential 407.7 ms. Targets: one proposal <= "
+              f"{TARGET_ONE_MS} ms, best-of-10 batched <= {TARGET_BATCHED_MS} ms."]
     write("diffusion", rows, "\n".join(lines) + "\n")
 
 

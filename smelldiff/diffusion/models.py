@@ -61,16 +61,22 @@ class V1(nn.Module):
             cond["table"] = [rearrange(block.emb(table), "(t b) c -> t b c", b=b) for block in self.blocks]
         return cond
 
-    def denoise(self, x, t, cond):
+    STEP_INPUTS = ()
+
+    def step(self, x, projected: list, cond: dict):
+        """Sampling: eps for x (B, H, 2) given each block's projected step embedding (B, width)."""
         h = self.inp(rearrange(x, "b h d -> b (h d)"))
+        for block, p in zip(self.blocks, projected, strict=True):
+            h = block(h, None, p)
+        return rearrange(self.out(h), "b (h d) -> b h d", d=2)
+
+    def denoise(self, x, t, cond):
         if "table" in cond:  # sampling: one step index for the whole batch, block embeddings precomputed
-            k = int(t[0])
-            for block, table in zip(self.blocks, cond["table"], strict=True):
-                h = block(h, None, table[k])
-        else:
-            e = self.embedding(t, cond["map"], cond["start"], cond["goal"])
-            for block in self.blocks:
-                h = block(h, e)
+            return self.step(x, [table[int(t[0])] for table in cond["table"]], cond)
+        h = self.inp(rearrange(x, "b h d -> b (h d)"))
+        e = self.embedding(t, cond["map"], cond["start"], cond["goal"])
+        for block in self.blocks:
+            h = block(h, e)
         return rearrange(self.out(h), "b (h d) -> b h d", d=2)
 
     def forward(self, x, t, start, goal, maps, map_index=None):
@@ -110,17 +116,26 @@ class V3(nn.Module):
             cond["table"] = [block.emb(e) for block in self.blocks]
         return cond
 
+    STEP_INPUTS = ("maps", "ends")
+
+    def _inputs(self, x, cond):
+        return self.inp(torch.cat([self.read_maps(cond["maps"], x), rearrange(x, "b h d -> b d h"), cond["ends"]],
+                                  dim=1))
+
+    def step(self, x, projected: list, cond: dict):
+        """Sampling: eps for x (B, H, 2) given each block's projected step embedding (B, C)."""
+        h = self._inputs(x, cond)
+        for block, p in zip(self.blocks, projected, strict=True):
+            h = block(h, None, p)
+        return rearrange(self.out(h), "b d h -> b h d")
+
     def denoise(self, x, t, cond):
-        feats = torch.cat([self.read_maps(cond["maps"], x), rearrange(x, "b h d -> b d h"), cond["ends"]], dim=1)
-        h = self.inp(feats)
         if "table" in cond:  # sampling: one step index for the whole batch, block embeddings precomputed
-            k = int(t[0])
-            for block, table in zip(self.blocks, cond["table"], strict=True):
-                h = block(h, None, table[k])
-        else:
-            e = self.time(t) + cond["ends_emb"]
-            for block in self.blocks:
-                h = block(h, e)
+            return self.step(x, [table[int(t[0])] for table in cond["table"]], cond)
+        h = self._inputs(x, cond)
+        e = self.time(t) + cond["ends_emb"]
+        for block in self.blocks:
+            h = block(h, e)
         return rearrange(self.out(h), "b d h -> b h d")
 
     def forward(self, x, t, start, goal, maps, map_index=None):
@@ -187,19 +202,27 @@ class V4(nn.Module):
             cond["table"] = [block.emb(e) for block in self.blocks]
         return cond
 
-    def denoise(self, x, t, cond):
+    STEP_INPUTS = ("features", "maps", "start", "goal")
+
+    def _inputs(self, x, cond):
         xc = rearrange(x, "b h d -> b d h")
-        feats = torch.cat([read_at(cond["features"], x), read_at(cond["maps"], x), xc, cond["goal"] - xc,
-                           xc - cond["start"]], dim=1)
-        h = self.inp(feats)
+        return self.inp(torch.cat([read_at(cond["features"], x), read_at(cond["maps"], x), xc, cond["goal"] - xc,
+                                   xc - cond["start"]], dim=1))
+
+    def step(self, x, projected: list, cond: dict):
+        """Sampling: eps for x (B, H, 2) given each block's projected step embedding (B, C)."""
+        h = self._inputs(x, cond)
+        for block, p in zip(self.blocks, projected, strict=True):
+            h = block(h, None, p)
+        return rearrange(self.out(h), "b d h -> b h d")
+
+    def denoise(self, x, t, cond):
         if "table" in cond:  # sampling: one step index for the whole batch, block embeddings precomputed
-            k = int(t[0])
-            for block, table in zip(self.blocks, cond["table"], strict=True):
-                h = block(h, None, table[k])
-        else:
-            e = self.time(t) + cond["ctx"]
-            for block in self.blocks:
-                h = block(h, e)
+            return self.step(x, [table[int(t[0])] for table in cond["table"]], cond)
+        h = self._inputs(x, cond)
+        e = self.time(t) + cond["ctx"]
+        for block in self.blocks:
+            h = block(h, e)
         return rearrange(self.out(h), "b d h -> b h d")
 
     def forward(self, x, t, start, goal, maps, map_index=None):

@@ -23,6 +23,7 @@ from smelldiff.diffusion.inputs import PAPER_INPUTS
 from smelldiff.diffusion.release import load_release
 from smelldiff.diffusion.sampling import apply_step, ddim_coefficients, ddpm_coefficients, sample_loop, timesteps
 from smelldiff.diffusion.schedule import DDPMSchedule
+from smelldiff.diffusion.step_backends import STEP_BACKENDS
 from smelldiff.planning.astar import AStarPlanner, _check_endpoint
 from smelldiff.planning.metrics import PathEvaluator
 from smelldiff.planning.repair import RouteRepairer
@@ -32,7 +33,7 @@ from smelldiff.world.paths import path_length
 from smelldiff.world.segments import path_segment_validity
 
 RULES = ("max_exposure", "first", "shortest")
-BACKENDS = ("auto", "fused", "torch")
+BACKENDS = ("auto", "fused", *STEP_BACKENDS)
 
 
 def checkpoint_dir(model: str) -> Path:
@@ -50,9 +51,10 @@ class DiffusionPlanner:
     the paper's guidance at that scale, 0 = off), ``ddim_steps`` (None = DDPM over all steps),
     ``eta`` (DDIM noise), ``selection`` rule, ``seed``, ``repair`` (projection + A* repair), ``snap``,
     ``backend``: ``fused`` (the whole loop in one numba function, one BLAS thread; v1 and v3 with
-    the paper's form of guidance), ``torch`` (:func:`~smelldiff.diffusion.sampling.sample_loop`, the
-    reference, every model) or ``auto`` (fused where it applies); fused and torch give the same
-    samples up to float rounding, ``threads`` sets torch's thread count while sampling."""
+    the paper's form of guidance), or :func:`~smelldiff.diffusion.sampling.sample_loop` with the
+    step in ``torch`` (eager, the reference), ``onnx`` (ONNX Runtime) or ``compile``
+    (``torch.compile``), every model and guidance; ``auto``: fused where it applies, else torch. All
+    give the same samples up to float rounding; ``threads`` sets the thread count while sampling."""
 
     model: str = "v1"
     samples: int = 10
@@ -87,6 +89,8 @@ class DiffusionPlanner:
             raise ValueError(f"backend 'fused' runs v1 / v3 with the paper's form of guidance; model "
                              f"{meta['architecture']!r} with {self.guidance} needs backend 'torch' or 'auto'")
         self.fused = FusedSampler(net) if self.backend == "fused" or (self.backend == "auto" and fusable) else None
+        self.stepper = None if self.fused else STEP_BACKENDS["torch" if self.backend == "auto" else self.backend](
+            net, self.threads)
 
     def warm_up(self) -> None:
         """One untimed proposal batch (compiles or loads the numba kernels, fills caches)."""
@@ -100,7 +104,7 @@ class DiffusionPlanner:
         if self.fused is not None:
             return self.fused.sample(self.schedule, start, goal, maps, n, self.horizon, generator, self._steps(),
                                      self._coefficients(), guide)
-        return sample_loop(self.net, self.schedule, start.expand(n, 2), goal.expand(n, 2), maps[None], self.horizon,
+        return sample_loop(self.stepper, self.schedule, start.expand(n, 2), goal.expand(n, 2), maps[None], self.horizon,
                            generator, self._steps(), self._step_fn(), guide,
                            map_index=torch.zeros(n, dtype=torch.long))
 

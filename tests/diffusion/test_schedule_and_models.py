@@ -2,9 +2,9 @@ import numpy as np
 import pytest
 import torch
 
-from smelldiff.diffusion.models import V1, V3
+from smelldiff.diffusion.models import V1, V3, V4
 from smelldiff.diffusion.release import CheckpointError, load_release, save_release
-from smelldiff.diffusion.sampling import ddim_step, ddpm_step, inpaint, sample_loop, timesteps
+from smelldiff.diffusion.sampling import ddim_step, ddpm_coefficients, ddpm_step, inpaint, sample_loop, timesteps
 from smelldiff.diffusion.schedule import DDPMSchedule
 
 
@@ -38,15 +38,38 @@ def test_ddim_with_all_steps_and_eta_one_matches_ddpm_variance():
     assert timesteps(64) == list(range(63, -1, -1))
 
 
-@pytest.mark.parametrize(("cls", "hw"), [(V1, (60, 100)), (V3, (64, 64))])
-def test_denoisers_shapes_and_sampling(cls, hw):
+def test_strided_ddpm_uses_the_jump_posterior():
+    s = DDPMSchedule()
+    ab = s.alphas_cumprod.numpy()
+    for t in (63, 30, 1):
+        for t_prev in (t - 1, t - 4, -1):
+            if t_prev < -1 or (t_prev == -1 and t != 1):
+                continue
+            _, _, p, q, std = ddpm_coefficients(s, t, t_prev)
+            a, a_prev = ab[t], ab[t_prev] if t_prev >= 0 else 1.0
+            b = 1 - a / a_prev
+            np.testing.assert_allclose([p, q], [a_prev**0.5 * b / (1 - a), (a / a_prev) ** 0.5 * (1 - a_prev) / (1 - a)],
+                                       rtol=1e-10)
+            np.testing.assert_allclose(std, ((1 - a_prev) / (1 - a) * b) ** 0.5 if t_prev >= 0 else 0.0, rtol=1e-6)
+    with pytest.raises(ValueError, match="earlier t_prev"):
+        ddpm_coefficients(s, 10, 12)
+
+
+@pytest.mark.parametrize(("cls", "hw", "k"), [(V1, (60, 100), 3), (V3, (64, 64), 3), (V4, (60, 100), 4)])
+def test_denoisers_shapes_and_sampling(cls, hw, k):
     torch.manual_seed(0)
     m = cls().eval()
     x = torch.randn(3, 32, 2)
-    out = m(x, torch.tensor([0, 10, 63]), x[:, 0], x[:, -1], torch.rand(3, 3, *hw))
+    out = m(x, torch.tensor([0, 10, 63]), x[:, 0], x[:, -1], torch.rand(3, k, *hw))
     assert out.shape == (3, 32, 2)
+    # a shared map through map_index gives what the map repeated per request gives
+    one = torch.rand(1, k, *hw)
+    with torch.no_grad():
+        shared = m(x, torch.tensor([0, 10, 63]), x[:, 0], x[:, -1], one, torch.zeros(3, dtype=torch.long))
+        repeated = m(x, torch.tensor([0, 10, 63]), x[:, 0], x[:, -1], one.expand(3, -1, -1, -1))
+    torch.testing.assert_close(shared, repeated)
     start, goal = torch.tensor([[-0.5, 0.2]] * 3), torch.tensor([[0.7, -0.1]] * 3)
-    maps = torch.rand(3, 3, *hw)
+    maps = torch.rand(3, k, *hw)
     a = sample_loop(m, DDPMSchedule(), start, goal, maps, 32, torch.Generator().manual_seed(4))
     b = sample_loop(m, DDPMSchedule(), start, goal, maps, 32, torch.Generator().manual_seed(4))
     assert torch.equal(a, b)  # same seed, same samples

@@ -8,8 +8,8 @@ import torch
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from smelldiff.diffusion.guidance import ClearanceGuidance
-from smelldiff.diffusion.models import V1, V3
+from smelldiff.diffusion.guidance import ClearanceGuidance, Guidance
+from smelldiff.diffusion.models import V1, V3, V4
 from smelldiff.diffusion.release import save_release
 from smelldiff.diffusion.sampling import sample_loop
 from smelldiff.diffusion.schedule import DDPMSchedule
@@ -26,6 +26,9 @@ def releases(tmp_path_factory):
     torch.manual_seed(0)
     save_release(folder / "v1", V1().eval(), "v1", {}, {**META, "map_size": [60, 100]})
     save_release(folder / "v3", V3().eval(), "v3", {}, {**META, "map_size": [64, 64]})
+    save_release(folder / "v4", V4().eval(), "v4", {}, {**META, "map_size": [60, 100],
+                                                         "map_inputs": ["concentration", "auxiliary", "occupancy",
+                                                                        "clearance"]})
     return folder
 
 
@@ -35,20 +38,11 @@ def test_guidance_scale_zero_is_bit_identical(releases):
     args = (net, DDPMSchedule(), torch.tensor([[-0.8, -0.6]]), torch.tensor([[0.8, 0.6]]),
             torch.rand(1, 3, 64, 64), 32)
     a = sample_loop(*args, torch.Generator().manual_seed(3))
-    b = sample_loop(*args, torch.Generator().manual_seed(3), guide_fn=ClearanceGuidance(maps.clearance, maps.grid, 0.0))
+    b = sample_loop(*args, torch.Generator().manual_seed(3),
+                    guide_fn=ClearanceGuidance(maps.clearance, maps.grid, Guidance(scale=0.0)))
     assert torch.equal(a, b)
-    c = sample_loop(*args, torch.Generator().manual_seed(3), guide_fn=ClearanceGuidance(maps.clearance, maps.grid, 5.0))
+    c = sample_loop(*args, torch.Generator().manual_seed(3), guide_fn=ClearanceGuidance(maps.clearance, maps.grid))
     assert not torch.equal(a, c) and torch.equal(c[:, 0], a[:, 0]) and torch.equal(c[:, -1], a[:, -1])
-
-
-def test_guidance_pushes_waypoints_away_from_obstacles():
-    maps = PlanningMaps(load_room("planning_map"))
-    guide = ClearanceGuidance(maps.clearance, maps.grid, 5.0)
-    near = torch.tensor([[[2.0 * 1.9 / 10 - 1, 2.0 * 2.5 / 6 - 1]]])  # 0.1 m west of the first wall
-    moved = guide(near, 10)
-    assert moved[0, 0, 0] < near[0, 0, 0]  # pushed west, away from the box at x = 2.0
-    far = torch.tensor([[[2.0 * 5.5 / 10 - 1, 2.0 * 3.0 / 6 - 1]]])
-    assert torch.equal(guide(far, 10), far) or maps.clearance[30, 55] < 0.9
 
 
 def test_batched_best_of_n_seeded_and_rules(releases):
@@ -71,7 +65,7 @@ def test_batched_best_of_n_seeded_and_rules(releases):
 
 
 @given(st.sampled_from(["scattered", "cluttered"]), st.integers(0, 10_000), st.sampled_from([0.0, 5.0]),
-       st.sampled_from(["v1", "v3"]))
+       st.sampled_from(["v1", "v3", "v4"]))
 @settings(max_examples=8, deadline=None)
 def test_repaired_routes_are_always_valid(releases, kind, seed, scale, model):
     room = procedural_room(kind, seed)
@@ -85,3 +79,15 @@ def test_repaired_routes_are_always_valid(releases, kind, seed, scale, model):
     np.testing.assert_allclose(r.path[0], a, atol=1e-5)
     np.testing.assert_allclose(r.path[-1], b, atol=1e-5)
     assert 0 <= r.info["repaired_segments"] <= 31 and 0 <= r.info["projected_waypoints"] <= 32
+
+
+@pytest.mark.parametrize("model", ["v1", "v3", "v4"])
+def test_step_backends_give_the_same_samples(releases, model):
+    # unguided: the hinge of guidance amplifies float32 roundings of untrained weights into other samples
+    maps = PlanningMaps(load_room("planning_map"))
+    ref = DiffusionPlanner(model=str(releases / model), samples=3, seed=2, guidance=0.0, backend="torch")
+    onnx = DiffusionPlanner(model=str(releases / model), samples=3, seed=2, guidance=0.0, backend="onnx")
+    a, b = (p.propose(maps, [1.0, 1.0], [9.0, 5.0])[0] for p in (ref, onnx))
+    np.testing.assert_allclose(a, b, atol=1e-3)  # metres; the two float32 kernels differ by roundings only
+    with pytest.raises(ValueError, match="backend 'fused'"):
+        DiffusionPlanner(model=str(releases / model), guidance=Guidance(segment_points=4), backend="fused")

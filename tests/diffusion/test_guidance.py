@@ -1,0 +1,73 @@
+"""Clearance guidance: the paper's waypoint step, the segment-aware step and the schedules."""
+
+import numpy as np
+import pytest
+import torch
+
+from smelldiff.diffusion.guidance import ClearanceGuidance, Guidance
+from smelldiff.world import PlanningMaps, load_room, path_segment_validity
+from smelldiff.world.frame import from_normalised, to_normalised
+
+
+@pytest.fixture(scope="module")
+def maps():
+    return PlanningMaps(load_room("planning_map"))
+
+
+def corner_cut(maps):
+    """A route whose middle segment passes 0.2 m above the crate of planning_map at x 6.6-7.8 m,
+    y 1.6-2.4 m (closer than the robot radius) while every waypoint is over 0.9 m from everything."""
+    xy = np.array([[5.6, 2.6], [5.65, 2.6], [8.75, 2.6], [8.8, 2.6]])
+    return torch.tensor(to_normalised(xy, maps.grid.extent)[None], dtype=torch.float32)
+
+
+def test_paper_guidance_pushes_waypoints_away_from_obstacles(maps):
+    guide = Guidance().for_map(maps.clearance, maps.grid, 64)
+    near = torch.tensor([[[2.0 * 1.9 / 10 - 1, 2.0 * 2.5 / 6 - 1]]])  # 0.1 m west of the first wall
+    moved = guide(near, 10)
+    assert moved[0, 0, 0] < near[0, 0, 0]  # pushed west, away from the box at x = 2.0
+    far_xy = np.argwhere(maps.clearance > 1.0)[0]  # a cell well clear of everything
+    far = torch.tensor(to_normalised(maps.grid.centre_of(far_xy), maps.grid.extent)[None, None], dtype=torch.float32)
+    assert torch.equal(guide(far, 10), far)
+    assert Guidance(scale=0.0).for_map(maps.clearance, maps.grid, 64) is None
+
+
+def test_segment_guidance_moves_a_segment_the_waypoint_step_cannot_see(maps):
+    x = corner_cut(maps)
+    paper, segments = (ClearanceGuidance(maps.clearance, maps.grid, g) for g in (Guidance(), Guidance(segment_points=4)))
+    # iterate each step as the sampler would, no noise: only the segment-aware step frees the route
+    a, b = x.clone(), x.clone()
+    for t in range(63, -1, -1):
+        a, b = paper(a, t), segments(b, t)
+        a[:, 0], a[:, -1], b[:, 0], b[:, -1] = x[:, 0], x[:, -1], x[:, 0], x[:, -1]
+    valid = [path_segment_validity(maps.inflated, 0.1, from_normalised(p[0].numpy(), maps.grid.extent)).sum()
+             for p in (x, a, b)]
+    cells = maps.grid.cell_of(from_normalised(x[0].numpy(), maps.grid.extent))
+    assert maps.clearance[cells[1:-1, 0], cells[1:-1, 1]].min() > 0.9  # no free waypoint in the activation band
+    assert valid[0] == valid[1] == 2  # so the waypoint step leaves the cut segment as it is
+    assert valid[2] == 3  # the segment-aware step frees it
+
+
+def test_segment_step_never_exceeds_the_largest_shortfall(maps):
+    g = ClearanceGuidance(maps.clearance, maps.grid, Guidance(scale=1e6, segment_points=4))
+    x = torch.rand(8, 32, 2) * 1.8 - 0.9
+    moved = g(x, 5)
+    step_m = ((moved - x) / g.to_normalised).norm(dim=-1)
+    assert float(step_m.max()) <= 0.9 + 1e-5  # capped by activation - D <= activation
+
+
+def test_schedules(maps):
+    x = torch.rand(4, 32, 2) * 1.8 - 0.9
+    late = ClearanceGuidance(maps.clearance, maps.grid, Guidance(last_steps=16), 64)
+    assert torch.equal(late(x, 16), x) and torch.equal(late(x, 63), x)
+    full = ClearanceGuidance(maps.clearance, maps.grid, Guidance(), 64)
+    assert torch.equal(late(x, 3), full(x, 3))
+    ramp = ClearanceGuidance(maps.clearance, maps.grid, Guidance(ramp=True), 64)
+    assert ramp.weight(63) == pytest.approx(1 / 64) and ramp.weight(0) == 1.0
+
+
+@pytest.mark.parametrize("bad", [{"scale": -1.0}, {"scale": float("nan")}, {"activation": 0.0},
+                                 {"segment_points": -1}, {"last_steps": 0}])
+def test_bad_guidance_is_named(bad):
+    with pytest.raises(ValueError, match="guidance " + next(iter(bad))):
+        Guidance(**bad)

@@ -15,11 +15,11 @@ import lightning as L
 import numpy as np
 import torch
 
-from smelldiff.world.frame import from_normalised
 from smelldiff.diffusion.inputs import PAPER_INPUTS
 from smelldiff.diffusion.models import MODELS
 from smelldiff.diffusion.sampling import inpaint, sample_loop
 from smelldiff.diffusion.schedule import DDPMSchedule
+from smelldiff.world.frame import from_normalised
 from smelldiff.world.segments import path_segment_validity
 
 

@@ -22,9 +22,9 @@ from pathlib import Path
 
 import numpy as np
 
+from smelldiff.diffusion.guidance import Guidance
 from smelldiff.dispersion.domain import FREE, OUTLET
 from smelldiff.dispersion.mean_field import MeanFieldSolver
-from smelldiff.diffusion.guidance import Guidance
 from smelldiff.eval.tables import markdown_table, write_csv, write_table
 from smelldiff.planning.astar import AStarPlanner
 from smelldiff.planning.diffusion import DiffusionPlanner

@@ -33,10 +33,13 @@ SETTINGS = {"bare names": ("bare", False), "enriched descriptions": ("enriched",
 
 
 def build_scene_graph(world: str, speed: float, sources: dict, encoder, seed: int, sweep: dict | None = None,
-                      filament: dict | None = None, zones: dict | None = None, lane_spacing: float = 0.5):
-    """Sweep the room with one leak per gas and build the graph (smoothed-peak source per zone)."""
+                      filament: dict | None = None, zones: dict | None = None, lane_spacing: float = 0.5,
+                      flow=None, return_maps: bool = False):
+    """Sweep the room with one leak per gas and build the graph (smoothed-peak source per zone).
+    ``flow``: a flow backend (``conf/flow/``); by default the built-in solver at inlet ``speed``.
+    With ``return_maps``: (graph, {gas: SweepMap})."""
     room = load_room(world)
-    domain = DispersionDomain.build(room, BuiltinFlow(speed=speed).solve(room))
+    domain = DispersionDomain.build(room, (flow or BuiltinFlow(speed=speed)).solve(room))
     path = serpentine_path(room, lane_spacing=lane_spacing)
     maps, _ = run_sweep(domain, {g: np.asarray(p, dtype=float)[None] for g, p in sources.items()}, path,
                         SweepConfig(**(sweep or {})), FilamentConfig(**(filament or {})), seed)
@@ -48,7 +51,8 @@ def build_scene_graph(world: str, speed: float, sources: dict, encoder, seed: in
         if zs:
             estimates[gas] = smoothed_peak(zs[0], smooth)
     provenance = {"world": world, "inlet_speed": speed, "sources": sources, "seed": seed, "sweep": sweep or {}}
-    return OlfactoryGraph.build(room, found, estimates, encoder, provenance)
+    graph = OlfactoryGraph.build(room, found, estimates, encoder, provenance)
+    return (graph, maps) if return_maps else graph
 
 
 @dataclass

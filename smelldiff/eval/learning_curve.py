@@ -68,8 +68,8 @@ class LearningCurveSuite:
 
     def run(self, out_dir):
         out_dir, run_dir = Path(out_dir), Path(self.run_dir)
-        ckpts = sorted(((int(STEP.search(p.name).group(1)), p) for p in run_dir.rglob("*.ckpt")
-                        if STEP.search(p.name)))[:: self.every]
+        ckpts = sorted((int(STEP.search(p.name).group(1)), p) for p in run_dir.rglob("*.ckpt")
+                        if STEP.search(p.name))[:: self.every]
         if not ckpts:
             raise FileNotFoundError(f"{run_dir}: no step checkpoints (epoch=*-step=*.ckpt) found")
         requests = held_out_requests(ProceduralDataModule(**self.data, map_size=(60, 100), augment=False),

@@ -11,7 +11,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 
 def plot_training_history(history: dict, out: Path, title: str = "") -> Path:
-    """Validation loss (and train loss per epoch) against training steps on the left, raw segment validity on the right."""
+    """Validation loss (and train loss per epoch) against training steps, left; raw segment validity, right."""
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 3.6), constrained_layout=True)

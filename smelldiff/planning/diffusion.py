@@ -15,11 +15,9 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from smelldiff.diffusion.inputs import map_tensor
-from smelldiff.world.frame import from_normalised, to_normalised
 from smelldiff.diffusion.fused import FusedSampler
 from smelldiff.diffusion.guidance import ClearanceGuidance, Guidance
-from smelldiff.diffusion.inputs import PAPER_INPUTS
+from smelldiff.diffusion.inputs import PAPER_INPUTS, map_tensor
 from smelldiff.diffusion.release import load_release
 from smelldiff.diffusion.sampling import apply_step, ddim_coefficients, ddpm_coefficients, sample_loop, timesteps
 from smelldiff.diffusion.schedule import DDPMSchedule
@@ -28,6 +26,7 @@ from smelldiff.planning.astar import AStarPlanner, _check_endpoint
 from smelldiff.planning.metrics import PathEvaluator
 from smelldiff.planning.repair import RouteRepairer
 from smelldiff.planning.result import PlanResult
+from smelldiff.world.frame import from_normalised, to_normalised
 from smelldiff.world.occupancy import PlanningMaps
 from smelldiff.world.paths import path_length
 from smelldiff.world.segments import path_segment_validity

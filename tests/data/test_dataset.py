@@ -8,13 +8,13 @@ import pytest
 import torch
 import yaml
 
-from smelldiff.diffusion.datamodule import LayoutBatchSampler, ProceduralDataModule, split_layouts
-from smelldiff.diffusion.inputs import adapt_concentration
 from smelldiff.data.expert import ExpertConfig, make_layout, resample_route
-from smelldiff.world.frame import from_normalised, to_normalised
 from smelldiff.data.generate import generate
 from smelldiff.data.store import DatasetFileError, load_dataset
+from smelldiff.diffusion.datamodule import LayoutBatchSampler, ProceduralDataModule, split_layouts
+from smelldiff.diffusion.inputs import adapt_concentration
 from smelldiff.world import path_valid
+from smelldiff.world.frame import from_normalised, to_normalised
 from smelldiff.world.segments import segment_valid
 
 TINY = {"trajectories_per_layout": 20}

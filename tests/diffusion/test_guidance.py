@@ -34,7 +34,8 @@ def test_paper_guidance_pushes_waypoints_away_from_obstacles(maps):
 
 def test_segment_guidance_moves_a_segment_the_waypoint_step_cannot_see(maps):
     x = corner_cut(maps)
-    paper, segments = (ClearanceGuidance(maps.clearance, maps.grid, g) for g in (Guidance(), Guidance(segment_points=4)))
+    paper, segments = (ClearanceGuidance(maps.clearance, maps.grid, g)
+                       for g in (Guidance(), Guidance(segment_points=4)))
     # iterate each step as the sampler would, no noise: only the segment-aware step frees the route
     a, b = x.clone(), x.clone()
     for t in range(63, -1, -1):

@@ -48,8 +48,8 @@ def test_strided_ddpm_uses_the_jump_posterior():
             _, _, p, q, std = ddpm_coefficients(s, t, t_prev)
             a, a_prev = ab[t], ab[t_prev] if t_prev >= 0 else 1.0
             b = 1 - a / a_prev
-            np.testing.assert_allclose([p, q], [a_prev**0.5 * b / (1 - a), (a / a_prev) ** 0.5 * (1 - a_prev) / (1 - a)],
-                                       rtol=1e-10)
+            closed = [a_prev**0.5 * b / (1 - a), (a / a_prev) ** 0.5 * (1 - a_prev) / (1 - a)]
+            np.testing.assert_allclose([p, q], closed, rtol=1e-10)
             np.testing.assert_allclose(std, ((1 - a_prev) / (1 - a) * b) ** 0.5 if t_prev >= 0 else 0.0, rtol=1e-6)
     with pytest.raises(ValueError, match="earlier t_prev"):
         ddpm_coefficients(s, 10, 12)

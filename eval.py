@@ -6,6 +6,9 @@ from omegaconf import DictConfig
 
 @hydra.main(version_base="1.3", config_path="conf", config_name="eval")
 def main(cfg: DictConfig) -> dict:
+    import matplotlib
+
+    matplotlib.use("Agg")  # files only; the package itself never picks a backend
     from smelldiff.eval.runner import run_suite
 
     return run_suite(cfg)

@@ -7,6 +7,9 @@ BENCHMARKS = ["astar", "flow", "dispersion", "language", "dataset", "diffusion"]
 
 
 def main(names: list[str]) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
     for name in names or BENCHMARKS:
         if name not in BENCHMARKS:
             raise SystemExit(f"unknown benchmark {name!r}; choose from {BENCHMARKS}")

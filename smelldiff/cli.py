@@ -144,6 +144,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    import matplotlib
+
+    matplotlib.use("Agg")  # the command writes figures to files; the package never picks a backend
     try:
         return args.func(args)
     except (ValueError, KeyError, FileNotFoundError) as err:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import zipfile
+import zlib
 from pathlib import Path
 
 import numpy as np
@@ -35,7 +36,7 @@ def read_npz(path: str | Path, fmt: str, version: int, keys: tuple[str, ...], er
         with np.load(path, allow_pickle=False) as data:
             header = json.loads(str(data["header"]))
             arrays = {k: np.asarray(data[k]) for k in keys}
-    except (OSError, ValueError, KeyError, zipfile.BadZipFile, json.JSONDecodeError, EOFError) as err:
+    except (OSError, ValueError, KeyError, zipfile.BadZipFile, json.JSONDecodeError, EOFError, zlib.error) as err:
         raise error(f"{path}: not a readable {what} file ({type(err).__name__}: {err})") from None
     if header.get("format") != fmt or header.get("version") != version:
         raise error(f"{path}: format {header.get('format')!r} v{header.get('version')} is not {fmt!r} v{version}")

@@ -54,11 +54,13 @@ def _query_and_route(out_dir: Path, room, domain) -> list[str]:
     """Sweep -> zones -> graph -> query -> A*, gas-guided A* and (when released) diffusion routes."""
     import json
 
+    import hydra
+
     from smelldiff.eval.language import build_scene_graph
     from smelldiff.eval.route_figures import plot_routes
     from smelldiff.graph.encoders import MiniLMEncoder
     from smelldiff.planning.astar import AStarPlanner
-    from smelldiff.planning.diffusion import DiffusionPlanner, checkpoint_dir
+    from smelldiff.planning.requests import planner_config
     from smelldiff.world.occupancy import PlanningMaps
 
     encoder = MiniLMEncoder()
@@ -73,8 +75,8 @@ def _query_and_route(out_dir: Path, room, domain) -> list[str]:
     start = room.spawn[:2]
     goal = np.asarray(answer["goal"])
     planners = {"A*": AStarPlanner(snap=True), "gas A*": AStarPlanner(gas_weight=2.0, snap=True)}
-    if (checkpoint_dir("v1") / "metadata.json").exists():
-        planners["diffusion (v1, best of 10)"] = DiffusionPlanner(model="v1", snap=True)
+    diffusion = hydra.utils.instantiate(planner_config("diffusion", {"snap": True}))  # the default planner
+    planners[f"diffusion ({diffusion.meta['architecture']}, best of {diffusion.samples})"] = diffusion
     for p in planners.values():
         p.warm_up()
     results = {name: p.plan(maps, start, goal, c) for name, p in planners.items()}
@@ -93,4 +95,23 @@ def _query_and_route(out_dir: Path, room, domain) -> list[str]:
         lines.append(f"  - {name}: {'ok' if r.success else r.reason}" + (
             f", length {m.length:.2f} m, exposure {m.exposure:.3f}, clearance {m.clearance:.2f} m, "
             f"{r.runtime_ms:.1f} ms" if m else ""))
+    return lines + _execute(out_dir, room, routes, DEMO_SCENE[answer["gas"]])
+
+
+def _execute(out_dir: Path, room, routes: dict, source) -> list[str]:
+    """Each planned route followed by the MuJoCo base from the spawn (one run, nominal pose)."""
+    import json
+
+    from smelldiff.execution import execute_route
+
+    lines = ["", "## Execution (MuJoCo base, pure pursuit, 0.30 m stopping tolerance)", ""]
+    summary = {}
+    for name, route in routes.items():
+        rec = execute_route(room, route, np.asarray(room.spawn, dtype=float))
+        arrival = float(np.linalg.norm(rec.final_pose[:2] - np.asarray(source)[:2]))
+        summary[name] = rec.summary() | {"arrival_to_source_m": arrival, "wall_s": rec.wall_s}
+        lines.append(f"- {name}: {rec.status} after {rec.time_s:.1f} s simulated ({rec.wall_s:.1f} s wall), "
+                     f"final pose {np.round(rec.final_pose[:2], 2).tolist()} m, arrival error to the true source "
+                     f"{arrival:.2f} m, {len(rec.contacts)} contacts")
+    (out_dir / "routes" / "execution.json").write_text(json.dumps(summary, indent=1, default=float))
     return lines

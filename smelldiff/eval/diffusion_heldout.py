@@ -49,16 +49,18 @@ class HeldOutRequest:
         return PlanningMaps.from_occupancy(self.maps.room, np.zeros(self.maps.grid.shape, dtype=bool))
 
 
-def held_out_requests(dm: ProceduralDataModule, n: int, seed: int) -> list[HeldOutRequest]:
+def held_out_requests(dm: ProceduralDataModule, n: int, seed: int, split: str = "val") -> list[HeldOutRequest]:
     """``n`` requests drawn (seeded, without replacement) from ``dm``'s validation split, which
-    holds layouts never seen in training; the maps of each are built once."""
+    holds layouts never seen in training (``split="train"``: from the training split); the maps of
+    each are built once."""
     dm.setup()
     arrays, config = dm.arrays, dm.manifest["config"]
+    dataset = {"val": dm.val_set, "train": dm.train_set}[split]
     slot = {int(k): i for i, k in enumerate(arrays["layout_index"])}
-    picks = np.random.default_rng(seed).choice(len(dm.val_set), size=min(n, len(dm.val_set)), replace=False)
+    picks = np.random.default_rng(seed).choice(len(dataset), size=min(n, len(dataset)), replace=False)
     requests = []
     for k in picks:
-        item = dm.val_set[int(k)]
+        item = dataset[int(k)]
         layout = int(item["layout"])
         i = slot[layout]
         room = room_from_dict({"name": f"layout_{layout}", "size": config["size"], "resolution": config["resolution"]})

@@ -32,6 +32,7 @@ from smelldiff.planning.metrics import PathEvaluator
 from smelldiff.planning.requests import free_pairs
 from smelldiff.world.layouts import procedural_room
 from smelldiff.world.occupancy import PlanningMaps
+from smelldiff.world.paths import path_length
 from smelldiff.world.room import load_room
 
 PAPER_PLANNER = {"A*": (0.0302, 0.442, 5.76, 15.2), "gas A*": (0.0455, 0.446, 5.78, 72.3),
@@ -59,6 +60,9 @@ def common_field(maps: PlanningMaps, source, wind, diffusivity: float) -> np.nda
 
 @dataclass
 class PlannerComparisonSuite:
+    """Rows: the straight line (raw, the trivial baseline), A*, gas A*, and per model in ``models``
+    one guided proposal (the first draw) and best-of-N, deployed. Timings go to ``timings.csv``."""
+
     world: str = "planning_map"
     pairs: int = 12
     min_distance: float = 3.0
@@ -66,7 +70,7 @@ class PlannerComparisonSuite:
     source: list = field(default_factory=lambda: [2.0, 5.0, 0.5])
     wind: list = field(default_factory=lambda: [0.5, -0.1])
     diffusivity: float = 0.1
-    model: str = "v1"
+    models: list = field(default_factory=lambda: ["v1"])
     samples: int = 10
     guidance: Guidance = field(default_factory=Guidance)
     seed: int = 0
@@ -79,57 +83,76 @@ class PlannerComparisonSuite:
         c = np.clip(ppm / ppm.max(), 0, 1)
         evaluator = PathEvaluator(maps, c)
         astar, gas = AStarPlanner(name="A*"), AStarPlanner(name="gas A*", gas_weight=2.0)
-        diff = DiffusionPlanner(model=self.model, samples=self.samples, guidance=self.guidance, seed=self.seed,
-                                threads=1)
+        diffs = {m: DiffusionPlanner(model=m, samples=self.samples, guidance=self.guidance, seed=self.seed, threads=1)
+                 for m in self.models}
         AStarPlanner.warm_up()
-        diff.warm_up()
+        for diff in diffs.values():
+            diff.warm_up()
         cases = []
-        for i, (a, b) in enumerate(free_pairs(maps, self.pairs, self.min_distance, self.pair_seed)):
+        pairs = free_pairs(maps, self.pairs, self.min_distance, self.pair_seed)
+        for i, (a, b) in enumerate(pairs):
+            line = np.linspace(a, b, 32)
+            m = evaluator(line)
+            cases.append(self._row(i, "straight line", m.valid, m, 0.0, m.valid))
             for planner in (astar, gas):
                 r = planner.plan(maps, a, b, c)
                 cases.append(self._row(i, planner.name, r.success, r.metrics, r.runtime_ms, None))
-            proposals, ms_batched = diff.propose(maps, a, b, c, seed=self.seed + i)
-            # the sequential ten-loop of the paper: the same N draws one batch of 1 at a time
-            t0 = time.perf_counter()
-            for k in range(self.samples):
-                diff.propose(maps, a, b, c, samples=1, seed=self.seed + 1000 * i + k)
-            ms_sequential = (time.perf_counter() - t0) * 1e3
-            _, ms_one = diff.propose(maps, a, b, c, samples=1, seed=self.seed + i)
-            best, sel = diff.select(proposals, maps, evaluator)
-            for label, k, ms in (("guided diff., 1", 0, ms_one), ("guided diff., best 10", best, ms_batched)):
-                route, report, _ = diff.deploy(maps, proposals[k])
-                info = {"projected": report.projected, "repaired": report.invalid_continuous}
-                m = evaluator(route) if route is not None else None
-                cases.append(self._row(i, label, m is not None and m.valid, m, ms,
-                                       sel["raw_invalid_segments"][k] == 0, sequential_ms=ms_sequential
-                                       if label.endswith("10") else None, **info))
+            for model, diff in diffs.items():
+                proposals, ms_batched = diff.propose(maps, a, b, c, seed=self.seed + i)
+                # the sequential ten-loop of the paper: the same N draws one batch of 1 at a time
+                t0 = time.perf_counter()
+                for k in range(self.samples):
+                    diff.propose(maps, a, b, c, samples=1, seed=self.seed + 1000 * i + k)
+                ms_sequential = (time.perf_counter() - t0) * 1e3
+                _, ms_one = diff.propose(maps, a, b, c, samples=1, seed=self.seed + i)
+                best, sel = diff.select(proposals, maps, evaluator)
+                for label, k, ms in ((f"guided diff. ({model}), 1", 0, ms_one),
+                                     (f"guided diff. ({model}), best {self.samples}", best, ms_batched)):
+                    route, report, _ = diff.deploy(maps, proposals[k])
+                    info = {"projected": report.projected, "repaired": report.invalid_continuous,
+                            "raw_length": float(path_length(proposals[k]))}
+                    m = evaluator(route) if route is not None else None
+                    cases.append(self._row(i, label, m is not None and m.valid, m, ms,
+                                           sel["raw_invalid_segments"][k] == 0, sequential_ms=ms_sequential
+                                           if label.endswith(f"best {self.samples}") else None, **info))
         rows = []
-        for label in PAPER_PLANNER:
+        for label in dict.fromkeys(r["planner"] for r in cases):
             sel = [r for r in cases if r["planner"] == label]
             ok = [r for r in sel if r["success"]]
             row = {"planner": label, "success": f"{len(ok)}/{len(sel)}",
                    "exposure": pm([r["exposure"] for r in ok]), "clearance (m)": pm([r["clearance"] for r in ok]),
-                   "length (m)": pm([r["length"] for r in ok]), "runtime (ms)": pm([r["runtime_ms"] for r in sel])}
-            if label.startswith("guided"):
+                   "length (m)": pm([r["length"] for r in ok]),
+                   "runtime (ms)": "-" if label == "straight line" else pm([r["runtime_ms"] for r in sel])}
+            if label.startswith("guided") or label == "straight line":
                 row["raw segment-valid"] = f"{sum(bool(r['raw_valid']) for r in sel)}/{len(sel)}"
-            if label.endswith("10"):
+            if label.startswith("guided"):
+                row["raw length (m)"] = pm([r["raw_length"] for r in sel])
+            if label.endswith(f"best {self.samples}"):
                 row["best-10 sequential (ms)"] = pm([r["sequential_ms"] for r in sel])
             rows.append(row)
         cols = ["planner", "success", "exposure", "clearance (m)", "length (m)", "runtime (ms)", "raw segment-valid",
-                "best-10 sequential (ms)"]
+                "raw length (m)", "best-10 sequential (ms)"]
+        g = self.guidance
         write_table(out_dir, rows, cols, f"Controlled planner comparison on {room.name} (mean ± s.d. over successes; "
-                    f"diffusion: {self.model}, guidance scale {self.guidance.scale:g}"
-                    f"{', segment-aware' if self.guidance.segment_points else ''}, deployed routes; 1 torch thread).",
-                    "tab:planner")
-        write_csv(out_dir / "per_case.csv", cases)
+                    f"diffusion guidance scale {g.scale:g}{', segment-aware' if g.segment_points else ''}, deployed "
+                    "routes; the straight line raw; 1 torch thread).", "tab:planner")
+        write_csv(out_dir / "per_case.csv", [{k: v for k, v in r.items() if not k.endswith("_ms")} for r in cases])
+        write_csv(out_dir / "timings.csv", [{"pair": r["pair"], "planner": r["planner"], "runtime_ms": r["runtime_ms"],
+                                             "sequential_ms": r.get("sequential_ms")} for r in cases])
         paper_cols = ["paper exposure", "paper clearance (m)", "paper length (m)", "paper runtime (ms)"]
+
+        def paper_key(label: str) -> str:
+            return label.split(" (")[0] + label.split(")")[-1] if label.startswith("guided") else label
+
         compared = [{"planner": r["planner"],
-                     **dict(zip(paper_cols, map(str, PAPER_PLANNER[r["planner"]]), strict=True)),
+                     **dict(zip(paper_cols, map(str, PAPER_PLANNER.get(paper_key(r["planner"]), ("-",) * 4)),
+                                strict=True)),
                      "ours": f"exposure {r['exposure']}, clearance {r['clearance (m)']}, length {r['length (m)']}, "
                              f"runtime {r['runtime (ms)']}"} for r in rows]
         (out_dir / "paper_vs_ours.md").write_text(
             "# Planner comparison: paper vs ours\n\n" + markdown_table(compared, ["planner", *paper_cols, "ours"])
-            + "\nOur map, field and pairs are this suite's config (the paper's map is not published).\n")
+            + "\nOur map, field and pairs are this suite's config (the paper's map is not published). The paper's "
+              "diffusion rows are v1.\n")
         return {"rows": rows}
 
     @staticmethod

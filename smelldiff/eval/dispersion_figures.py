@@ -4,15 +4,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.patches import Rectangle
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.patches import Rectangle  # noqa: E402
-
-from smelldiff.world.fields import GridField  # noqa: E402
-from smelldiff.world.room import Room  # noqa: E402
+from smelldiff.world.fields import GridField
+from smelldiff.world.room import Room
 
 
 def plot_gas_planes(planes: dict[str, GridField], sources: dict[str, np.ndarray], room: Room, out: Path,

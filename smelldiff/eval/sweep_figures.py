@@ -4,12 +4,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.patches import Rectangle  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.patches import Rectangle
 
 MARKERS = {"smoothed_peak": ("o", "lime"), "zone_centroid": ("s", "deepskyblue"),
            "plume_posterior": ("^", "orange"), "kernel_dmv_peak": ("D", "violet")}

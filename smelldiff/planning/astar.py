@@ -4,7 +4,7 @@
 move costs its step length times the cost of the entered cell (``planning.costs.cell_cost``).
 The heuristic is the octile distance times the smallest cell cost on the map, which is
 admissible and consistent, so the first expansion of the goal is optimal. The core is compiled
-with numba and uses an array-based binary heap with lazy deletion.
+with numba and uses an indexed binary heap with decrease-key (each open cell sits in the heap once).
 """
 
 from __future__ import annotations
@@ -159,7 +159,7 @@ def astar_grid(free, cost, start, goal, resolution, h_scale):
     return cells, g[t], expanded
 
 
-def _check_endpoint(name: str, point: np.ndarray, maps: PlanningMaps, snap: bool) -> tuple[np.ndarray, bool]:
+def check_endpoint(name: str, point: np.ndarray, maps: PlanningMaps, snap: bool) -> tuple[np.ndarray, bool]:
     """Cell of a start/goal point; snap to the nearest free cell or raise when it is blocked."""
     grid = maps.grid
     if point.shape != (2,) or not np.all(np.isfinite(point)) or not grid.inside(point):
@@ -228,8 +228,8 @@ class AStarPlanner:
         """
         start = np.asarray(start, dtype=float)
         goal = np.asarray(goal, dtype=float)
-        s_cell, s_snapped = _check_endpoint("start", start, maps, self.snap)
-        g_cell, g_snapped = _check_endpoint("goal", goal, maps, self.snap)
+        s_cell, s_snapped = check_endpoint("start", start, maps, self.snap)
+        g_cell, g_snapped = check_endpoint("goal", goal, maps, self.snap)
         if cost is None:
             cost = self.cost_map(maps, concentration)
         free = ~maps.inflated

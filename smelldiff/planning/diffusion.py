@@ -22,7 +22,7 @@ from smelldiff.diffusion.release import load_release
 from smelldiff.diffusion.sampling import apply_step, ddim_coefficients, ddpm_coefficients, sample_loop, timesteps
 from smelldiff.diffusion.schedule import DDPMSchedule
 from smelldiff.diffusion.step_backends import STEP_BACKENDS
-from smelldiff.planning.astar import AStarPlanner, _check_endpoint
+from smelldiff.planning.astar import AStarPlanner, check_endpoint
 from smelldiff.planning.metrics import PathEvaluator
 from smelldiff.planning.repair import RouteRepairer
 from smelldiff.planning.result import PlanResult
@@ -35,12 +35,16 @@ RULES = ("max_exposure", "first", "shortest")
 BACKENDS = ("auto", "fused", *STEP_BACKENDS)
 
 
+RELEASES = Path(__file__).resolve().parents[1] / "checkpoints"  # shipped with the package
+
+
 def checkpoint_dir(model: str) -> Path:
-    """``checkpoints/<model>`` of the repository (or a path given directly)."""
-    path = Path(model)
-    if path.exists():
-        return path
-    return Path(__file__).resolve().parents[2] / "checkpoints" / model
+    """The released checkpoint named ``model`` (``smelldiff/checkpoints/<model>``, shipped with the
+    package; a folder of that name in the working directory does not shadow it), or, for a path
+    (one with a separator), that folder."""
+    if "/" in model or "\\" in model or model.startswith("."):
+        return Path(model)
+    return RELEASES / model
 
 
 @dataclass
@@ -168,8 +172,8 @@ class DiffusionPlanner:
         """Plan with N proposals (``samples``/``seed`` override the planner's for this call); the
         result's path is the deployed (repaired) route."""
         start, goal = np.asarray(start, dtype=float), np.asarray(goal, dtype=float)
-        s_cell, s_snap = _check_endpoint("start", start, maps, self.snap)
-        g_cell, g_snap = _check_endpoint("goal", goal, maps, self.snap)
+        s_cell, s_snap = check_endpoint("start", start, maps, self.snap)
+        g_cell, g_snap = check_endpoint("goal", goal, maps, self.snap)
         if s_snap:
             start = maps.grid.centre_of(s_cell)
         if g_snap:

@@ -1,6 +1,6 @@
 """The room: size, box obstacles ("CAD"), inlets and outlets, loaded from a validated world YAML.
 
-World files follow the schema in DESIGN.md::
+World files follow this schema::
 
     name: reference_room
     size: [10.0, 6.0, 3.0]            # x, y, z in m; closed by walls

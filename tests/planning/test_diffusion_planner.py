@@ -91,3 +91,12 @@ def test_step_backends_give_the_same_samples(releases, model):
     np.testing.assert_allclose(a, b, atol=1e-3)  # metres; the two float32 kernels differ by roundings only
     with pytest.raises(ValueError, match="backend 'fused'"):
         DiffusionPlanner(model=str(releases / model), guidance=Guidance(segment_points=4), backend="fused")
+
+
+def test_a_folder_in_the_working_directory_does_not_shadow_a_release(tmp_path, monkeypatch):
+    from smelldiff.planning.diffusion import RELEASES, checkpoint_dir
+
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "v3").mkdir()
+    assert checkpoint_dir("v3") == RELEASES / "v3" and (checkpoint_dir("v3") / "metadata.json").exists()
+    assert checkpoint_dir("./v3") == tmp_path / "v3" or checkpoint_dir("./v3").resolve() == tmp_path / "v3"

@@ -9,7 +9,7 @@ defaults:
 seed: 0
 release_dir: checkpoints/v4
 trainer:
-  max_epochs: 12
+  max_epochs: 10
   val_check_interval: 0.25
   limit_val_batches: 24
 callbacks:

@@ -1,7 +1,7 @@
 # v1 (paper): the 3 x 60 x 100 map pooled into one condition vector (strided convs 16/32/64 and
 # adaptive average pooling to 3 x 5, then Linear to 128), with start, goal and a 64-d sinusoidal
 # step embedding (MLP to 128); the flattened 32 x 2 trajectory through three residual MLP blocks
-# of width 256 (half of our first release: at batch 1 the 512-wide blocks are memory-bound on a CPU).
+# of width 256.
 _target_: smelldiff.diffusion.lightning_module.DiffusionPlannerModule
 architecture: v1
 map_size: [60, 100]

@@ -1,8 +1,7 @@
 # v3 (paper): the room resampled to 3 x 64 x 64, all three channels read bilinearly at each noisy
 # waypoint; those 3 features, the waypoint and the broadcast start/goal (9 channels, 1x1 conv to
 # 16) through six residual temporal-conv blocks (Conv1d k = 5, GroupNorm 8, Mish) conditioned on a
-# 64-d sinusoidal step embedding (MLP to 128) plus a start/goal embedding. Our first release had
-# 64 channels: sixteen times the convolution arithmetic per step, too slow for 20 ms best-of-10.
+# 64-d sinusoidal step embedding (MLP to 128) plus a start/goal embedding.
 _target_: smelldiff.diffusion.lightning_module.DiffusionPlannerModule
 architecture: v3
 map_size: [64, 64]

@@ -1,4 +1,4 @@
-# Paper Table "Controlled planner comparison" (12 pairs, seed 0, planning_map, v1, guidance 5).
+# Paper Table "Controlled planner comparison" (12 pairs, seed 0, planning_map; the paper's diffusion rows are v1).
 defaults:
   - /guidance@guidance: paper
   - _self_
@@ -10,6 +10,6 @@ pair_seed: 0
 source: [2.0, 5.0, 0.5]     # the common gas source (m); uniform wind below (2-D mean-field plume)
 wind: [0.5, -0.1]           # m/s
 diffusivity: 0.1            # m^2/s, room-scale turbulent mixing for the common field
-model: v1
+models: [v1, v4]
 samples: 10
 seed: ${seed}

@@ -3,7 +3,7 @@
 import importlib
 import sys
 
-BENCHMARKS = ["astar", "flow", "dispersion", "language", "dataset", "diffusion"]
+BENCHMARKS = ["astar", "flow", "dispersion", "language", "dataset", "diffusion", "execution"]
 
 
 def main(names: list[str]) -> None:

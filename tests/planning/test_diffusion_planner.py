@@ -99,4 +99,4 @@ def test_a_folder_in_the_working_directory_does_not_shadow_a_release(tmp_path, m
     monkeypatch.chdir(tmp_path)
     (tmp_path / "v3").mkdir()
     assert checkpoint_dir("v3") == RELEASES / "v3" and (checkpoint_dir("v3") / "metadata.json").exists()
-    assert checkpoint_dir("./v3") == tmp_path / "v3" or checkpoint_dir("./v3").resolve() == tmp_path / "v3"
+    assert checkpoint_dir("./v3").resolve() == (tmp_path / "v3").resolve()

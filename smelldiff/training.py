@@ -18,22 +18,32 @@ class TrainConfigError(ValueError):
     """A train config that names no model or no data."""
 
 
-def _history(trainer) -> dict:
-    """Validation and per-epoch training metrics recorded by the CSV logger (if any), as
-    [training step, value] pairs."""
-    logger = trainer.logger
-    path = Path(getattr(logger, "log_dir", "") or "") / "metrics.csv"
-    if not path.exists():
-        return {}
+HISTORY_KEYS = ("val/loss", "val/raw_segment_validity", "train/loss_epoch")
+
+
+def logged_metrics(run_dir: Path) -> dict[str, list[tuple[int, float]]]:
+    """(step, value) series of every metric in the CSV logs under ``run_dir`` (every logger version,
+    so a resumed run's logs join the first run's), sorted by step."""
     import csv
 
-    out: dict[str, list] = {}
-    with path.open() as fh:
-        for row in csv.DictReader(fh):
-            for key in ("val/loss", "val/raw_segment_validity", "train/loss_epoch"):
-                if row.get(key):
-                    out.setdefault(key, []).append([int(row["step"]), float(row[key])])
-    return out
+    out: dict[str, set] = {}
+    for path in sorted(Path(run_dir).rglob("metrics.csv")):
+        with path.open() as fh:
+            for row in csv.DictReader(fh):
+                for key, value in row.items():
+                    if key not in ("epoch", "step") and value:
+                        out.setdefault(key, set()).add((int(row["step"]), float(value)))
+    return {k: sorted(v) for k, v in out.items()}
+
+
+def _history(trainer) -> dict:
+    """The release's history: :data:`HISTORY_KEYS` from every CSV log of the run, as [step, value]."""
+    logger = trainer.logger
+    root = Path(getattr(logger, "root_dir", "") or getattr(logger, "log_dir", "") or "")
+    if not str(root) or not root.exists():
+        return {}
+    metrics = logged_metrics(root)
+    return {k: [list(p) for p in metrics[k]] for k in HISTORY_KEYS if k in metrics}
 
 
 def train(cfg: DictConfig) -> dict:
@@ -65,7 +75,7 @@ def train(cfg: DictConfig) -> dict:
                 "map_size": list(m.map_size),
                 "map_inputs": list(m.get("map_inputs") or PAPER_INPUTS), "training_steps": int(trainer.global_step),
                 "epochs": int(trainer.current_epoch), **datamodule.counts(), "seed": int(cfg.seed),
-                "training_time_s": seconds,
+                "training_time_s": seconds, "resumed_from": cfg.get("ckpt_path"),
                 "hardware": {"machine": platform.machine(), "processor": platform.processor() or platform.machine(),
                              "torch_threads": torch.get_num_threads(),
                              "accelerator": type(trainer.accelerator).__name__, "devices": int(trainer.num_devices)},

@@ -10,7 +10,6 @@ requests as the baseline. The figure shows both curves.
 
 from __future__ import annotations
 
-import csv
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -25,22 +24,11 @@ from smelldiff.diffusion.sampling import sample_loop
 from smelldiff.diffusion.schedule import DDPMSchedule
 from smelldiff.eval.diffusion_heldout import held_out_requests
 from smelldiff.eval.tables import write_csv, write_table
+from smelldiff.training import logged_metrics
 from smelldiff.world.frame import from_normalised, to_normalised
 from smelldiff.world.segments import path_segment_validity
 
 STEP = re.compile(r"step=(\d+)\.ckpt$")
-
-
-def logged_metrics(run_dir: Path) -> dict[str, list[tuple[int, float]]]:
-    """(step, value) series of every metric in the run's CSV logs (all versions, resumes included)."""
-    out: dict[str, list[tuple[int, float]]] = {}
-    for path in sorted(run_dir.rglob("metrics.csv")):
-        with path.open() as fh:
-            for row in csv.DictReader(fh):
-                for key, value in row.items():
-                    if key not in ("epoch", "step") and value:
-                        out.setdefault(key, []).append((int(row["step"]), float(value)))
-    return {k: sorted(set(v)) for k, v in out.items()}
 
 
 def batched_validity(model, hp: dict, requests, seed: int) -> np.ndarray:

@@ -147,9 +147,15 @@ def main(argv: list[str] | None = None) -> int:
     import matplotlib
 
     matplotlib.use("Agg")  # the command writes figures to files; the package never picks a backend
+    from hydra.errors import InstantiationException
+
     try:
         return args.func(args)
-    except (ValueError, KeyError, FileNotFoundError) as err:
+    except InstantiationException as err:  # a config's object refused its input: report that error
+        cause = err.__cause__ or err
+        print(f"smelldiff {args.command}: error: {cause}", file=sys.stderr)
+        return 2
+    except (ValueError, KeyError, FileNotFoundError, UnicodeError) as err:
         print(f"smelldiff {args.command}: error: {err}", file=sys.stderr)
         return 2
 

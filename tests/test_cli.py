@@ -49,7 +49,7 @@ def test_plan_diffusion_with_either_backend(capsys):
     routes = {}
     for backend in ("fused", "torch"):
         code = main(["plan", "--world", "planning_map", "--start", "1", "1", "--goal", "9", "5", "--planner",
-                     "diffusion", "--samples", "3", "--seed", "2", "--backend", backend, "--json"])
+                     "diffusion", "--model", "v1", "--samples", "3", "--seed", "2", "--backend", backend, "--json"])
         result = json.loads(capsys.readouterr().out)
         assert code == 0 and result["success"], result
         routes[backend] = result
@@ -57,3 +57,15 @@ def test_plan_diffusion_with_either_backend(capsys):
     assert path_valid(maps.inflated, maps.grid.resolution, np.array(routes["fused"]["path"]))
     raw = {k: r["raw_path"] for k, r in routes.items()}
     assert np.abs(np.array(raw["fused"]) - np.array(raw["torch"])).max() < 0.01  # m
+
+
+def test_bad_diffusion_planner_input_is_a_named_error(capsys):
+    base = ["plan", "--world", "planning_map", "--start", "1", "1", "--goal", "9", "5", "--planner", "diffusion"]
+    for extra, message in ((["--samples", "0"], "samples must be between 1 and"),
+                           (["--samples", "100000"], "samples must be between 1 and"),
+                           (["--guidance", "-5"], "guidance scale must be a finite number >= 0"),
+                           (["--guidance", "nan"], "guidance scale must be a finite number >= 0"),
+                           (["--model", "v9"], "a released checkpoint needs metadata.json")):
+        assert main(base + extra) == 2, extra
+        err = capsys.readouterr().err
+        assert message in err and "Traceback" not in err, (extra, err)

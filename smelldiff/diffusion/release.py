@@ -49,8 +49,17 @@ def load_release(folder: str | Path) -> tuple[torch.nn.Module, dict]:
         tensors = load_file(str(weights))
     except Exception as err:  # safetensors raises its own error types for corrupt files
         raise CheckpointError(f"{weights}: not a readable safetensors file ({err})") from None
-    model = MODELS[meta["architecture"]](**meta.get("network", {}))
-    missing, unexpected = model.load_state_dict(tensors, strict=False)
+    trained = meta.get("config") or {}
+    for key, trained_key in (("diffusion_steps", "n_steps"), ("network", "network")):
+        if trained_key in trained and key in meta and trained[trained_key] != meta[key]:
+            raise CheckpointError(f"{meta_path}: {key} {meta[key]!r} disagrees with the training config's "
+                                  f"{trained_key} {trained[trained_key]!r}")
+    try:
+        model = MODELS[meta["architecture"]](**meta.get("network", {}))
+        missing, unexpected = model.load_state_dict(tensors, strict=False)
+    except (TypeError, RuntimeError) as err:  # unknown network keys, or tensors of other shapes
+        raise CheckpointError(f"{weights}: does not fit the {meta['architecture']} network of {meta_path} "
+                              f"({str(err).splitlines()[0][:200]})") from None
     if missing or unexpected:
         raise CheckpointError(f"{weights}: tensors do not match the {meta['architecture']} architecture "
                               f"(missing {missing[:3]}, unexpected {unexpected[:3]})")

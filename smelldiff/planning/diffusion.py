@@ -32,6 +32,7 @@ from smelldiff.world.paths import path_length
 from smelldiff.world.segments import path_segment_validity
 
 RULES = ("max_exposure", "first", "shortest")
+MAX_SAMPLES = 1000  # proposals per request: beyond this a request takes minutes and gigabytes
 BACKENDS = ("auto", "fused", *STEP_BACKENDS)
 
 
@@ -79,8 +80,8 @@ class DiffusionPlanner:
             raise ValueError(f"selection must be one of {RULES}, got {self.selection!r}")
         if self.backend not in BACKENDS:
             raise ValueError(f"backend must be one of {BACKENDS}, got {self.backend!r}")
-        if self.samples < 1:
-            raise ValueError(f"samples must be >= 1, got {self.samples}")
+        if not 1 <= self.samples <= MAX_SAMPLES:
+            raise ValueError(f"samples must be between 1 and {MAX_SAMPLES}, got {self.samples}")
         net, meta = load_release(checkpoint_dir(self.model))
         self.net, self.meta = net, meta
         self.schedule = DDPMSchedule(meta["diffusion_steps"], meta["beta_start"], meta["beta_end"])

@@ -100,3 +100,20 @@ def test_release_round_trip_is_identical_and_unpickled(tmp_path):
         load_release(tmp_path / "rel")
     with pytest.raises(CheckpointError, match="needs metadata.json"):
         load_release(tmp_path / "nothing")
+
+
+def test_release_metadata_that_disagrees_with_training_or_weights_is_refused(tmp_path):
+    import json
+
+    torch.manual_seed(2)
+    save_release(tmp_path / "rel", V1().eval(), "v1", {"horizon": 32}, {"diffusion_steps": 64,
+                                                                         "config": {"n_steps": 64,
+                                                                                    "network": {"horizon": 32}}})
+    meta_path = tmp_path / "rel" / "metadata.json"
+    meta = json.loads(meta_path.read_text())
+    meta_path.write_text(json.dumps({**meta, "diffusion_steps": 1000}))
+    with pytest.raises(CheckpointError, match="diffusion_steps 1000 disagrees"):
+        load_release(tmp_path / "rel")
+    meta_path.write_text(json.dumps({**meta, "network": {"horizon": 8}, "config": {"n_steps": 64}}))
+    with pytest.raises(CheckpointError, match="does not fit the v1 network"):
+        load_release(tmp_path / "rel")

@@ -1,4 +1,4 @@
-# make demo | make test | make test-all | make bench | make lint
+# make demo | make test | make test-all | make bench | make paper | make lint
 # Each target creates .venv (pip) when it is missing or its requirements changed.
 
 PYTHON ?= python3
@@ -7,7 +7,7 @@ PY := $(VENV)/bin/python
 REQS := requirements.txt requirements-dev.txt pyproject.toml
 STAMP := $(VENV)/.installed-$(shell cat $(REQS) | sha256sum | cut -c1-16)
 
-.PHONY: demo test test-all bench lint venv clean
+.PHONY: demo test test-all bench paper lint venv clean
 
 venv: $(STAMP)
 
@@ -29,6 +29,13 @@ test-all: $(STAMP)
 
 bench: $(STAMP)
 	$(PY) -m benchmarks
+
+SUITES := source_estimation language planner_comparison guidance_ablation execution diffusion_heldout \
+	flow_crosscheck dispersion_agreement
+
+paper: $(STAMP)
+	for s in $(SUITES); do $(PY) eval.py suite=$$s || exit 1; done
+	$(PY) -m smelldiff.eval.results_index results
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check .

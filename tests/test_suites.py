@@ -109,3 +109,15 @@ def test_dispersion_agreement_suite(tmp_path):
     # the two models agree on where the plume is (committed run: 0.141 m apart, correlation 0.863)
     assert float(row["peak distance (m)"]) < 0.5 and float(row["profile correlation"]) > 0.6
     assert (out / "ethanol_filament_vs_mean_field.png").exists()
+
+
+def test_results_index_lists_each_suite_with_its_paper_comparison(tmp_path):
+    import shutil
+
+    from smelldiff.eval.results_index import write_index
+
+    shutil.copytree(ROOT / "results" / "guidance_ablation", tmp_path / "guidance_ablation")
+    text = write_index(tmp_path).read_text()
+    assert "## guidance_ablation: Table \"Guidance ablation\"" in text
+    assert "[table.md](guidance_ablation/table.md)" in text and "### Guidance ablation: paper vs ours" in text
+    assert "## execution" in text and "not run yet: `python eval.py suite=execution`" in text

@@ -68,3 +68,10 @@ def test_every_train_config_composes():
         cfg = compose("train", overrides=["model=v1", "data=procedural_tiny", "logger=wandb"],
                       return_hydra_config=True)
         assert cfg.logger.offline is True
+
+
+def test_wandb_logger_writes_an_offline_run(tmp_path):
+    train(tmp_path, "model=v3", "logger=wandb", "trainer.max_epochs=1", "+trainer.limit_train_batches=2",
+          "+trainer.limit_val_batches=1", "model.sample_every_n_epochs=0")
+    runs = list((tmp_path / "run" / "wandb").glob("offline-run-*"))
+    assert len(runs) == 1 and any(runs[0].glob("*.wandb"))  # logged locally, nothing sent

@@ -23,7 +23,7 @@ from smelldiff.dispersion.mean_field import matched_diffusivity
 from smelldiff.dispersion.scene import AveragingConfig, time_averaged_plane
 from smelldiff.eval.sweep_figures import plot_sweep_maps
 from smelldiff.eval.tables import markdown_table, write_csv, write_table
-from smelldiff.flow.backends import BuiltinFlow, OpenFOAMFlow
+from smelldiff.flow.backends import BuiltinFlow
 from smelldiff.mapping.estimators import kernel_dmv_peak, plume_posterior, smoothed_peak, zone_centroid
 from smelldiff.mapping.zones import ZoneConfig, extract_zones
 from smelldiff.sensing.sweep import SweepConfig, fast_sweep, map_difference, run_sweep
@@ -46,9 +46,11 @@ ROW_METHODS = [("plume posterior", "plume_posterior"), ("zone centroid", "zone_c
 
 @dataclass
 class SourceEstimationSuite:
+    """``flow``: a flow backend (``conf/flow/``: builtin, openfoam, uniform), composed by the
+    suite config; ``flow@suite.flow=openfoam`` runs the study under OpenFOAM."""
+
     world: str = "reference_room"
-    speed: float = 1.0
-    flow_backend: str = "builtin"
+    flow: object = field(default_factory=lambda: BuiltinFlow(speed=1.0))
     sources: dict = field(default_factory=lambda: {"methane": [7.0, 1.2, 0.5], "chlorine": [2.0, 4.8, 0.5],
                                                    "carbon_monoxide": [3.6, 3.2, 0.5]})
     reference: dict = field(default_factory=lambda: {"gas": "ethanol", "source": [3.7, 2.7, 0.5]})
@@ -75,8 +77,8 @@ class SourceEstimationSuite:
         out_dir = Path(out_dir)
         room = load_room(self.world)
         maps = PlanningMaps(room)
-        backend = BuiltinFlow if self.flow_backend == "builtin" else OpenFOAMFlow
-        flow = backend(speed=self.speed).solve(room)
+        flow = self.flow.solve(room)
+        speed = float(flow.meta.get("speed", float("nan")))
         domain = DispersionDomain.build(room, flow)
         fcfg = FilamentConfig(**self.filament)
         scfg = SweepConfig(**self.sweep)
@@ -110,7 +112,7 @@ class SourceEstimationSuite:
                 per_case.append({"gas": gas, "method": "none", "zones": 0, "note": "no detection above threshold"})
             results[gas] = {"zones": zones, "estimates": est, "smooth": smooth, "field_peak": field_peak}
         plot_sweep_maps(sweeps, results, sources, room, out_dir / "sweep_maps.png",
-                        f"time-resolved e-nose sweep, inlet {self.speed} m/s")
+                        f"time-resolved e-nose sweep, inlet {speed:g} m/s")
 
         # reference ethanol case: estimator error vs field displacement
         ref_gas, ref_src = self.reference["gas"], np.asarray(self.reference["source"], dtype=float)
@@ -146,7 +148,7 @@ class SourceEstimationSuite:
                 ["plume posterior", "zone centroid", "smoothed peak", "kernel DM+V peak", "field-peak displacement"]
                 if label in table]
         write_table(out_dir, rows, ["error (m)", *gases],
-                    f"Source-estimation error from the same multi-gas sweep ({room.name}, inlet {self.speed} m/s, "
+                    f"Source-estimation error from the same multi-gas sweep ({room.name}, inlet {speed:g} m/s, "
                     "time-resolved filament plumes, PID channels). Field-peak displacement is a reference.",
                     "tab:est", digits=2)
         write_table(out_dir, ethanol_rows, list(ethanol_rows[0]) if ethanol_rows else ["estimator"],

@@ -2,10 +2,12 @@
 # Sources were placed before any run: methane in the open lower-right flow, chlorine near the
 # north wall upstream, carbon monoxide just upstream of the obstacle's front face (where the
 # stagnation region should displace its peak), ethanol beside the obstacle's front corner.
+defaults:
+  - /flow@flow: builtin     # or: python eval.py suite=source_estimation flow@suite.flow=openfoam
+  - _self_
 _target_: smelldiff.eval.source_estimation.SourceEstimationSuite
 world: reference_room
-speed: 1.0                  # m/s inlet
-flow_backend: builtin       # or openfoam
+flow: {speed: 1.0}          # m/s inlet
 sources:
   methane: [7.0, 1.2, 0.5]
   chlorine: [2.0, 4.8, 0.5]

@@ -1,3 +1,4 @@
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -13,6 +14,11 @@ def test_demo_writes_world_pictures(tmp_path, capsys):
     assert pngs == ["arena_maps.png", "planning_map_maps.png", "reference_room_maps.png"]
     assert all((tmp_path / "demo" / "worlds" / p).stat().st_size > 10_000 for p in pngs)
     assert "demo report written to" in capsys.readouterr().out
+    page = (tmp_path / "demo" / "index.html").read_text()
+    figures = (tmp_path / "demo" / "index.md").read_text().count(".png)")
+    assert page.count('src="data:image/png;base64,') == figures > 0  # every figure embedded
+    execution = json.loads((tmp_path / "demo" / "routes" / "execution.json").read_text())
+    assert execution and all(run["status"] != "collision" for run in execution.values())
 
 
 def test_eval_entry_point_runs_a_suite(tmp_path):
@@ -40,8 +46,6 @@ def test_eval_multirun_writes_one_folder_per_job(tmp_path):
 
 
 def test_plan_diffusion_with_either_backend(capsys):
-    import json
-
     import numpy as np
 
     from smelldiff.world import PlanningMaps, load_room, path_valid

@@ -12,6 +12,7 @@ from smelldiff.dispersion.gases import gas_catalogue
 from smelldiff.dispersion.scene import AveragingConfig, time_averaged_plane
 from smelldiff.eval.dispersion_figures import plot_gas_planes
 from smelldiff.eval.flow_figures import plot_flows
+from smelldiff.eval.report_html import write_html
 from smelldiff.eval.world_maps import WorldMapsSuite
 from smelldiff.flow.backends import BuiltinFlow
 from smelldiff.world.room import load_room
@@ -43,6 +44,7 @@ def run_demo(out_dir: Path) -> Path:
     lines += _query_and_route(out_dir, room, domain)
     index = out_dir / "index.md"
     index.write_text("\n".join(lines) + "\n")
+    write_html(index)
     return out_dir
 
 

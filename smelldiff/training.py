@@ -13,11 +13,6 @@ from omegaconf import DictConfig, OmegaConf
 
 from smelldiff.diffusion.inputs import PAPER_INPUTS
 
-
-class TrainConfigError(ValueError):
-    """A train config that names no model or no data."""
-
-
 HISTORY_KEYS = ("val/loss", "val/raw_segment_validity", "train/loss_epoch")
 
 
@@ -52,10 +47,6 @@ def train(cfg: DictConfig) -> dict:
     ``cfg.ckpt_path`` resumes from a Lightning checkpoint (optimizer and loop state included);
     ``cfg.release_dir`` writes the EMA weights as a released checkpoint with metadata.
     """
-    for group in ("model", "data"):
-        if cfg.get(group) is None:
-            raise TrainConfigError(
-                f"train config has no {group}: pass {group}=<name> with a config from conf/{group}/")
     L.seed_everything(int(cfg.seed), workers=True)
     torch.set_num_threads(int(cfg.get("threads") or torch.get_num_threads()))
     datamodule = hydra.utils.instantiate(cfg.data, _convert_="all")

@@ -7,7 +7,6 @@ import pytest
 from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 
-from smelldiff.training import TrainConfigError, train
 from smelldiff.world import load_room, room_from_dict
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
@@ -20,7 +19,9 @@ def group_options(group):
 @pytest.mark.parametrize("suite", group_options("suite"))
 def test_eval_config_composes_and_instantiates(suite, tmp_path):
     with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
-        cfg = compose("eval", overrides=[f"suite={suite}", f"out_dir={tmp_path}"], return_hydra_config=True)
+        required = {"learning_curve": [f"suite.run_dir={tmp_path}"]}  # suites with a mandatory (???) key
+        cfg = compose("eval", overrides=[f"suite={suite}", f"out_dir={tmp_path}", *required.get(suite, [])],
+                      return_hydra_config=True)
     assert cfg.suite is not None
     obj = hydra.utils.instantiate(OmegaConf.to_container(cfg.suite, resolve=True))
     assert callable(obj.run)
@@ -36,10 +37,10 @@ def test_world_configs_compose_and_load(world):
 
 def test_train_config_composes_and_needs_a_model():
     with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
-        cfg = compose("train", return_hydra_config=True)
-    assert cfg.trainer._target_ == "lightning.pytorch.Trainer"
-    with pytest.raises(TrainConfigError, match="model"):
-        train(cfg)
+        cfg = compose("train", overrides=["model=v4", "data=procedural_tiny"], return_hydra_config=True)
+        assert cfg.trainer._target_ == "lightning.pytorch.Trainer"
+        with pytest.raises(Exception, match="You must specify 'model'"):  # Hydra's own error for a ??? group
+            compose("train", overrides=["data=procedural_tiny"])
 
 
 def test_config_typo_is_reported():

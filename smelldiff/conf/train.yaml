@@ -1,7 +1,7 @@
 # python train.py model=v1|v3 data=procedural_paper [overrides]; experiment=v1_paper reproduces a release
 defaults:
-  - model: null
-  - data: null
+  - model: ???          # v1 | v3 | v4 (conf/model/)
+  - data: ???           # procedural_paper | procedural_large | procedural_tiny (conf/data/)
   - diffusion: ddpm64
   - trainer: default
   - logger: csv

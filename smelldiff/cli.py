@@ -9,10 +9,17 @@ from pathlib import Path
 
 
 def _demo(args: argparse.Namespace) -> int:
+    import shutil
+
     from smelldiff.eval.demo import run_demo
 
-    report = run_demo(Path(args.out))
-    print(f"demo report written to {report}")
+    out = Path(args.out)
+    partial = out.with_name(out.name + ".partial")  # a failed run never leaves old and new files mixed
+    shutil.rmtree(partial, ignore_errors=True)
+    run_demo(partial)
+    shutil.rmtree(out, ignore_errors=True)
+    partial.rename(out)
+    print(f"demo report written to {out}")
     return 0
 
 

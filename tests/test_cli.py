@@ -73,3 +73,22 @@ def test_bad_diffusion_planner_input_is_a_named_error(capsys):
         assert main(base + extra) == 2, extra
         err = capsys.readouterr().err
         assert message in err and "Traceback" not in err, (extra, err)
+
+
+def test_multirun_on_the_local_parallel_launcher_and_slurm_config(tmp_path):
+    from hydra import compose, initialize_config_dir
+
+    out = tmp_path / "mr"
+    proc = subprocess.run(
+        [sys.executable, "eval.py", "-m", "hydra/launcher=local", "suite=world_maps", "suite.worlds=[reference_room]",
+         "suite.lane_spacing=0.4,0.6", f"out_dir={out}", f"hydra.sweep.dir={tmp_path / 'sweep'}"],
+        cwd=ROOT, capture_output=True, text=True, timeout=300,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert "Joblib.Parallel" in proc.stdout + proc.stderr  # the joblib launcher ran the jobs
+    for job, spacing in ((0, "0.4"), (1, "0.6")):
+        assert f"suite.lane_spacing={spacing}" in (out / f"job_{job}" / "overrides.txt").read_text()
+    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+        cfg = compose("eval", overrides=["hydra/launcher=slurm", "hydra.launcher.partition=gpu"],
+                      return_hydra_config=True)
+    assert cfg.hydra.launcher._target_.endswith("SlurmLauncher") and cfg.hydra.launcher.partition == "gpu"

@@ -161,3 +161,49 @@ def test_generate_command_composes_the_data_config(tmp_path):
     direct = generate(tmp_path / "api", n_layouts=2, seed=expert["seed"], expert=expert["expert"],
                       shard_size=expert["shard_size"], workers=1, progress=False)
     assert manifest["counts"]["layouts"] == 2 and manifest["dataset_hash"] == direct["dataset_hash"]
+
+
+def damage_compressed_data(path):
+    """Flip bytes inside the last compressed member of an .npz (the zip directory stays intact): reading
+    it raises zlib.error, not a zip error."""
+    import zipfile
+
+    with zipfile.ZipFile(path) as z:
+        info = z.infolist()[-1]
+    data = bytearray(path.read_bytes())
+    start = info.header_offset + 30 + len(info.filename) + len(info.extra)
+    for k in range(start + 8, min(start + 40, start + info.compress_size)):
+        data[k] ^= 0xFF
+    path.write_bytes(bytes(data))
+
+
+def test_a_damaged_shard_is_detected_and_regenerated(tiny, tmp_path):
+    import shutil
+
+    folder, manifest = tiny
+    copy = tmp_path / "copy"
+    shutil.copytree(folder, copy)
+    shard = copy / manifest["shards"][0]["file"]
+    damage_compressed_data(shard)
+    again = generate(copy, n_layouts=6, seed=0, expert=TINY, shard_size=3, workers=1, progress=False)
+    assert again["dataset_hash"] == manifest["dataset_hash"] and again["reused_shards"] == 1  # the other one
+
+
+def test_a_damaged_cache_entry_is_removed_and_recomputed(tmp_path, monkeypatch):
+    from smelldiff.flow.backends import UniformFlow
+    from smelldiff.world import load_room
+
+    monkeypatch.setenv("SMELLDIFF_CACHE", str(tmp_path / "cache"))
+    room = load_room("reference_room")
+    from smelldiff.cache import cached, config_key
+    from smelldiff.flow.field import load_flow
+
+    flow = UniformFlow().solve(room)
+    key = config_key("test", room.to_dict())
+    first = cached("flow", key, lambda: flow, load_flow)
+    path = tmp_path / "cache" / "flow" / f"{key}.npz"
+    damage_compressed_data(path)
+    calls = []
+    again = cached("flow", key, lambda: calls.append(1) or flow, load_flow)
+    assert calls == [1] and np.array_equal(again.velocity, first.velocity)  # recomputed, not crashed
+    assert load_flow(path).velocity.shape == first.velocity.shape  # and the entry rewritten whole

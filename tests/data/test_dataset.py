@@ -207,3 +207,19 @@ def test_a_damaged_cache_entry_is_removed_and_recomputed(tmp_path, monkeypatch):
     again = cached("flow", key, lambda: calls.append(1) or flow, load_flow)
     assert calls == [1] and np.array_equal(again.velocity, first.velocity)  # recomputed, not crashed
     assert load_flow(path).velocity.shape == first.velocity.shape  # and the entry rewritten whole
+
+
+def test_a_data_set_made_from_other_settings_is_regenerated(tiny, tmp_path):
+    import json
+    import shutil
+
+    folder, manifest = tiny
+    copy = tmp_path / "copy"
+    shutil.copytree(folder, copy)
+    dm = ProceduralDataModule(str(copy), n_layouts=4, expert=TINY, shard_size=3, workers=1, val_fraction=0.34)
+    dm.prepare_data()  # the manifest says 6 layouts: not this data set
+    assert json.loads((copy / "manifest.json").read_text())["n_layouts"] == 4
+    same = ProceduralDataModule(str(folder), n_layouts=6, expert=TINY, shard_size=3, workers=1)
+    before = (folder / "manifest.json").stat().st_mtime_ns
+    same.prepare_data()  # matching key: left alone
+    assert (folder / "manifest.json").stat().st_mtime_ns == before

@@ -11,6 +11,11 @@ from pathlib import Path
 
 LINK = re.compile(r"\[([^\]]+)\]\(([^)]+)\)")
 IMAGE_TYPES = {".png": "image/png", ".gif": "image/gif"}
+# After load, the page records on <body> how many figures it has and how many failed to decode, so a
+# headless browser's DOM dump tells whether every figure rendered.
+CHECK = ("<script>window.addEventListener('load',function(){var i=document.images,b=0;"
+         "for(var k=0;k<i.length;k++){if(!i[k].complete||i[k].naturalWidth===0){b++;}}"
+         "document.body.dataset.figures=i.length;document.body.dataset.broken=b;});</script>")
 STYLE = ("body{font-family:system-ui,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}"
          "img{max-width:100%;border:1px solid #ddd;margin:.4em 0}code{background:#f4f4f4;padding:0 .2em}"
          "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:.2em .5em}")
@@ -55,7 +60,7 @@ def markdown_to_html(markdown: str, base: Path, title: str = "report") -> str:
             body.append(f"<p>{_inline(line, base)}</p>")
     body += ["</ul>"] * depth
     return (f"<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{html.escape(title)}</title>"
-            f"<style>{STYLE}</style></head><body>\n" + "\n".join(body) + "\n</body></html>\n")
+            f"<style>{STYLE}</style>{CHECK}</head><body>\n" + "\n".join(body) + "\n</body></html>\n")
 
 
 def write_html(index_md: Path) -> Path:

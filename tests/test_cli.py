@@ -92,3 +92,42 @@ def test_multirun_on_the_local_parallel_launcher_and_slurm_config(tmp_path):
         cfg = compose("eval", overrides=["hydra/launcher=slurm", "hydra.launcher.partition=gpu"],
                       return_hydra_config=True)
     assert cfg.hydra.launcher._target_.endswith("SlurmLauncher") and cfg.hydra.launcher.partition == "gpu"
+
+
+def test_hostile_inputs_are_named_errors_with_exit_2(tmp_path, capsys):
+    big = tmp_path / "big.yaml"
+    big.write_text("name: big\nsize: [10000.0, 10000.0, 3.0]\nresolution: 0.1\n")
+    cases = [(["plan", "--world", str(big), "--start", "1", "1", "--goal", "9", "5"], "more than the limit"),
+             (["validate", "plume", "--wind", "1e-4"], "wind must be between"),
+             (["validate", "plume", "--wind", "1", "--gamma", "inf"], "gamma must be between"),
+             (["validate", "cavity", "--re", "nan"], "Reynolds number must be a finite number"),
+             (["validate", "cavity", "--re", "1e9"], "Reynolds number must be a finite number")]
+    for argv, message in cases:
+        assert main(argv) == 2, argv
+        err = capsys.readouterr().err
+        assert message in err and "Traceback" not in err, (argv, err)
+
+
+def test_graph_files_that_would_give_wrong_goals_are_refused(tmp_path, capsys):
+    from smelldiff.eval.language import build_scene_graph
+    from smelldiff.graph.encoders import MiniLMEncoder
+
+    encoder = MiniLMEncoder()
+    graph = build_scene_graph("reference_room", 0.5, {"chlorine": [2.0, 4.8, 0.5]}, encoder, seed=0,
+                              sweep={"speed": 1.0, "sample_rate": 2.0, "spin_up": 20.0}, lane_spacing=1.0)
+    good = graph.save(tmp_path / "g.json")
+    data = json.loads(good.read_text())
+    assert main(["query", str(good), "the swimming-pool smell", "--json"]) == 0
+    capsys.readouterr()
+    for name, change, message in (
+            ("scaled", lambda z: z.__setitem__("embedding", [1000 * v for v in z["embedding"]]), "has norm 1000"),
+            ("abc", lambda z: z["source"].__setitem__("estimate", "abc"), "must be 2 or 3 finite numbers"),
+            ("outside", lambda z: z["source"].__setitem__("estimate", [50.0, 2.0]), "lies outside the room")):
+        bad = json.loads(json.dumps(data))
+        change(bad["zones"][0])
+        path = tmp_path / f"{name}.json"
+        path.write_text(json.dumps(bad))
+        assert main(["query", str(path), "the swimming-pool smell"]) == 2
+        assert message in capsys.readouterr().err
+    assert main(["query", str(good), "\udcff\udcfe"]) == 2  # undecodable bytes from the shell
+    assert "is not valid UTF-8" in capsys.readouterr().err

@@ -9,6 +9,8 @@ measured profile at the source height are compared with that prediction.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from smelldiff.dispersion.domain import DispersionDomain
@@ -28,6 +30,10 @@ def validation_room(length: float = 12.0, width: float = 8.0, height: float = 4.
     })
 
 
+MIN_WIND, MAX_WIND = 0.05, 10.0  # m/s
+MAX_GAMMA = 1.0  # m^2/s
+
+
 def plume_widths(wind: float, gamma: float = 1e-3, distances=DISTANCES, noise_std: float = 0.02,
                  duration: float = 400.0, seed: int = 0) -> dict:
     """Measured and predicted crosswind std (m) and centres at ``distances`` m downwind.
@@ -35,10 +41,11 @@ def plume_widths(wind: float, gamma: float = 1e-3, distances=DISTANCES, noise_st
     Returns {"wind", "gamma", "distances", "measured_width", "predicted_width", "measured_centre",
     "predicted_centre", "width_error" (relative), "centre_error" (m)}.
     """
-    if wind <= 0:
-        raise ValueError(f"wind must be > 0 m/s, got {wind}")
-    if gamma < 0:
-        raise ValueError(f"gamma must be >= 0 m^2/s, got {gamma}")
+    if not (math.isfinite(wind) and MIN_WIND <= wind <= MAX_WIND):
+        raise ValueError(f"wind must be between {MIN_WIND} and {MAX_WIND} m/s, got {wind} (below {MIN_WIND} m/s the "
+                         "plume takes too long to reach the last distance)")
+    if not (math.isfinite(gamma) and 0 <= gamma <= MAX_GAMMA):
+        raise ValueError(f"gamma must be between 0 and {MAX_GAMMA} m^2/s, got {gamma}")
     room = validation_room()
     flow = UniformFlow((wind, 0.0)).solve(room)
     domain = DispersionDomain.build(room, flow)

@@ -6,6 +6,8 @@ tabulate u on the vertical centreline x = 0.5 at 17 heights (their Table I).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from smelldiff.flow.navier_stokes import FLUID, WALL, FlowDomain, SteadyNavierStokes
@@ -33,6 +35,10 @@ def cavity_domain(n: int) -> FlowDomain:
     return FlowDomain(kind, wall_u, np.zeros(kind.shape), np.zeros(kind.shape + (2,), dtype=np.int64), 1.0 / n)
 
 
+MAX_RE = 1e4
+MAX_N = 512
+
+
 def cavity_centreline(re: float, n: int = 128, tol: float = 1e-9) -> dict:
     """Solve the cavity at Reynolds number ``re`` and sample u on x = 0.5 at Ghia's heights.
 
@@ -42,8 +48,11 @@ def cavity_centreline(re: float, n: int = 128, tol: float = 1e-9) -> dict:
         {"re", "n", "y": [...], "u": [...], "newton_residuals": [...]} and, for Re Ghia tabulated,
         "u_ghia" and "max_abs_error".
     """
-    if re <= 0:
-        raise ValueError(f"Reynolds number must be > 0, got {re}")
+    if not (math.isfinite(re) and 0 < re <= MAX_RE):
+        raise ValueError(f"Reynolds number must be a finite number in (0, {MAX_RE:g}], got {re} (steady laminar "
+                         "cavity flow; Ghia et al. tabulate up to 10,000)")
+    if not 8 <= n <= MAX_N:
+        raise ValueError(f"grid size n must be between 8 and {MAX_N}, got {n}")
     solution = SteadyNavierStokes(cavity_domain(n)).solve(nu=1.0 / re, tol=tol)
     h = 1.0 / n
     column = solution.u[:, n // 2 + 1]  # u faces on x = 0.5, padded rows 0..n+1

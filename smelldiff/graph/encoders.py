@@ -36,6 +36,13 @@ class TextEncoder(ABC):
     def encode(self, texts: list[str] | str) -> np.ndarray:
         """(N, dim) float32 unit vectors, one per text (cached)."""
         texts = [texts] if isinstance(texts, str) else list(texts)
+        for t in texts:
+            if not isinstance(t, str):
+                raise EncoderError(f"text to encode must be a string, got {type(t).__name__} {t!r:.60}")
+            try:
+                t.encode("utf-8")
+            except UnicodeEncodeError:
+                raise EncoderError(f"text {t!r:.60} is not valid UTF-8 (undecodable bytes in the request)") from None
         new = [t for t in dict.fromkeys(texts) if t not in self._cache]
         if new:
             emb = np.asarray(self._encode(new), dtype=np.float32)

@@ -165,10 +165,20 @@ def load_graph(path: str | Path) -> OlfactoryGraph:
         emb = z["embedding"]
         _require(len(emb) == enc["dim"], path, f"zones[{i}].embedding has {len(emb)} values, encoder dim is "
                                                 f"{enc['dim']}")
-        _require(all(isinstance(v, (int, float)) and math.isfinite(v) for v in emb), path,
-                 f"zones[{i}].embedding has non-finite values")
+        _require(all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in emb), path,
+                 f"zones[{i}].embedding has non-numeric or non-finite values")
+        norm = math.sqrt(sum(v * v for v in emb))
+        _require(abs(norm - 1.0) <= 1e-3, path, f"zones[{i}].embedding has norm {norm:.6g}; encoders write unit "
+                                                 "vectors, so a scaled one would win every query")
         s = z["source"]
         _require(isinstance(s, dict) and {"estimate", "method"} <= set(s), path, f"zones[{i}].source is incomplete")
+        est = s["estimate"]
+        size = data["environment"].get("size", [math.inf] * 3) if isinstance(data["environment"], dict) else []
+        _require(isinstance(est, list) and len(est) in (2, 3)
+                 and all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in est),
+                 path, f"zones[{i}].source.estimate must be 2 or 3 finite numbers (m), got {est!r:.80}")
+        _require(all(0 <= v <= lim for v, lim in zip(est[:2], size[:2], strict=False)), path,
+                 f"zones[{i}].source.estimate {est[:2]} lies outside the room {size[:2]} m")
         zones.append(ZoneNode(z["id"], z["gas"], z["cells"], z["area"], z["peak"], z["peak_position"], z["mean"],
                               z["description"], emb, SourceNode(s["estimate"], s["method"], s.get("corrected", False),
                                                                 s.get("provenance", {}))))

@@ -35,6 +35,10 @@ _BOX_KEYS = {"min", "max"}
 _OPENING_KEYS = {"wall", "span", "z"}
 
 
+MAX_CELLS = 5e7
+"""Cells of a room's 3-D grid (about 0.2 GB per float32 field): a larger room is refused up front."""
+
+
 class WorldFileError(ValueError):
     """A world file (or world dict) that does not follow the schema; the message names the key."""
 
@@ -192,8 +196,12 @@ def room_from_dict(data: Any, source: str = "<dict>") -> Room:
         if np.any(size <= 0):
             raise WorldFileError(f"size: every extent must be > 0 m, got {size.tolist()}")
         resolution = float(data["resolution"])
-        if resolution <= 0:
-            raise WorldFileError(f"resolution: must be > 0 m, got {resolution}")
+        if not np.isfinite(resolution) or resolution <= 0:
+            raise WorldFileError(f"resolution: must be a finite number > 0 m, got {resolution}")
+        cells = float(np.prod(np.round(size / resolution)))
+        if cells > MAX_CELLS:
+            raise WorldFileError(f"size: {size.tolist()} m at {resolution} m is {cells:.3g} cells of the 3-D grid, "
+                                 f"more than the limit of {MAX_CELLS:.0e} (coarsen the resolution or split the room)")
         try:
             Grid.for_extent(tuple(size), resolution)
         except ValueError as err:

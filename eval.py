@@ -1,5 +1,8 @@
 """Evaluation entry point: ``python eval.py suite=NAME [overrides]`` (Hydra, multirun ready)."""
 
+import sys
+from pathlib import Path
+
 import hydra
 from omegaconf import DictConfig
 
@@ -11,7 +14,11 @@ def main(cfg: DictConfig) -> dict:
     matplotlib.use("Agg")  # files only; the package itself never picks a backend
     from smelldiff.eval.runner import run_suite
 
-    return run_suite(cfg)
+    try:
+        return run_suite(cfg)
+    except (ValueError, KeyError, FileNotFoundError) as err:  # bad input: one line naming it, exit 2
+        print(f"{Path(__file__).name}: error: {err}", file=sys.stderr)
+        sys.exit(2)
 
 
 if __name__ == "__main__":

@@ -1,5 +1,8 @@
 """Training entry point: ``python train.py model=NAME data=NAME [overrides]`` (Hydra, multirun ready)."""
 
+import sys
+from pathlib import Path
+
 import hydra
 from omegaconf import DictConfig
 
@@ -11,7 +14,11 @@ def main(cfg: DictConfig) -> dict:
     matplotlib.use("Agg")  # files only; the package itself never picks a backend
     from smelldiff.training import train
 
-    return train(cfg)
+    try:
+        return train(cfg)
+    except (ValueError, KeyError, FileNotFoundError) as err:  # bad input: one line naming it, exit 2
+        print(f"{Path(__file__).name}: error: {err}", file=sys.stderr)
+        sys.exit(2)
 
 
 if __name__ == "__main__":

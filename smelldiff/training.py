@@ -47,6 +47,14 @@ def train(cfg: DictConfig) -> dict:
     ``cfg.ckpt_path`` resumes from a Lightning checkpoint (optimizer and loop state included);
     ``cfg.release_dir`` writes the EMA weights as a released checkpoint with metadata.
     """
+    epochs = cfg.trainer.get("max_epochs")
+    if epochs is None or int(epochs) < 1:
+        raise ValueError(f"trainer.max_epochs must be >= 1, got {epochs} (-1 would train without end)")
+    ckpt = cfg.get("ckpt_path")
+    if ckpt is not None:
+        if "://" in str(ckpt) or not Path(ckpt).is_file():
+            raise ValueError(f"ckpt_path {ckpt!r} must be a local checkpoint file; Lightning unpickles it, so "
+                             "resume only from checkpoints you made")
     L.seed_everything(int(cfg.seed), workers=True)
     torch.set_num_threads(int(cfg.get("threads") or torch.get_num_threads()))
     datamodule = hydra.utils.instantiate(cfg.data, _convert_="all")

@@ -75,3 +75,13 @@ def test_wandb_logger_writes_an_offline_run(tmp_path):
           "+trainer.limit_val_batches=1", "model.sample_every_n_epochs=0")
     runs = list((tmp_path / "run" / "wandb").glob("offline-run-*"))
     assert len(runs) == 1 and any(runs[0].glob("*.wandb"))  # logged locally, nothing sent
+
+
+@pytest.mark.parametrize(("override", "message"), [("trainer.max_epochs=-1", "trainer.max_epochs must be >= 1"),
+                                                   ("ckpt_path=https://example.org/x.ckpt", "must be a local"),
+                                                   ("ckpt_path=/no/such.ckpt", "must be a local")])
+def test_unbounded_or_remote_training_is_refused(tmp_path, override, message):
+    proc = subprocess.run([sys.executable, "train.py", "model=v3", "data=procedural_tiny",
+                           f"data.out_dir={tmp_path / 'data'}", f"hydra.run.dir={tmp_path / 'run'}", override],
+                          cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert proc.returncode != 0 and message in proc.stderr and "Traceback" not in proc.stderr

@@ -4,6 +4,7 @@ import sys
 from pathlib import Path
 
 import hydra
+from hydra.errors import InstantiationException
 from omegaconf import DictConfig
 
 
@@ -16,8 +17,8 @@ def main(cfg: DictConfig) -> dict:
 
     try:
         return run_suite(cfg)
-    except (ValueError, KeyError, FileNotFoundError) as err:  # bad input: one line naming it, exit 2
-        print(f"{Path(__file__).name}: error: {err}", file=sys.stderr)
+    except (ValueError, KeyError, FileNotFoundError, InstantiationException) as err:  # bad input: one line, exit 2
+        print(f"{Path(__file__).name}: error: {err.__cause__ or err}", file=sys.stderr)
         sys.exit(2)
 
 

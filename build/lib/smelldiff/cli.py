@@ -1,0 +1,171 @@
+"""The ``smelldiff`` command."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+
+def _demo(args: argparse.Namespace) -> int:
+    import shutil
+
+    from smelldiff.eval.demo import run_demo
+
+    out = Path(args.out)
+    partial = out.with_name(out.name + ".partial")  # a failed run never leaves old and new files mixed
+    shutil.rmtree(partial, ignore_errors=True)
+    run_demo(partial)
+    shutil.rmtree(out, ignore_errors=True)
+    partial.rename(out)
+    print(f"demo report written to {out}")
+    return 0
+
+
+def _plan(args: argparse.Namespace) -> int:
+    from smelldiff.planning.requests import plan_request
+
+    overrides = {}
+    if args.planner == "diffusion":
+        overrides = {k: v for k, v in {"model": args.model, "samples": args.samples, "guidance.scale": args.guidance,
+                                       "ddim_steps": args.ddim_steps, "seed": args.seed,
+                                       "backend": args.backend}.items() if v is not None}
+    result = plan_request(args.world, args.start, args.goal, args.planner, args.field, overrides)
+    if args.json:
+        print(json.dumps(result.to_json()))
+    else:
+        state = "ok" if result.success else f"failed: {result.reason}"
+        m = result.metrics
+        print(f"{result.planner}: {state}" + (
+            f"; length {m.length:.3f} m, exposure {m.exposure:.4f}, clearance {m.clearance:.3f} m, "
+            f"{result.runtime_ms:.3f} ms" if m else ""))
+    return 0 if result.success else 1
+
+
+def _validate(args: argparse.Namespace) -> int:
+    if args.case == "cavity":
+        from smelldiff.flow.cavity import cavity_centreline
+
+        out = cavity_centreline(args.re, args.n)
+    else:
+        from smelldiff.dispersion.plume_validation import plume_widths
+
+        out = plume_widths(args.wind, args.gamma, seed=args.seed)
+    if args.json:
+        print(json.dumps(out))
+    else:
+        for key, value in out.items():
+            print(f"{key}: {value}")
+    return 0
+
+
+def _encoder(args: argparse.Namespace):
+    from smelldiff.graph.encoders import build_encoder
+
+    kwargs = {"pretrained": args.clip_checkpoint} if args.encoder == "clip" else {}
+    return build_encoder(args.encoder, **kwargs)
+
+
+def _query(args: argparse.Namespace) -> int:
+    from smelldiff.graph.olfactory_graph import load_graph
+
+    graph = load_graph(args.graph)
+    if args.encoder is None:
+        args.encoder = graph.encoder["name"]
+    encoder = _encoder(args)
+    out = graph.query(args.text, encoder, nnn=not args.no_nnn)
+    keys = ("gas", "zone", "goal", "score", "absent")
+    print(json.dumps({k: out[k] for k in keys} | {"accepted": out["accepted"], "reason": out["reason"]})
+          if args.json else f"{out['gas']}: goal {out['goal']} ({out['reason']})")
+    return 0
+
+
+def _ground(args: argparse.Namespace) -> int:
+    from smelldiff.graph.grounding import probe_scorer
+
+    scorer = probe_scorer(_encoder(args), args.representation, nnn=not args.no_nnn)
+    out = [{"query": q, "ranking": [{"gas": g, "score": s} for g, s in ranking]}
+           for q, ranking in zip(args.queries, scorer.rank(args.queries), strict=True)]
+    if args.json:
+        print(json.dumps(out))
+    else:
+        for item in out:
+            top = item["ranking"][0]
+            print(f"{item['query']!r}: {top['gas']} ({top['score']:.3f})")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="smelldiff", description=__doc__)
+    sub = parser.add_subparsers(dest="command", required=True)
+    demo = sub.add_parser("demo", help="run the embedded default end to end and write a report folder")
+    demo.add_argument("--out", default="results/demo", help="report folder (default: results/demo)")
+    demo.set_defaults(func=_demo)
+    plan = sub.add_parser("plan", help="plan one route and print its metrics")
+    plan.add_argument("--world", required=True, help="committed world name or world YAML path")
+    plan.add_argument("--start", nargs=2, type=float, required=True, metavar=("X", "Y"), help="m")
+    plan.add_argument("--goal", nargs=2, type=float, required=True, metavar=("X", "Y"), help="m")
+    plan.add_argument("--planner", default="astar", help="planner config in conf/planner (astar, gas_astar, diffusion)")
+    plan.add_argument("--model", default=None, help="diffusion: released checkpoint (v1, v3 or a folder)")
+    plan.add_argument("--samples", type=int, default=None, help="diffusion: proposals N (best-of-N)")
+    plan.add_argument("--guidance", type=float, default=None, help="diffusion: clearance guidance scale")
+    plan.add_argument("--ddim-steps", type=int, default=None, help="diffusion: DDIM steps (default DDPM)")
+    plan.add_argument("--seed", type=int, default=None, help="diffusion: sampling seed")
+    plan.add_argument("--backend", choices=("fused", "torch"), default=None,
+                      help="diffusion: fused numba loop (default) or the torch reference loop")
+    plan.add_argument("--field", default=None, help="saved concentration field (.npz); default zero")
+    plan.add_argument("--json", action="store_true", help="print the result as JSON")
+    plan.set_defaults(func=_plan)
+    query = sub.add_parser("query", help="ground a request to a zone of an olfactory graph")
+    query.add_argument("graph", help="olfactory graph JSON")
+    query.add_argument("text", help="the request, e.g. 'the swimming-pool smell'")
+    query.add_argument("--encoder", choices=["minilm", "clip"], default=None, help="default: the graph's encoder")
+    query.add_argument("--clip-checkpoint", default=None, help="local open_clip checkpoint (clip encoder)")
+    query.add_argument("--no-nnn", action="store_true", help="plain cosine, no hubness correction")
+    query.add_argument("--json", action="store_true")
+    query.set_defaults(func=_query)
+    ground = sub.add_parser("ground", help="rank the gas catalogue (plus air) for one or more requests")
+    ground.add_argument("queries", nargs="+")
+    ground.add_argument("--encoder", choices=["minilm", "clip"], default="minilm")
+    ground.add_argument("--clip-checkpoint", default=None, help="local open_clip checkpoint (clip encoder)")
+    ground.add_argument("--representation", choices=["enriched", "bare"], default="enriched")
+    ground.add_argument("--no-nnn", action="store_true")
+    ground.add_argument("--json", action="store_true")
+    ground.set_defaults(func=_ground)
+    validate = sub.add_parser("validate", help="validation against published or analytical references")
+    vsub = validate.add_subparsers(dest="case", required=True)
+    cavity = vsub.add_parser("cavity", help="lid-driven cavity vs Ghia, Ghia & Shin (1982)")
+    cavity.add_argument("--re", type=float, default=100.0, help="Reynolds number (lid speed 1, side 1)")
+    cavity.add_argument("--n", type=int, default=128, help="cells per side (even)")
+    cavity.add_argument("--json", action="store_true")
+    cavity.set_defaults(func=_validate)
+    plume = vsub.add_parser("plume", help="filament plume widths vs the model's analytical spreading")
+    plume.add_argument("--wind", type=float, required=True, help="uniform wind speed, m/s")
+    plume.add_argument("--gamma", type=float, default=1e-3, help="filament growth rate, m^2/s")
+    plume.add_argument("--seed", type=int, default=0)
+    plume.add_argument("--json", action="store_true")
+    plume.set_defaults(func=_validate)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    import matplotlib
+
+    matplotlib.use("Agg")  # the command writes figures to files; the package never picks a backend
+    from hydra.errors import InstantiationException
+
+    try:
+        return args.func(args)
+    except InstantiationException as err:  # a config's object refused its input: report that error
+        cause = err.__cause__ or err
+        print(f"smelldiff {args.command}: error: {cause}", file=sys.stderr)
+        return 2
+    except (ValueError, KeyError, FileNotFoundError, UnicodeError) as err:
+        print(f"smelldiff {args.command}: error: {err}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,27 @@
+# A tiny set for tests: 6 layouts x 20 trajectories.
+_target_: smelldiff.diffusion.datamodule.ProceduralDataModule
+name: procedural_tiny
+out_dir: data/procedural_tiny
+n_layouts: 6
+seed: 0
+shard_size: 3
+workers: 1
+expert:
+  size: [10.0, 6.0, 3.0]
+  resolution: 0.1
+  cluttered_fraction: 0.5
+  trajectories_per_layout: 20
+  waypoints: 32
+  min_distance: 3.0
+  gas_guided_fraction: 0.5
+  gas_weight: 2.0
+  wind_speed: [0.2, 1.0]
+  diffusivity: 0.0025
+  max_attempts_factor: 4
+map_size: ${model.map_size}   # the model's map input (H, W)
+map_inputs: ${model.map_inputs}
+group_size: 1              # trajectories of one layout per batch group (the map is encoded once per group)
+val_fraction: 0.34       # of layouts, held out whole
+batch_size: 16
+augment: true              # random reflections in x and y
+num_workers: 0

@@ -1,0 +1,24 @@
+# @package _global_
+# The released v4 checkpoint: python train.py experiment=v4
+# Trained on procedural_large (1,000 layouts of another seed than procedural_paper, whose validation
+# layouts the held-out suite uses). Batches of 16 layouts x 16 trajectories (the map encoder runs
+# once per layout). Resume an interrupted run with ckpt_path=<run>/checkpoints/last.ckpt.
+defaults:
+  - override /model: v4
+  - override /data: procedural_large
+seed: 0
+release_dir: checkpoints/v4
+trainer:
+  max_epochs: 10
+  val_check_interval: 0.25
+  limit_val_batches: 24
+callbacks:
+  checkpoint:
+    every_n_epochs: null
+    every_n_train_steps: 250
+    save_top_k: -1
+    monitor: null
+data:
+  batch_size: 256
+  group_size: 16
+threads: 1

@@ -1,0 +1,12 @@
+# Paper Table "Guidance ablation": python eval.py suite=guidance_ablation
+# Sweep the guided arm: python eval.py -m suite=guidance_ablation guidance@suite.guidance.guided=paper,segments,segments_late
+defaults:
+  - /guidance@guidance.unguided: none
+  - /guidance@guidance.guided: paper
+  - _self_
+_target_: smelldiff.eval.diffusion_planning.GuidanceAblationSuite
+scenes: {scattered: 11, cluttered: 12}   # procedural layout kind: layout seed (fixed endpoints per scene)
+models: [v1, v3, v4]
+seeds: 10
+seed: ${seed}             # paired draws seed * 1000 + k, k < seeds
+min_distance: 6.0

@@ -1,0 +1,7 @@
+# Multi-GPU data parallel (Lightning DDP): python train.py trainer=ddp trainer.devices=4
+defaults:
+  - default
+accelerator: gpu
+devices: -1
+strategy: ddp
+sync_batchnorm: false

@@ -1,0 +1,1 @@
+"""Procedural expert data set and its Lightning DataModule."""

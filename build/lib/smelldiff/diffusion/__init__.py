@@ -1,0 +1,1 @@
+"""Diffusion planner training side: schedule, denoisers, sampler, guidance, Lightning module, releases."""

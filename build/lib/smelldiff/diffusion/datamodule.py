@@ -1,0 +1,206 @@
+"""LightningDataModule over a procedural data set, split by layout.
+
+A batch: ``x0`` (B, 32, 2) normalised waypoints, ``start`` and ``goal`` (B, 2), ``maps`` (G, K, H, W)
+= the model's map inputs (:mod:`smelldiff.diffusion.inputs`) at the model's resolution, one per
+distinct (layout, reflection) of the batch, and ``map_index`` (B,) naming each request's map row.
+
+Batches are drawn by :class:`LayoutBatchSampler`: ``group_size`` trajectories of one layout per
+group, so a map encoder runs once per group rather than once per trajectory. Augmentation reflects
+layout and paths in x and/or y (valid: the grid is symmetric under those flips), one reflection
+per group, drawn in the sampler from a generator seeded by (seed, epoch): the same batches in
+every worker set-up and after a resume.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import lightning as L
+import numpy as np
+import torch
+from torch.utils.data import DataLoader, Dataset, Sampler
+
+from smelldiff.data.store import load_dataset
+from smelldiff.diffusion.inputs import PAPER_INPUTS, map_tensor
+from smelldiff.world.frame import to_normalised
+
+
+class TrajectoryDataset(Dataset):
+    """Item ``(i, flip)``: trajectory i reflected in x when bit 0 of ``flip`` is set, in y when bit 1 is."""
+
+    def __init__(self, paths: np.ndarray, layout: np.ndarray, maps: torch.Tensor, layout_ids: np.ndarray,
+                 extent: np.ndarray):
+        self.x0 = torch.from_numpy(to_normalised(paths, extent).astype(np.float32))
+        slot = {int(k): i for i, k in enumerate(layout_ids)}
+        self.slot = torch.tensor([slot[int(k)] for k in layout], dtype=torch.long)
+        self.layout = torch.from_numpy(layout.astype(np.int64))
+        self.maps = maps
+
+    def __len__(self) -> int:
+        return len(self.x0)
+
+    def __getitem__(self, key) -> dict:
+        i, flip = key if isinstance(key, tuple) else (key, 0)
+        x0 = self.x0[i].clone()
+        if flip & 1:
+            x0[:, 0] = -x0[:, 0]
+        if flip & 2:
+            x0[:, 1] = -x0[:, 1]
+        return {"x0": x0, "start": x0[0].clone(), "goal": x0[-1].clone(), "slot": int(self.slot[i]),
+                "flip": int(flip), "layout": self.layout[i]}
+
+    def map_of(self, slot: int, flip: int) -> torch.Tensor:
+        """Map inputs (K, H, W) of layout row ``slot`` under reflection ``flip``."""
+        m = self.maps[slot]
+        dims = [d for bit, d in ((1, -1), (2, -2)) if flip & bit]
+        return m.flip(dims) if dims else m
+
+    def collate(self, items: list[dict]) -> dict:
+        """Stack items; one map per distinct (layout, reflection), in order of first appearance."""
+        keys = list(dict.fromkeys((it["slot"], it["flip"]) for it in items))
+        row = {k: r for r, k in enumerate(keys)}
+        return {"x0": torch.stack([it["x0"] for it in items]), "start": torch.stack([it["start"] for it in items]),
+                "goal": torch.stack([it["goal"] for it in items]),
+                "layout": torch.stack([it["layout"] for it in items]),
+                "maps": torch.stack([self.map_of(*k) for k in keys]),
+                "map_index": torch.tensor([row[(it["slot"], it["flip"])] for it in items], dtype=torch.long)}
+
+
+class LayoutBatchSampler(Sampler):
+    """Batches of ``batch_size`` (index, flip) keys made of groups of up to ``group_size``
+    trajectories of one layout. Each epoch: a layout's trajectories are shuffled and cut into
+    groups, the groups are shuffled, and consecutive groups fill a batch; every trajectory appears
+    once. ``shuffle=False`` keeps data-set order; ``reshuffle=False`` draws the same order every
+    epoch (validation: comparable losses over a subset that spans all layouts)."""
+
+    def __init__(self, slots: torch.Tensor, batch_size: int, group_size: int = 1, augment: bool = False,
+                 shuffle: bool = True, seed: int = 0, drop_last: bool = False, reshuffle: bool = True):
+        if batch_size < 1 or group_size < 1:
+            raise ValueError(f"batch_size and group_size must be >= 1, got {batch_size} and {group_size}")
+        self.slots = np.asarray(slots)
+        self.batch_size, self.group_size = int(batch_size), int(group_size)
+        self.augment, self.shuffle, self.seed, self.drop_last = augment, shuffle, int(seed), drop_last
+        self.reshuffle = reshuffle
+        self.epoch = 0
+
+    def set_epoch(self, epoch: int) -> None:
+        """Called by Lightning at the start of each epoch."""
+        if self.reshuffle:
+            self.epoch = int(epoch)
+
+    def _keys(self) -> list[tuple[int, int]]:
+        if not self.shuffle:
+            return [(int(i), 0) for i in range(len(self.slots))]
+        rng = np.random.default_rng([self.seed, self.epoch])
+        groups = []
+        for slot in np.unique(self.slots):
+            members = rng.permutation(np.flatnonzero(self.slots == slot))
+            groups += [members[k:k + self.group_size] for k in range(0, len(members), self.group_size)]
+        order = rng.permutation(len(groups))
+        flips = rng.integers(0, 4, size=len(groups)) if self.augment else np.zeros(len(groups), dtype=int)
+        return [(int(i), int(flips[g])) for g in order for i in groups[g]]
+
+    def __iter__(self):
+        keys = self._keys()
+        for k in range(0, len(keys), self.batch_size):
+            batch = keys[k:k + self.batch_size]
+            if len(batch) == self.batch_size or not self.drop_last:
+                yield batch
+
+    def __len__(self) -> int:
+        n = len(self.slots)
+        return n // self.batch_size if self.drop_last else -(-n // self.batch_size)
+
+
+def split_layouts(layout_ids: np.ndarray, val_fraction: float, seed: int) -> tuple[np.ndarray, np.ndarray]:
+    """Disjoint train / val layout ids (a seeded permutation; at least one of each)."""
+    ids = np.array(sorted(set(int(i) for i in layout_ids)))
+    perm = np.random.default_rng(seed).permutation(ids)
+    n_val = min(max(1, int(round(val_fraction * len(ids)))), len(ids) - 1)
+    return np.sort(perm[n_val:]), np.sort(perm[:n_val])
+
+
+class ProceduralDataModule(L.LightningDataModule):
+    """Parameters mirror ``conf/data/*.yaml``; ``map_size`` (H, W) and ``map_inputs`` are the model's
+    map input (v1: (60, 100), v3: (64, 64); v1 / v3 read the paper's three channels). ``group_size``
+    trajectories of one layout form a group of a training batch (:class:`LayoutBatchSampler`).
+    When ``out_dir`` holds no data set, or one made from other generation keys (``n_layouts``,
+    ``expert``, ...), ``prepare_data`` generates (or completes) it."""
+
+    def __init__(self, out_dir: str, map_size=(60, 100), val_fraction: float = 0.1, batch_size: int = 256,
+                 augment: bool = True, num_workers: int = 0, seed: int = 0, n_layouts: int | None = None,
+                 expert: dict | None = None, shard_size: int = 25, workers: int = 2, name: str = "",
+                 map_inputs=PAPER_INPUTS, group_size: int = 1):
+        super().__init__()
+        self.out_dir = Path(out_dir)
+        self.map_size = tuple(map_size)
+        self.map_inputs = tuple(map_inputs)
+        self.val_fraction = val_fraction
+        self.batch_size = batch_size
+        self.group_size = group_size
+        self.augment = augment
+        self.num_workers = num_workers
+        self.seed = seed
+        self.generation = {"n_layouts": n_layouts, "seed": seed, "expert": expert or {}, "shard_size": shard_size,
+                           "workers": workers}
+        self.manifest = None
+
+    def prepare_data(self) -> None:
+        if self.generation["n_layouts"] is None:
+            return
+        from smelldiff.data.generate import dataset_key, generate
+
+        g = self.generation
+        manifest = self.out_dir / "manifest.json"
+        if manifest.exists():
+            import json
+
+            try:
+                stored = json.loads(manifest.read_text()).get("config_key")
+            except (OSError, ValueError, AttributeError):
+                stored = None
+            if stored == dataset_key(g["n_layouts"], g["seed"], g["expert"], g["shard_size"]):
+                return
+        generate(self.out_dir, **g)
+
+    def setup(self, stage: str | None = None) -> None:
+        if self.manifest is not None:
+            return
+        self.manifest, arrays = load_dataset(self.out_dir)
+        extent = np.asarray(self.manifest["config"]["size"][:2], dtype=float)
+        used = arrays["layout_index"][~arrays["skipped"]]
+        train_ids, val_ids = split_layouts(used, self.val_fraction, self.seed)
+        self.train_layouts, self.val_layouts = train_ids, val_ids
+        position = {int(k): i for i, k in enumerate(arrays["layout_index"])}
+        maps = map_tensor(arrays["concentration"], arrays["auxiliary"], arrays["occupancy"], self.map_size,
+                          self.map_inputs, float(self.manifest["config"]["resolution"]))
+        self.arrays, self.extent = arrays, extent
+
+        def subset(ids):
+            keep = np.isin(arrays["layout"], ids)
+            rows = [position[int(k)] for k in ids]
+            return TrajectoryDataset(arrays["paths"][keep], arrays["layout"][keep], maps[rows], ids, extent)
+
+        self.train_set = subset(train_ids)
+        self.val_set = subset(val_ids)
+
+    def counts(self) -> dict:
+        """Layout and trajectory counts and the data set hash (for checkpoint metadata)."""
+        self.setup()
+        c = self.manifest["counts"]
+        return {"layouts": c["layouts_used"], "trajectories": c["trajectories"],
+                "train_layouts": len(self.train_layouts), "val_layouts": len(self.val_layouts),
+                "train_trajectories": len(self.train_set), "val_trajectories": len(self.val_set),
+                "dataset_hash": self.manifest["dataset_hash"]}
+
+    def train_dataloader(self):
+        sampler = LayoutBatchSampler(self.train_set.slot, self.batch_size, self.group_size, self.augment, True,
+                                     self.seed, drop_last=len(self.train_set) > self.batch_size)
+        return DataLoader(self.train_set, batch_sampler=sampler, collate_fn=self.train_set.collate,
+                          num_workers=self.num_workers)
+
+    def val_dataloader(self):
+        sampler = LayoutBatchSampler(self.val_set.slot, self.batch_size, self.group_size, seed=self.seed + 1,
+                                     reshuffle=False)
+        return DataLoader(self.val_set, batch_sampler=sampler, collate_fn=self.val_set.collate,
+                          num_workers=self.num_workers)

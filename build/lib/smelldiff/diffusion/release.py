@@ -1,0 +1,100 @@
+"""Released denoiser weights: safetensors (EMA weights) plus a JSON metadata file.
+
+Loading never unpickles anything: the architecture is rebuilt from the metadata and the tensors
+are read with safetensors.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import torch
+from safetensors.torch import load_file, save_file
+
+from smelldiff.diffusion.models import MODELS
+from smelldiff.npz_files import read_json
+
+RELEASE_FORMAT = "smelldiff.denoiser"
+RELEASE_VERSION = 1
+
+
+class CheckpointError(ValueError):
+    """A released checkpoint that is missing, corrupt, or inconsistent with its metadata."""
+
+
+def save_release(folder: str | Path, model: torch.nn.Module, architecture: str, network: dict, meta: dict) -> Path:
+    """Write ``weights.safetensors`` and ``metadata.json`` into ``folder``."""
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    tensors = {k: v.detach().cpu().contiguous() for k, v in model.state_dict().items()}
+    save_file(tensors, str(folder / "weights.safetensors"))
+    n_params = sum(v.numel() for v in tensors.values())
+    metadata = {"format": RELEASE_FORMAT, "version": RELEASE_VERSION, "architecture": architecture,
+                "network": network, "parameters": int(n_params), **meta}
+    (folder / "metadata.json").write_text(json.dumps(metadata, indent=1))
+    return folder
+
+
+def load_release(folder: str | Path) -> tuple[torch.nn.Module, dict]:
+    """Rebuild the denoiser from ``metadata.json`` and load ``weights.safetensors``; (model, metadata)."""
+    folder = Path(folder)
+    meta_path, weights = folder / "metadata.json", folder / "weights.safetensors"
+    if not meta_path.exists() or not weights.exists():
+        raise CheckpointError(f"{folder}: a released checkpoint needs metadata.json and weights.safetensors")
+    meta = read_json(meta_path, RELEASE_FORMAT, RELEASE_VERSION, CheckpointError, "checkpoint metadata")
+    if meta.get("architecture") not in MODELS:
+        raise CheckpointError(f"{meta_path}: unknown architecture {meta.get('architecture')!r}")
+    try:
+        tensors = load_file(str(weights))
+    except Exception as err:  # safetensors raises its own error types for corrupt files
+        raise CheckpointError(f"{weights}: not a readable safetensors file ({err})") from None
+    trained = meta.get("config") or {}
+    for key, trained_key in (("diffusion_steps", "n_steps"), ("network", "network")):
+        if trained_key in trained and key in meta and trained[trained_key] != meta[key]:
+            raise CheckpointError(f"{meta_path}: {key} {meta[key]!r} disagrees with the training config's "
+                                  f"{trained_key} {trained[trained_key]!r}")
+    try:
+        model = MODELS[meta["architecture"]](**meta.get("network", {}))
+        missing, unexpected = model.load_state_dict(tensors, strict=False)
+    except (TypeError, RuntimeError) as err:  # unknown network keys, or tensors of other shapes
+        raise CheckpointError(f"{weights}: does not fit the {meta['architecture']} network of {meta_path} "
+                              f"({str(err).splitlines()[0][:200]})") from None
+    if missing or unexpected:
+        raise CheckpointError(f"{weights}: tensors do not match the {meta['architecture']} architecture "
+                              f"(missing {missing[:3]}, unexpected {unexpected[:3]})")
+    model.eval()
+    return model, meta
+
+
+def load_training_checkpoint(path: str | Path) -> tuple[torch.nn.Module, dict, int]:
+    """The EMA denoiser of a Lightning training checkpoint, its module hyper-parameters and its
+    global step. Read with ``torch.load(weights_only=True)``: tensors and plain containers only."""
+    path = Path(path)
+    if not path.is_file():
+        raise CheckpointError(f"{path}: no such training checkpoint")
+    try:
+        ckpt = torch.load(path, map_location="cpu", weights_only=True)
+        hp, state = dict(ckpt["hyper_parameters"]), ckpt["state_dict"]
+        step = int(ckpt["global_step"])
+    except Exception as err:  # torch raises several types for truncated or foreign files
+        raise CheckpointError(f"{path}: not a readable training checkpoint ({type(err).__name__}: {err})") from None
+    if hp.get("architecture") not in MODELS:
+        raise CheckpointError(f"{path}: unknown architecture {hp.get('architecture')!r}")
+    model = MODELS[hp["architecture"]](**(hp.get("network") or {}))
+    ema = {k[len("ema."):]: v for k, v in state.items() if k.startswith("ema.")}
+    missing, unexpected = model.load_state_dict(ema, strict=False)
+    if missing or unexpected:
+        raise CheckpointError(f"{path}: EMA tensors do not match the {hp['architecture']} architecture "
+                              f"(missing {missing[:3]}, unexpected {unexpected[:3]})")
+    return model.eval(), hp, step
+
+
+def release_training_checkpoint(path: str | Path, folder: str | Path, meta: dict | None = None) -> Path:
+    """Write the EMA weights of a training checkpoint as a release (for an intermediate step)."""
+    model, hp, step = load_training_checkpoint(path)
+    base = {"diffusion_steps": int(hp["n_steps"]), "beta_start": float(hp["beta_start"]),
+            "beta_end": float(hp["beta_end"]), "map_size": list(hp["map_size"]),
+            "map_inputs": list(hp.get("map_inputs") or ()), "training_steps": step,
+            "source_checkpoint": str(path), "config": hp}
+    return save_release(folder, model, hp["architecture"], dict(hp.get("network") or {}), {**base, **(meta or {})})

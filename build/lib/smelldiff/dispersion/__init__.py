@@ -1,0 +1,1 @@
+"""Gas dispersion per species: gas catalogue, filament model, concentration queries, mean field."""

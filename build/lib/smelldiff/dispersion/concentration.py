@@ -1,0 +1,95 @@
+"""Concentration from live filaments with GADEN's kernel and obstacle occlusion.
+
+ppm(x) = sum_f C_f exp(-|x - x_f|^2 / (2 sigma_f^2)), C_f = ppm_centre (sigma0 / sigma_f)^3, counting a
+filament only within ``cutoff`` sigma_f of x and only when the straight line from the filament
+to x crosses no obstacle cell (marched at half-cell steps), so gas never leaks through a box or
+a wall. Point queries gather over filaments; grid queries scatter each filament into the cells
+within its cut-off (the fast path for time averages).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+from smelldiff.dispersion.domain import OBSTACLE
+
+CUTOFF = 3.0  # sigma
+
+
+@numba.njit(cache=True)
+def _visible(kind, res, ax, ay, az, bx, by, bz):
+    dist = math.sqrt((bx - ax) ** 2 + (by - ay) ** 2 + (bz - az) ** 2)
+    n = int(math.ceil(dist / (0.5 * res)))
+    nz, ny, nx = kind.shape
+    for s in range(1, n + 1):
+        a = s / n
+        ix = int(math.floor((ax + a * (bx - ax)) / res))
+        iy = int(math.floor((ay + a * (by - ay)) / res))
+        iz = int(math.floor((az + a * (bz - az)) / res))
+        if ix < 0 or iy < 0 or iz < 0 or ix >= nx or iy >= ny or iz >= nz or kind[iz, iy, ix] == OBSTACLE:
+            return False
+    return True
+
+
+@numba.njit(cache=True)
+def _ppm_at(points, pos, sigma, centre, kind, res, cutoff):
+    out = np.zeros(points.shape[0])
+    for p in range(points.shape[0]):
+        px, py, pz = points[p, 0], points[p, 1], points[p, 2]
+        total = 0.0
+        for f in range(pos.shape[0]):
+            s = sigma[f]
+            dx, dy, dz = px - pos[f, 0], py - pos[f, 1], pz - pos[f, 2]
+            r2 = dx * dx + dy * dy + dz * dz
+            if r2 > (cutoff * s) ** 2:
+                continue
+            if _visible(kind, res, pos[f, 0], pos[f, 1], pos[f, 2], px, py, pz):
+                total += centre[f] * math.exp(-0.5 * r2 / (s * s))
+        out[p] = total
+    return out
+
+
+@numba.njit(cache=True)
+def _deposit_plane(out, z, pos, sigma, centre, kind, res, cutoff):
+    ny, nx = out.shape
+    for f in range(pos.shape[0]):
+        s = sigma[f]
+        fx, fy, fz = pos[f, 0], pos[f, 1], pos[f, 2]
+        dz = z - fz
+        reach2 = (cutoff * s) ** 2 - dz * dz
+        if reach2 <= 0:
+            continue
+        reach = math.sqrt(reach2)
+        ix0 = max(0, int(math.floor((fx - reach) / res)))
+        ix1 = min(nx - 1, int(math.floor((fx + reach) / res)))
+        iy0 = max(0, int(math.floor((fy - reach) / res)))
+        iy1 = min(ny - 1, int(math.floor((fy + reach) / res)))
+        for iy in range(iy0, iy1 + 1):
+            cy = (iy + 0.5) * res
+            for ix in range(ix0, ix1 + 1):
+                cx = (ix + 0.5) * res
+                r2 = (cx - fx) ** 2 + (cy - fy) ** 2 + dz * dz
+                if r2 > (cutoff * s) ** 2:
+                    continue
+                if _visible(kind, res, fx, fy, fz, cx, cy, z):
+                    out[iy, ix] += centre[f] * math.exp(-0.5 * r2 / (s * s))
+
+
+def concentration_at(points: np.ndarray, filaments, kind: np.ndarray, resolution: float,
+                     cutoff: float = CUTOFF) -> np.ndarray:
+    """ppm at world points (N, 3) from ``filaments = (pos (F, 3), sigma (F,), centre (F,))``."""
+    pos, sigma, centre = filaments
+    pts = np.ascontiguousarray(np.atleast_2d(points), dtype=np.float64)
+    return _ppm_at(pts, np.ascontiguousarray(pos), sigma, centre, kind, float(resolution), float(cutoff))
+
+
+def concentration_plane(z: float, shape: tuple[int, int], filaments, kind: np.ndarray, resolution: float,
+                        cutoff: float = CUTOFF, out: np.ndarray | None = None) -> np.ndarray:
+    """ppm at the cell centres (ny, nx) of the horizontal plane at height ``z`` m (adds into ``out``)."""
+    pos, sigma, centre = filaments
+    out = np.zeros(shape) if out is None else out
+    _deposit_plane(out, float(z), np.ascontiguousarray(pos), sigma, centre, kind, float(resolution), float(cutoff))
+    return out

@@ -1,0 +1,1 @@
+"""Evaluation suites: each writes its tables and figures under ``results/<suite>/``."""

@@ -1,0 +1,51 @@
+"""``results/README.md``: every suite's table, paper comparison and figures, next to the paper table
+it reproduces (``python -m smelldiff.eval.results_index``, run by ``make paper``)."""
+
+from __future__ import annotations
+
+import re
+import sys
+from pathlib import Path
+
+SUITES = {
+    "source_estimation": ("Table \"Source-estimation error\"", "python eval.py suite=source_estimation"),
+    "language": ("Table \"Language evaluation\"", "python eval.py suite=language"),
+    "planner_comparison": ("Table \"Controlled planner comparison\"", "python eval.py suite=planner_comparison"),
+    "guidance_ablation": ("Table \"Guidance ablation\"", "python eval.py suite=guidance_ablation"),
+    "execution": ("Table \"Matched Gazebo execution results\" (MuJoCo)", "python eval.py suite=execution"),
+    "diffusion_heldout": ("ours: raw proposals on held-out layouts", "python eval.py suite=diffusion_heldout"),
+    "learning_curve": ("ours: v4 held-out validity against training steps",
+                       "python eval.py suite=learning_curve suite.run_dir=outputs/train/v4"),
+    "flow_crosscheck": ("ours: built-in solver vs OpenFOAM", "python eval.py suite=flow_crosscheck"),
+    "dispersion_agreement": ("ours: mean field vs filament model", "python eval.py suite=dispersion_agreement"),
+    "benchmarks": ("speed, side by side with peers and baselines", "python -m benchmarks"),
+}
+
+
+def write_index(results: Path) -> Path:
+    """Write ``results/README.md`` from what the suites left in ``results``."""
+    results = Path(results)
+    lines = ["# Results", "", "Each folder is written by one command; the paper's numbers sit beside ours in "
+             "`paper_vs_ours.md`.", ""]
+    for name, (what, command) in SUITES.items():
+        folder = results / name
+        if not folder.is_dir():
+            lines += [f"## {name}: {what}", "", f"not run yet: `{command}`", ""]
+            continue
+        files = sorted(p.name for p in folder.iterdir() if p.is_file())
+        tables = [f for f in files if f.endswith(".md")]
+        figures = [f for f in files if f.endswith((".png", ".gif"))]
+        lines += [f"## {name}: {what}", "", f"`{command}`", ""]
+        lines += [f"- [{f}]({name}/{f})" for f in tables]
+        lines += [f"- figure: [{f}]({name}/{f})" for f in figures]
+        if (folder / "paper_vs_ours.md").exists():
+            paper = (folder / "paper_vs_ours.md").read_text().strip()
+            lines += ["", re.sub(r"^(#+) ", lambda m: "#" * (len(m.group(1)) + 2) + " ", paper, flags=re.M)]
+        lines.append("")
+    out = results / "README.md"
+    out.write_text("\n".join(lines))
+    return out
+
+
+if __name__ == "__main__":
+    print(write_index(Path(sys.argv[1] if len(sys.argv) > 1 else "results")))

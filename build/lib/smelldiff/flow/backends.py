@@ -1,0 +1,89 @@
+"""Flow backends, each building a :class:`FlowField` on a room's 2-D grid.
+
+``BuiltinFlow`` (the embedded default, steady Navier-Stokes with Newton's method),
+``OpenFOAMFlow`` (simpleFoam k-epsilon reference) and ``UniformFlow`` (uniform wind for the
+planning and execution arenas). Solved fields are cached on disk by a hash of (room, inlet
+speed, backend config).
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+
+from smelldiff.cache import cached, config_key
+from smelldiff.flow.field import FlowField, load_flow
+from smelldiff.flow.openfoam import OpenFOAMSettings, solve_openfoam
+from smelldiff.flow.room_flow import TurbulenceClosure, solve_room_flow
+from smelldiff.world.occupancy import occupancy_2d
+from smelldiff.world.room import Room
+
+CACHE_VERSION = 2
+
+
+def _fluid(room: Room) -> np.ndarray:
+    return ~occupancy_2d(room, walls=False)
+
+
+@dataclass
+class BuiltinFlow:
+    """Built-in steady solver (see ``smelldiff.flow.room_flow`` for the closure)."""
+
+    speed: float = 1.0  # m/s at every inlet
+    turbulence: dict = field(default_factory=dict)  # TurbulenceClosure fields
+    refine: int = 1
+    tol: float = 1e-8
+    max_newton: int = 30
+    cache: bool = True
+
+    def solve(self, room: Room) -> FlowField:
+        closure = TurbulenceClosure(**self.turbulence)
+        settings = {"backend": "builtin", "speed": self.speed, "closure": asdict(closure), "refine": self.refine,
+                    "tol": self.tol, "version": CACHE_VERSION}
+
+        def compute() -> FlowField:
+            velocity, solution = solve_room_flow(room, self.speed, closure, self.refine, self.tol, self.max_newton)
+            meta = {**settings, "room": room.name, "room_hash": room.content_hash(),
+                    "nu_eff": closure.effective_viscosity(self.speed), "residuals": solution.history}
+            return FlowField(velocity, room.grid2d, _fluid(room), meta)
+
+        return cached("flow", config_key(room.to_dict(), settings), compute, load_flow, self.cache)
+
+
+@dataclass
+class OpenFOAMFlow:
+    """OpenFOAM simpleFoam (k-epsilon) reference backend."""
+
+    speed: float = 1.0
+    turbulence_intensity: float = 0.05
+    mixing_length: float = 0.1
+    max_iterations: int = 3000
+    residual: float = 1e-5
+    cache: bool = True
+
+    def solve(self, room: Room) -> FlowField:
+        s = OpenFOAMSettings(self.turbulence_intensity, self.mixing_length, self.max_iterations, self.residual)
+        settings = {"backend": "openfoam", "speed": self.speed, **asdict(s), "version": CACHE_VERSION}
+
+        def compute() -> FlowField:
+            velocity, info = solve_openfoam(room, self.speed, s)
+            meta = {**settings, "room": room.name, "room_hash": room.content_hash(), **info}
+            return FlowField(velocity, room.grid2d, _fluid(room), meta)
+
+        return cached("flow", config_key(room.to_dict(), settings), compute, load_flow, self.cache)
+
+
+@dataclass
+class UniformFlow:
+    """Uniform wind ``velocity`` [u, v] m/s over the free cells (no obstacle wakes)."""
+
+    velocity: tuple[float, float] = (0.5, 0.0)
+
+    def solve(self, room: Room) -> FlowField:
+        fluid = _fluid(room)
+        vel = np.zeros(room.grid2d.shape + (2,))
+        vel[fluid] = np.asarray(self.velocity, dtype=float)
+        meta = {"backend": "uniform", "velocity": list(self.velocity), "room": room.name,
+                "speed": float(np.linalg.norm(self.velocity))}
+        return FlowField(vel, room.grid2d, fluid, meta)

@@ -1,0 +1,1 @@
+"""Olfactory scene graph, text encoders and language grounding."""

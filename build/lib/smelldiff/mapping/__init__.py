@@ -1,0 +1,1 @@
+"""Gas zones and source estimators on SweepMaps."""

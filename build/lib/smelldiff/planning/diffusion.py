@@ -1,0 +1,202 @@
+"""The diffusion planner: batched best-of-N proposals from a released denoiser, clearance guidance,
+DDPM or DDIM sampling, selection, then projection and A* repair for deployment.
+
+Selection rules: ``max_exposure`` (paper: maximum mean exposure among segment-valid raw
+proposals; the one-sample arm is the first draw), ``first`` and ``shortest``. When no raw proposal
+is segment-valid, the one with the fewest invalid segments is taken (then by the rule).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from smelldiff.diffusion.fused import FusedSampler
+from smelldiff.diffusion.guidance import ClearanceGuidance, Guidance
+from smelldiff.diffusion.inputs import PAPER_INPUTS, map_tensor
+from smelldiff.diffusion.release import load_release
+from smelldiff.diffusion.sampling import apply_step, ddim_coefficients, ddpm_coefficients, sample_loop, timesteps
+from smelldiff.diffusion.schedule import DDPMSchedule
+from smelldiff.diffusion.step_backends import STEP_BACKENDS
+from smelldiff.planning.astar import AStarPlanner, check_endpoint
+from smelldiff.planning.metrics import PathEvaluator
+from smelldiff.planning.repair import RouteRepairer
+from smelldiff.planning.result import PlanResult
+from smelldiff.world.frame import from_normalised, to_normalised
+from smelldiff.world.occupancy import PlanningMaps
+from smelldiff.world.paths import path_length
+from smelldiff.world.segments import path_segment_validity
+
+RULES = ("max_exposure", "first", "shortest")
+MAX_SAMPLES = 1000  # proposals per request: beyond this a request takes minutes and gigabytes
+BACKENDS = ("auto", "fused", *STEP_BACKENDS)
+
+
+RELEASES = Path(__file__).resolve().parents[1] / "checkpoints"  # shipped with the package
+
+
+def checkpoint_dir(model: str) -> Path:
+    """The released checkpoint named ``model`` (``smelldiff/checkpoints/<model>``, shipped with the
+    package; a folder of that name in the working directory does not shadow it), or, for a path
+    (one with a separator), that folder."""
+    if "/" in model or "\\" in model or model.startswith("."):
+        return Path(model)
+    return RELEASES / model
+
+
+@dataclass
+class DiffusionPlanner:
+    """Parameters: ``model`` (released checkpoint name under checkpoints/ or a folder), ``samples`` N,
+    ``guidance`` (a :class:`~smelldiff.diffusion.guidance.Guidance`, ``conf/guidance/``; a number is
+    the paper's guidance at that scale, 0 = off), ``ddim_steps`` (None = DDPM over all steps),
+    ``eta`` (DDIM noise), ``selection`` rule, ``seed``, ``repair`` (projection + A* repair), ``snap``,
+    ``backend``: ``fused`` (the whole loop in one numba function, one BLAS thread; v1 and v3 with
+    the paper's form of guidance), or :func:`~smelldiff.diffusion.sampling.sample_loop` with the
+    step in ``torch`` (eager, the reference), ``onnx`` (ONNX Runtime) or ``compile``
+    (``torch.compile``), every model and guidance; ``auto``: fused where it applies, else torch. All
+    give the same samples up to float rounding; ``threads`` sets the thread count while sampling."""
+
+    model: str = "v1"
+    samples: int = 10
+    guidance: Guidance | float = Guidance()
+    ddim_steps: int | None = None
+    eta: float = 0.0
+    selection: str = "max_exposure"
+    seed: int = 0
+    repair: bool = True
+    snap: bool = False
+    name: str = "diffusion"
+    threads: int | None = None
+    backend: str = "auto"
+
+    def __post_init__(self):
+        if not isinstance(self.guidance, Guidance):
+            self.guidance = Guidance(scale=float(self.guidance))
+        if self.selection not in RULES:
+            raise ValueError(f"selection must be one of {RULES}, got {self.selection!r}")
+        if self.backend not in BACKENDS:
+            raise ValueError(f"backend must be one of {BACKENDS}, got {self.backend!r}")
+        if not 1 <= self.samples <= MAX_SAMPLES:
+            raise ValueError(f"samples must be between 1 and {MAX_SAMPLES}, got {self.samples}")
+        net, meta = load_release(checkpoint_dir(self.model))
+        self.net, self.meta = net, meta
+        self.schedule = DDPMSchedule(meta["diffusion_steps"], meta["beta_start"], meta["beta_end"])
+        self.map_size = tuple(meta["map_size"])
+        self.map_inputs = tuple(meta.get("map_inputs", PAPER_INPUTS))
+        self.horizon = int(meta["network"].get("horizon", 32))
+        fusable = meta["architecture"] in FusedSampler.ARCHITECTURES and self.guidance.paper_form
+        if self.backend == "fused" and not fusable:
+            raise ValueError(f"backend 'fused' runs v1 / v3 with the paper's form of guidance; model "
+                             f"{meta['architecture']!r} with {self.guidance} needs backend 'torch' or 'auto'")
+        self.fused = FusedSampler(net) if self.backend == "fused" or (self.backend == "auto" and fusable) else None
+        self.stepper = None if self.fused else STEP_BACKENDS["torch" if self.backend == "auto" else self.backend](
+            net, self.threads)
+
+    def warm_up(self) -> None:
+        """One untimed proposal batch (compiles or loads the numba kernels, fills caches)."""
+        z = torch.zeros(2)
+        self._sample(z, z, torch.zeros(len(self.map_inputs), *self.map_size), self.samples,
+                     torch.Generator().manual_seed(0), None)
+
+    def _sample(self, start: torch.Tensor, goal: torch.Tensor, maps: torch.Tensor, n: int,
+                generator: torch.Generator, guide: ClearanceGuidance | None) -> torch.Tensor:
+        """``n`` samples (n, horizon, 2), normalised frame, for start/goal (2,) and maps (3, h, w)."""
+        if self.fused is not None:
+            return self.fused.sample(self.schedule, start, goal, maps, n, self.horizon, generator, self._steps(),
+                                     self._coefficients(), guide)
+        return sample_loop(self.stepper, self.schedule, start.expand(n, 2), goal.expand(n, 2), maps[None], self.horizon,
+                           generator, self._steps(), self._step_fn(), guide,
+                           map_index=torch.zeros(n, dtype=torch.long))
+
+    def _steps(self) -> list[int]:
+        return timesteps(self.schedule.n_steps, self.ddim_steps)
+
+    def _coefficients(self):
+        if self.ddim_steps is None:
+            return ddpm_coefficients
+        return lambda s, t, tp: ddim_coefficients(s, t, tp, eta=self.eta)
+
+    def _step_fn(self):
+        coefficients = self._coefficients()
+        return lambda s, x, eps, t, tp: apply_step(coefficients(s, t, tp), x, eps)
+
+    def propose(self, maps: PlanningMaps, start, goal, concentration=None, auxiliary=None,
+                samples: int | None = None, seed: int | None = None) -> tuple[np.ndarray, float]:
+        """N raw proposals (N, horizon, 2) in m, and the sampling time in ms (denoising + guidance)."""
+        n = self.samples if samples is None else samples
+        grid = maps.grid
+        zeros = np.zeros(grid.shape)
+        c = zeros if concentration is None else concentration
+        a = zeros if auxiliary is None else auxiliary
+        m = map_tensor(c, a, maps.occupancy, self.map_size, self.map_inputs, grid.resolution)
+        extent = grid.extent
+        s = torch.tensor(to_normalised(start, extent), dtype=torch.float32)
+        g = torch.tensor(to_normalised(goal, extent), dtype=torch.float32)
+        guide = self.guidance.for_map(maps.clearance, grid, self.schedule.n_steps)
+        gen = torch.Generator().manual_seed(self.seed if seed is None else seed)
+        old = torch.get_num_threads()
+        if self.threads:
+            torch.set_num_threads(self.threads)
+        try:
+            t0 = time.perf_counter()
+            x = self._sample(s, g, m, n, gen, guide)
+            ms = (time.perf_counter() - t0) * 1e3
+        finally:
+            torch.set_num_threads(old)
+        return from_normalised(x.numpy(), extent), ms
+
+    def select(self, proposals: np.ndarray, maps: PlanningMaps, evaluator: PathEvaluator) -> tuple[int, dict]:
+        r = maps.grid.resolution
+        invalid = np.array([(~path_segment_validity(maps.inflated, r, p)).sum() for p in proposals])
+        exposure = np.array([evaluator(p).exposure for p in proposals])
+        length = np.array([path_length(p) for p in proposals])
+        pool = np.flatnonzero(invalid == invalid.min())
+        if self.selection == "first":
+            best = 0
+        elif self.selection == "shortest":
+            best = int(pool[np.argmin(length[pool])])
+        else:
+            best = int(pool[np.argmax(exposure[pool])])
+        return best, {"raw_valid_proposals": int((invalid == 0).sum()), "raw_invalid_segments": invalid.tolist()}
+
+    @staticmethod
+    def deploy(maps: PlanningMaps, raw: np.ndarray):
+        """Projection and A* repair of a raw route with plain A*'s cost: (route or None, report, reason)."""
+        return RouteRepairer(maps, AStarPlanner().cost_map(maps, None)).repair(raw)
+
+    def plan(self, maps: PlanningMaps, start, goal, concentration: np.ndarray | None = None,
+             auxiliary: np.ndarray | None = None, samples: int | None = None, seed: int | None = None) -> PlanResult:
+        """Plan with N proposals (``samples``/``seed`` override the planner's for this call); the
+        result's path is the deployed (repaired) route."""
+        start, goal = np.asarray(start, dtype=float), np.asarray(goal, dtype=float)
+        s_cell, s_snap = check_endpoint("start", start, maps, self.snap)
+        g_cell, g_snap = check_endpoint("goal", goal, maps, self.snap)
+        if s_snap:
+            start = maps.grid.centre_of(s_cell)
+        if g_snap:
+            goal = maps.grid.centre_of(g_cell)
+        proposals, ms = self.propose(maps, start, goal, concentration, auxiliary, samples, seed)
+        evaluator = PathEvaluator(maps, concentration)
+        best, sel = self.select(proposals, maps, evaluator)
+        raw = proposals[best]
+        info = {"raw_path": raw.round(6).tolist(), "selected": best, "samples": len(proposals),
+                "raw_valid": bool(sel["raw_invalid_segments"][best] == 0), **sel,
+                "start_snapped": s_snap, "goal_snapped": g_snap, "model": self.meta["architecture"],
+                "guidance": self.guidance.scale, "ddim_steps": self.ddim_steps}
+        if not self.repair:
+            return PlanResult(self.name, info["raw_valid"], "ok" if info["raw_valid"] else "raw route invalid",
+                              raw, evaluator(raw), ms, info)
+        t0 = time.perf_counter()
+        route, report, reason = self.deploy(maps, raw)
+        info.update(projected_waypoints=report.projected, repaired_segments=report.invalid_continuous,
+                    repaired_segments_grid_los=report.invalid_grid_los, segments=report.segments,
+                    repair_ms=(time.perf_counter() - t0) * 1e3)
+        if route is None:
+            return PlanResult(self.name, False, reason, raw, evaluator(raw), ms, info)
+        metrics = evaluator(route)
+        return PlanResult(self.name, metrics.valid, "ok" if metrics.valid else "repaired route invalid", route,
+                          metrics, ms, info)

@@ -1,0 +1,1 @@
+"""Virtual e-nose: sensor models, the serpentine sweep and SweepMaps."""

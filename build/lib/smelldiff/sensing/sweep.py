@@ -1,0 +1,133 @@
+"""The virtual e-nose sweep: the robot follows a serpentine path while the plumes evolve.
+
+The robot moves at ``speed`` m/s along the path and samples at ``sample_rate`` Hz; every gas's
+filament simulation advances in lock-step, so the sensor sees the intermittent, time-varying
+plume, and MOX channels add their response lag. Samples accumulate into one SweepMap per gas.
+The fast path samples time-averaged fields at the same points instead.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from smelldiff.dispersion.concentration import concentration_at
+from smelldiff.dispersion.domain import DispersionDomain
+from smelldiff.dispersion.filaments import FilamentConfig, FilamentSimulation
+from smelldiff.dispersion.gases import get_gas
+from smelldiff.dispersion.scene import gas_seed
+from smelldiff.sensing.sensors import make_sensor
+from smelldiff.sensing.sweep_map import SweepMap
+from smelldiff.world.fields import GridField
+from smelldiff.world.interpolation import sample_linear
+from smelldiff.world.occupancy import PlanningMaps
+from smelldiff.world.paths import path_length
+from smelldiff.world.segments import path_segment_validity
+
+
+class SweepPathError(ValueError):
+    """A sweep path that leaves the room or enters an obstacle."""
+
+
+@dataclass(frozen=True)
+class SweepConfig:
+    speed: float = 0.5  # m/s
+    sample_rate: float = 2.0  # Hz
+    spin_up: float = 60.0  # s of plume development before the robot starts
+    sensor: str = "pid"  # pid | mox
+    noise_std: float = 0.0  # ppm (PID)
+    mox_model: str = "TGS2620"
+
+
+def check_sweep_path(path: np.ndarray, maps: PlanningMaps) -> None:
+    """Raise :class:`SweepPathError` when a waypoint is outside the room or a segment hits an obstacle."""
+    xy = np.asarray(path)[:, :2]
+    inside = maps.grid.inside(xy)
+    if not inside.all():
+        k = int(np.argmin(inside))
+        raise SweepPathError(f"sweep waypoint {k} at {xy[k].tolist()} m leaves the room")
+    valid = path_segment_validity(maps.inflated, maps.grid.resolution, xy)
+    if not valid.all():
+        k = int(np.argmin(valid))
+        raise SweepPathError(f"sweep segment {k} from {xy[k].tolist()} to {xy[k + 1].tolist()} m enters an obstacle")
+
+
+def sample_positions(path: np.ndarray, speed: float, sample_rate: float) -> tuple[np.ndarray, np.ndarray]:
+    """Sample times (T,) s from the robot's start and positions (T, 3) m along ``path`` at ``speed``."""
+    if speed <= 0 or sample_rate <= 0:
+        raise ValueError(f"speed and sample_rate must be > 0, got {speed} m/s and {sample_rate} Hz")
+    total = path_length(path)
+    times = np.arange(0.0, total / speed + 1e-9, 1.0 / sample_rate)
+    seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
+    cum = np.concatenate([[0.0], np.cumsum(seg)])
+    s = np.minimum(times * speed, total)
+    k = np.clip(np.searchsorted(cum, s, side="right") - 1, 0, len(seg) - 1)
+    frac = np.divide(s - cum[k], seg[k], out=np.zeros_like(s), where=seg[k] > 0)
+    return times, path[k] + frac[:, None] * (path[k + 1] - path[k])
+
+
+def run_sweep(domain: DispersionDomain, sources: dict[str, np.ndarray], path: np.ndarray,
+              config: SweepConfig = SweepConfig(), filament: FilamentConfig = FilamentConfig(),
+              seed: int = 0) -> tuple[dict[str, SweepMap], dict]:
+    """Time-resolved sweep: one SweepMap per gas in ``sources`` ({gas: (S, 3) m}).
+
+    Returns the maps and a record {"times", "positions", "true_ppm": {gas: (T,)}, "readings": ...}.
+    """
+    maps = PlanningMaps(domain.room)
+    check_sweep_path(path, maps)
+    times, positions = sample_positions(path, config.speed, config.sample_rate)
+    steps_per_sample = 1.0 / (config.sample_rate * filament.dt)
+    if abs(steps_per_sample - round(steps_per_sample)) > 1e-6:
+        raise ValueError(f"1 / sample_rate ({1 / config.sample_rate} s) must be a multiple of dt ({filament.dt} s)")
+    steps_per_sample = int(round(steps_per_sample))
+    duration = config.spin_up + times[-1] + filament.dt
+    sims = {gas: FilamentSimulation(domain, pos, get_gas(gas).specific_gravity, filament, gas_seed(seed, gas),
+                                    duration) for gas, pos in sources.items()}
+    for sim in sims.values():
+        sim.run(config.spin_up)
+    true_ppm = {gas: np.zeros(len(times)) for gas in sims}
+    for k in range(len(times)):
+        if k:
+            for sim in sims.values():
+                for _ in range(steps_per_sample):
+                    sim.step()
+        for gas, sim in sims.items():
+            true_ppm[gas][k] = concentration_at(positions[k : k + 1], sim.live(), domain.kind,
+                                                domain.grid.resolution)[0]
+    rng = np.random.default_rng(np.random.SeedSequence([seed, 7]))
+    out, readings = {}, {}
+    grid = domain.grid.planar()
+    for gas, ppm in true_ppm.items():
+        kwargs = {"noise_std": config.noise_std} if config.sensor == "pid" else {"model": config.mox_model}
+        sensor = make_sensor(config.sensor, gas, **kwargs)
+        reading = sensor.read(ppm, 1.0 / config.sample_rate, rng)
+        readings[gas] = reading
+        value = sensor.to_ppm(reading) if config.sensor == "mox" else reading
+        out[gas] = SweepMap.accumulate(gas, grid, positions, value, "ppm",
+                                       {"mode": "time_resolved", "sensor": config.sensor, "seed": seed,
+                                        "samples": len(times), "duration_s": float(times[-1])})
+    return out, {"times": times, "positions": positions, "true_ppm": true_ppm, "readings": readings}
+
+
+def fast_sweep(fields: dict[str, GridField], path: np.ndarray, maps: PlanningMaps,
+               config: SweepConfig = SweepConfig()) -> dict[str, SweepMap]:
+    """Fast path: sample time-averaged planes at the sweep's sample points (no plume dynamics)."""
+    check_sweep_path(path, maps)
+    _, positions = sample_positions(path, config.speed, config.sample_rate)
+    out = {}
+    for gas, f in fields.items():
+        values = sample_linear(f.values, f.grid, positions[:, :2])
+        out[gas] = SweepMap.accumulate(gas, f.grid, positions, values, f.units,
+                                       {"mode": "time_averaged", "samples": len(positions)})
+    return out
+
+
+def map_difference(a: SweepMap, b: SweepMap) -> dict:
+    """RMS and max difference of two maps over the cells both observed, relative to b's peak."""
+    both = a.observed & b.observed
+    diff = a.mean[both] - b.mean[both]
+    peak = max(float(b.mean[both].max(initial=0.0)), 1e-12)
+    return {"rms_relative": float(math.sqrt(np.mean(diff**2)) / peak) if both.any() else float("nan"),
+            "max_relative": float(np.abs(diff).max(initial=0.0) / peak)}

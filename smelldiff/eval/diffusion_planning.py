@@ -85,8 +85,8 @@ class PlannerComparisonSuite:
         c = np.clip(ppm / ppm.max(), 0, 1)
         evaluator = PathEvaluator(maps, c)
         if self.astar is None or self.gas_astar is None:
-            raise ValueError("planner comparison needs astar and gas_astar planners (conf/suite/planner_comparison.yaml "
-                             "composes them from conf/planner/)")
+            raise ValueError("planner comparison needs astar and gas_astar planners "
+                             "(conf/suite/planner_comparison.yaml composes them from conf/planner/)")
         astar, gas = self.astar, self.gas_astar
         diffs = {m: DiffusionPlanner(model=m, samples=self.samples, guidance=self.guidance, seed=self.seed, threads=1)
                  for m in self.models}

@@ -16,3 +16,15 @@ def test_planner_path_imports_no_data_room_and_no_lightning(module):
             "'smelldiff.eval')))))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300, check=True)
     assert json.loads(out.stdout.strip().splitlines()[-1]) == []
+
+
+def test_numba_cache_folder_follows_the_kernel_sources(tmp_path):
+    code = "import os, smelldiff; print(os.environ['NUMBA_CACHE_DIR'])"
+    env = {k: v for k, v in __import__("os").environ.items() if k != "NUMBA_CACHE_DIR"}
+    env["SMELLDIFF_CACHE"] = str(tmp_path)
+    first = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
+    again = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
+    assert first.stdout == again.stdout and first.stdout.startswith(str(tmp_path / "numba"))
+    chosen = subprocess.run([sys.executable, "-c", code], env={**env, "NUMBA_CACHE_DIR": str(tmp_path / "mine")},
+                            capture_output=True, text=True, check=True)
+    assert chosen.stdout.strip() == str(tmp_path / "mine")  # the user's choice wins

@@ -2,6 +2,7 @@
 data-set room nor Lightning (checked in a fresh interpreter)."""
 
 import json
+import os
 import subprocess
 import sys
 
@@ -20,7 +21,7 @@ def test_planner_path_imports_no_data_room_and_no_lightning(module):
 
 def test_numba_cache_folder_follows_the_kernel_sources(tmp_path):
     code = "import os, smelldiff; print(os.environ['NUMBA_CACHE_DIR'])"
-    env = {k: v for k, v in __import__("os").environ.items() if k != "NUMBA_CACHE_DIR"}
+    env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}
     env["SMELLDIFF_CACHE"] = str(tmp_path)
     first = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
     again = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)

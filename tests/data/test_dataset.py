@@ -223,3 +223,21 @@ def test_a_data_set_made_from_other_settings_is_regenerated(tiny, tmp_path):
     before = (folder / "manifest.json").stat().st_mtime_ns
     same.prepare_data()  # matching key: left alone
     assert (folder / "manifest.json").stat().st_mtime_ns == before
+
+
+def test_a_cache_entry_of_another_setting_is_not_used(tmp_path, monkeypatch):
+    import shutil
+
+    from smelldiff.cache import cached
+    from smelldiff.flow.backends import UniformFlow
+    from smelldiff.flow.field import load_flow
+    from smelldiff.world import load_room
+
+    monkeypatch.setenv("SMELLDIFF_CACHE", str(tmp_path / "cache"))
+    room = load_room("reference_room")
+    east, north = UniformFlow((0.5, 0.0)).solve(room), UniformFlow((0.0, 0.5)).solve(room)
+    cached("flow", "east", lambda: east, load_flow)
+    folder = tmp_path / "cache" / "flow"
+    shutil.copy(folder / "east.npz", folder / "north.npz")  # a valid entry, filed under another key
+    got = cached("flow", "north", lambda: north, load_flow)
+    assert np.array_equal(got.velocity, north.velocity) and load_flow(folder / "north.npz").meta["cache_key"] == "north"

@@ -6,7 +6,7 @@ defaults:
   - /guidance@guidance.segments: segments
   - _self_
 _target_: smelldiff.eval.diffusion_heldout.DiffusionHeldOutSuite
-data: {out_dir: data/procedural_paper, val_fraction: 0.1, seed: 0}
+data: {out_dir: "${paths.data_dir}/procedural_paper", val_fraction: 0.1, seed: 0}
 models: [v1, v3, v4]
 best_of: 10
 best_of_guidance: segments

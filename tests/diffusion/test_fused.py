@@ -15,7 +15,7 @@ import torch
 
 from smelldiff.diffusion import fused
 from smelldiff.diffusion.fused import FusedSampler
-from smelldiff.diffusion.guidance import ClearanceGuidance
+from smelldiff.diffusion.guidance import ClearanceGuidance, Guidance
 from smelldiff.diffusion.models import V1, V3
 from smelldiff.diffusion.sampling import apply_step, ddim_coefficients, ddpm_coefficients, inpaint
 from smelldiff.diffusion.schedule import DDPMSchedule
@@ -56,7 +56,7 @@ def test_fused_step_matches_torch(scale, ddim, maps):
     coef = ddim_coefficients(schedule, 40, 32, eta=0.5) if ddim else ddpm_coefficients(schedule, 40, 39)
     g = torch.Generator().manual_seed(2)
     x, eps, noise = (torch.randn(4, 32, 2, generator=g) * 0.6 for _ in range(3))
-    guide = ClearanceGuidance(maps.clearance, maps.grid, scale)
+    guide = ClearanceGuidance(maps.clearance, maps.grid, Guidance(scale=scale))
     mean, std = apply_step(coef, x, eps)
     ref = inpaint(guide(mean, 40) + std * noise, START.expand(4, 2), GOAL.expand(4, 2))
     out = x.numpy().copy()

@@ -17,7 +17,7 @@ def _numba_cache_dir() -> Path:
     digest = hashlib.sha256()
     for path in sorted(Path(__file__).parent.rglob("*.py")):
         text = path.read_bytes()
-        if b"numba" in text:
+        if b"\nimport numba" in text or b"\nfrom numba" in text:
             digest.update(path.relative_to(Path(__file__).parent).as_posix().encode() + b"\0" + text)
     base = Path(os.environ.get("SMELLDIFF_CACHE", ".cache/smelldiff"))
     return (base / "numba" / digest.hexdigest()[:16]).resolve()

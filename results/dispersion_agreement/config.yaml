@@ -1,3 +1,7 @@
+paths:
+  data_dir: data
+  output_dir: outputs
+  results_dir: results
 suite:
   _target_: smelldiff.eval.dispersion_agreement.DispersionAgreementSuite
   world: reference_room

@@ -1,8 +1,21 @@
+paths:
+  data_dir: data
+  output_dir: outputs
+  results_dir: results
 suite:
+  flow:
+    _target_: smelldiff.flow.backends.BuiltinFlow
+    speed: 1.0
+    turbulence:
+      intensity: 0.05
+      mixing_length: 0.1
+      nu_t: null
+    refine: 1
+    tol: 1.0e-08
+    max_newton: 30
+    cache: true
   _target_: smelldiff.eval.source_estimation.SourceEstimationSuite
   world: reference_room
-  speed: 1.0
-  flow_backend: builtin
   sources:
     methane:
     - 7.0

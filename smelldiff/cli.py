@@ -31,7 +31,8 @@ def _plan(args: argparse.Namespace) -> int:
         overrides = {k: v for k, v in {"model": args.model, "samples": args.samples, "guidance.scale": args.guidance,
                                        "ddim_steps": args.ddim_steps, "seed": args.seed,
                                        "backend": args.backend}.items() if v is not None}
-    result = plan_request(args.world, args.start, args.goal, args.planner, args.field, overrides)
+    result = plan_request(args.world, args.start, args.goal, args.planner, args.field, overrides,
+                          args.guidance_config if args.planner == "diffusion" else None)
     if args.json:
         print(json.dumps(result.to_json()))
     else:
@@ -110,6 +111,8 @@ def build_parser() -> argparse.ArgumentParser:
     plan.add_argument("--model", default=None, help="diffusion: released checkpoint (v1, v3 or a folder)")
     plan.add_argument("--samples", type=int, default=None, help="diffusion: proposals N (best-of-N)")
     plan.add_argument("--guidance", type=float, default=None, help="diffusion: clearance guidance scale")
+    plan.add_argument("--guidance-config", default=None,
+                      help="diffusion: a conf/guidance option (segments_tight, paper, segments, none, ...)")
     plan.add_argument("--ddim-steps", type=int, default=None, help="diffusion: DDIM steps (default DDPM)")
     plan.add_argument("--seed", type=int, default=None, help="diffusion: sampling seed")
     plan.add_argument("--backend", choices=("fused", "torch"), default=None,

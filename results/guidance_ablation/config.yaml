@@ -1,4 +1,20 @@
+paths:
+  data_dir: data
+  output_dir: outputs
+  results_dir: results
 suite:
+  guidance:
+    unguided:
+      _target_: smelldiff.diffusion.guidance.Guidance
+      scale: 0.0
+    guided:
+      _target_: smelldiff.diffusion.guidance.Guidance
+    ours:
+      _target_: smelldiff.diffusion.guidance.Guidance
+      scale: 1.0
+      activation: 0.4
+      segment_points: 4
+      last_steps: 16
   _target_: smelldiff.eval.diffusion_planning.GuidanceAblationSuite
   scenes:
     scattered: 11
@@ -6,10 +22,9 @@ suite:
   models:
   - v1
   - v3
-  scales:
-  - 0.0
-  - 5.0
+  - v4
   seeds: 10
+  seed: 0
   min_distance: 6.0
 seed: 0
 out_dir: results/guidance_ablation

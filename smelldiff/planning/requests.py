@@ -32,7 +32,7 @@ def free_pairs(maps: PlanningMaps, n: int, min_distance: float = 3.0, seed: int 
     return pairs
 
 
-def planner_config(name: str, overrides: dict | None = None) -> dict:
+def planner_config(name: str, overrides: dict | None = None, guidance: str | None = None) -> dict:
     """The committed planner config ``conf/planner/<name>.yaml``, composed by Hydra (defaults lists
     included), with ``overrides`` (dotted keys, e.g. ``{"guidance.scale": 5}``) applied."""
     from hydra import compose, initialize_config_dir
@@ -43,7 +43,8 @@ def planner_config(name: str, overrides: dict | None = None) -> dict:
         known = sorted(p.stem for p in folder.glob("*.yaml"))
         raise ValueError(f"planner {name!r} is unknown; choose one of {known}")
     with initialize_config_dir(config_dir=str(folder.parent.resolve()), version_base="1.3"):
-        cfg = compose(config_name=f"planner/{name}").planner
+        choice = [f"guidance@planner.guidance={guidance}"] if guidance else []  # a conf/guidance/ option
+        cfg = compose(config_name=f"planner/{name}", overrides=choice).planner
     OmegaConf.set_struct(cfg, False)  # a guidance override may set a key its config leaves at the default
     for key, value in (overrides or {}).items():
         OmegaConf.update(cfg, key, value, merge=False)
@@ -51,7 +52,7 @@ def planner_config(name: str, overrides: dict | None = None) -> dict:
 
 
 def plan_request(world: str, start, goal, planner: str = "astar", field: str | Path | None = None,
-                 overrides: dict | None = None) -> PlanResult:
+                 overrides: dict | None = None, guidance: str | None = None) -> PlanResult:
     """Load the world (and the concentration field, if given), build the planner and plan."""
     room = load_room(world)
     maps = PlanningMaps(room)
@@ -64,6 +65,6 @@ def plan_request(world: str, start, goal, planner: str = "astar", field: str | P
                 f"{room.name!r} ({maps.grid.shape} at {maps.grid.resolution} m)"
             )
         concentration = gf.normalised()
-    model = hydra.utils.instantiate(planner_config(planner, overrides))
+    model = hydra.utils.instantiate(planner_config(planner, overrides, guidance))
     model.warm_up()
     return model.plan(maps, start, goal, concentration)

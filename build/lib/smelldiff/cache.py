@@ -28,14 +28,21 @@ def config_key(*parts) -> str:
 def cached(kind: str, key: str, compute: Callable[[], T], load: Callable[[Path], T],
            enabled: bool = True, suffix: str = ".npz") -> T:
     """Return the entry ``<cache>/<kind>/<key><suffix>`` via ``load``, or ``compute()`` it and save
-    it with its ``save(path)`` method. ``load`` must raise ValueError on a corrupt file."""
+    it with its ``save(path)`` method. ``load`` must raise ValueError on a corrupt file. The key is
+    stored in the entry's ``meta`` and compared on load: an entry of another setting copied under
+    this name is removed and recomputed, as is a damaged one."""
     path = cache_dir() / kind / f"{key}{suffix}"
     if enabled and path.exists():
         try:
-            return load(path)
+            obj = load(path)
+            if getattr(obj, "meta", {}).get("cache_key") == key:
+                return obj
         except ValueError:
-            path.unlink()
+            pass
+        path.unlink()
     obj = compute()
+    if hasattr(obj, "meta"):
+        obj.meta["cache_key"] = key
     if enabled:
         tmp = path.with_name(f"{path.stem}.tmp{suffix}")
         obj.save(tmp)

@@ -1,11 +1,12 @@
-# Diffusion planner (paper defaults): best-of-ten, clearance guidance 5 below 0.9 m, DDPM-64,
+# Diffusion planner: v4, best-of-ten, segment-aware clearance guidance (ours; guidance=paper for the
+# paper's 5 below 0.9 m), DDPM-64,
 # max-exposure selection among segment-valid raw proposals, projection + A* repair.
 defaults:
-  - /guidance@guidance: paper
+  - /guidance@guidance: segments_tight   # or paper, none, segments, ...
   - _self_
 _target_: smelldiff.planning.diffusion.DiffusionPlanner
 name: diffusion
-model: v1             # checkpoints/v1 or checkpoints/v3, or a released-checkpoint folder
+model: v4             # a released checkpoint (v1, v3, v3_c32, v4) or a folder
 samples: 10
 ddim_steps: null      # e.g. 8 or 16 for DDIM
 eta: 0.0

@@ -1,5 +1,6 @@
 # python train.py model=v1|v3 data=procedural_paper [overrides]; experiment=v1_paper reproduces a release
 defaults:
+  - paths: default
   - model: ???          # v1 | v3 | v4 (conf/model/)
   - data: ???           # procedural_paper | procedural_large | procedural_tiny (conf/data/)
   - diffusion: ddpm64
@@ -24,7 +25,7 @@ callbacks:
 
 hydra:
   run:
-    dir: outputs/train/${now:%Y-%m-%d_%H-%M-%S}
+    dir: ${paths.output_dir}/train/${now:%Y-%m-%d_%H-%M-%S}
   sweep:
-    dir: outputs/train/multirun/${now:%Y-%m-%d_%H-%M-%S}
+    dir: ${paths.output_dir}/train/multirun/${now:%Y-%m-%d_%H-%M-%S}
     subdir: ${hydra.job.num}

@@ -22,7 +22,8 @@ process and the same kernel loaded from numba's cache differed by a rounding (so
 after a compile gave other results than every later one); the fma form is the same in both, and
 the other multiply-add pairs were written the same way so that nothing is left for the compiler
 to fuse one way or the other. numba's on-disk cache keys a kernel on its own source file, not on
-the intrinsics it inlines: after editing this file, delete ``smelldiff/diffusion/__pycache__``.
+the intrinsics it inlines; the package therefore keeps that cache in a folder keyed by the content
+of every numba module (``smelldiff/__init__.py``), so editing this file starts a fresh cache.
 """
 
 from __future__ import annotations

@@ -160,9 +160,9 @@ class DiffusionHeldOutSuite:
                 any_valid.append(sel["raw_valid_proposals"] > 0)
                 ms.append(t)
             record(f"best of {self.best_of}", model, self.best_of_guidance, self.best_of, stats, any_valid, ms)
-        write_table(out_dir, rows, list(rows[0]), f"{len(requests)} held-out requests (validation layouts of "
-                    "procedural_paper, never seen in training): raw proposals against the straight line and the "
-                    "expert; repair workload and validity of the deployed route.", "tab:heldout")
+        write_table(out_dir, rows, list(rows[0]), f"{len(requests)} requests from the validation layouts of "
+                    f"{Path(self.data['out_dir']).name}: raw proposals against the straight line and the expert; "
+                    "repair workload and validity of the deployed route.", "tab:heldout")
         write_csv(out_dir / "per_case.csv", cases)
         write_csv(out_dir / "timings.csv", timings)
         latency = [{"model": r["model"], "guidance": r["guidance"], "samples": r["samples"],

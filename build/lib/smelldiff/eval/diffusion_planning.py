@@ -73,6 +73,8 @@ class PlannerComparisonSuite:
     models: list = field(default_factory=lambda: ["v1"])
     samples: int = 10
     guidance: Guidance = field(default_factory=Guidance)
+    astar: AStarPlanner | None = None  # composed from conf/planner/astar.yaml by the suite config
+    gas_astar: AStarPlanner | None = None  # ... and conf/planner/gas_astar.yaml
     seed: int = 0
 
     def run(self, out_dir):
@@ -82,7 +84,10 @@ class PlannerComparisonSuite:
         ppm = common_field(maps, self.source, self.wind, self.diffusivity)
         c = np.clip(ppm / ppm.max(), 0, 1)
         evaluator = PathEvaluator(maps, c)
-        astar, gas = AStarPlanner(name="A*"), AStarPlanner(name="gas A*", gas_weight=2.0)
+        if self.astar is None or self.gas_astar is None:
+            raise ValueError("planner comparison needs astar and gas_astar planners "
+                             "(conf/suite/planner_comparison.yaml composes them from conf/planner/)")
+        astar, gas = self.astar, self.gas_astar
         diffs = {m: DiffusionPlanner(model=m, samples=self.samples, guidance=self.guidance, seed=self.seed, threads=1)
                  for m in self.models}
         AStarPlanner.warm_up()

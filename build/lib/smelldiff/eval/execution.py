@@ -207,7 +207,7 @@ class ExecutionSuite:
                 ax.plot(tr[:, 1], tr[:, 2], "-", color=c, lw=2, label=f"{gas}, {label}: executed")
         for gas, (estimate, truth) in goals.items():
             ax.plot(*truth, "k*", ms=14)
-            ax.plot(*estimate, "wx", ms=10, mew=2)
+            ax.plot(*estimate, "x", color="tab:blue", ms=10, mew=2)
             ax.annotate(gas, truth, textcoords="offset points", xytext=(6, 6))
         ax.set_xlabel("x (m)")
         ax.set_ylabel("y (m)")

@@ -112,7 +112,7 @@ class SourceEstimationSuite:
                 per_case.append({"gas": gas, "method": "none", "zones": 0, "note": "no detection above threshold"})
             results[gas] = {"zones": zones, "estimates": est, "smooth": smooth, "field_peak": field_peak}
         plot_sweep_maps(sweeps, results, sources, room, out_dir / "sweep_maps.png",
-                        f"time-resolved e-nose sweep, inlet {speed:g} m/s")
+                        f"time-resolved e-nose sweep, inlet {speed:.1f} m/s")
 
         # reference ethanol case: estimator error vs field displacement
         ref_gas, ref_src = self.reference["gas"], np.asarray(self.reference["source"], dtype=float)
@@ -148,7 +148,7 @@ class SourceEstimationSuite:
                 ["plume posterior", "zone centroid", "smoothed peak", "kernel DM+V peak", "field-peak displacement"]
                 if label in table]
         write_table(out_dir, rows, ["error (m)", *gases],
-                    f"Source-estimation error from the same multi-gas sweep ({room.name}, inlet {speed:g} m/s, "
+                    f"Source-estimation error from the same multi-gas sweep ({room.name}, inlet {speed:.1f} m/s, "
                     "time-resolved filament plumes, PID channels). Field-peak displacement is a reference.",
                     "tab:est", digits=2)
         write_table(out_dir, ethanol_rows, list(ethanol_rows[0]) if ethanol_rows else ["estimator"],

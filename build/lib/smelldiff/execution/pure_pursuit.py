@@ -33,7 +33,9 @@ def point_at(route: np.ndarray, s: float) -> np.ndarray:
 class PurePursuit:
     """Commands (v, w) steering the base to a lookahead point ``lookahead`` m ahead along the
     route (of its nearest point, never going back). Curvature k = 2 sin(alpha) / L; speed is
-    ``max_speed`` cut so that |v k| <= ``max_yaw_rate`` and slowed within ``slow_radius`` of the goal;
+    ``max_speed`` cut so that |v k| <= ``max_yaw_rate``, scaled by (1 + cos turn) / 2 for the largest
+    turn of the route within ``corner_ahead`` m (so a base with command lag does not overshoot a
+    corner into the obstacle it wraps), and slowed within ``slow_radius`` of the goal;
     a heading error above 90 degrees turns the base in place first (a quadruped can). ``done`` once
     within ``tolerance`` m of the goal (paper: 0.30 m stopping tolerance)."""
 
@@ -44,13 +46,28 @@ class PurePursuit:
     max_yaw_rate: float = 1.5  # rad/s
     slow_radius: float = 1.0  # m
     min_speed: float = 0.1  # m/s while moving
+    corner_ahead: float = 1.0  # m of route checked for turns
 
     def __post_init__(self):
         self.route = np.asarray(self.route, dtype=float)
         if self.route.ndim != 2 or self.route.shape[1] != 2 or len(self.route) < 2:
             raise ValueError(f"route must be (N >= 2, 2) waypoints in m, got shape {self.route.shape}")
         self.progress = 0.0
-        self.length = float(np.linalg.norm(np.diff(self.route, axis=0), axis=1).sum())
+        seg = np.diff(self.route, axis=0)
+        keep = np.linalg.norm(seg, axis=1) > 1e-9
+        self._cum = np.concatenate([[0.0], np.cumsum(np.linalg.norm(seg, axis=1))])
+        self.length = float(self._cum[-1])
+        heading = np.arctan2(seg[:, 1], seg[:, 0])
+        turn = np.abs((np.diff(heading) + np.pi) % (2 * np.pi) - np.pi)  # at interior vertices
+        # a vertex between a real segment and a zero-length one is not a turn
+        self._turns = np.where(keep[:-1] & keep[1:], turn, 0.0)
+        self._vertex_s = self._cum[1:-1]
+
+    def corner_factor(self, s: float) -> float:
+        """(1 + cos turn) / 2 of the sharpest route turn within ``corner_ahead`` m after arc length s."""
+        near = (self._vertex_s >= s - 1e-9) & (self._vertex_s <= s + self.corner_ahead)
+        turn = float(self._turns[near].max()) if near.any() else 0.0
+        return 0.5 * (1.0 + np.cos(turn))
 
     def __call__(self, pose: np.ndarray) -> tuple[float, float, bool]:
         """(v m/s, w rad/s, done) for the pose (x, y, yaw)."""
@@ -70,7 +87,7 @@ class PurePursuit:
             return 0.0, float(np.sign(alpha) * self.max_yaw_rate), False
         dist = max(float(np.linalg.norm(target - xy)), 1e-9)
         kappa = 2.0 * np.sin(alpha) / dist
-        v = self.max_speed * min(1.0, to_goal / self.slow_radius)
+        v = self.max_speed * min(1.0, to_goal / self.slow_radius, self.corner_factor(self.progress))
         if abs(kappa) * v > self.max_yaw_rate:
             v = self.max_yaw_rate / abs(kappa)
         v = max(v, self.min_speed)

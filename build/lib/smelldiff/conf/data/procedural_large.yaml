@@ -2,7 +2,7 @@
 # than procedural_paper, so the held-out requests (procedural_paper validation layouts) stay unseen.
 _target_: smelldiff.diffusion.datamodule.ProceduralDataModule
 name: procedural_large
-out_dir: data/procedural_large
+out_dir: ${paths.data_dir}/procedural_large
 n_layouts: 1000
 seed: 1
 shard_size: 50

@@ -1,7 +1,7 @@
 # The paper's v3 training set: 75,000 procedural A* trajectories over 250 layouts (10 m x 6 m).
 _target_: smelldiff.diffusion.datamodule.ProceduralDataModule
 name: procedural_paper
-out_dir: data/procedural_paper
+out_dir: ${paths.data_dir}/procedural_paper
 n_layouts: 250
 seed: 0
 shard_size: 25

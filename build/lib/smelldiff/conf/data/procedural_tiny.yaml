@@ -1,7 +1,7 @@
 # A tiny set for tests: 6 layouts x 20 trajectories.
 _target_: smelldiff.diffusion.datamodule.ProceduralDataModule
 name: procedural_tiny
-out_dir: data/procedural_tiny
+out_dir: ${paths.data_dir}/procedural_tiny
 n_layouts: 6
 seed: 0
 shard_size: 3

@@ -4,12 +4,13 @@ defaults:
   - /guidance@guidance.unguided: none
   - /guidance@guidance.paper: paper
   - /guidance@guidance.segments: segments
+  - /guidance@guidance.segments_tight: segments_tight
   - _self_
 _target_: smelldiff.eval.diffusion_heldout.DiffusionHeldOutSuite
-data: {out_dir: data/procedural_paper, val_fraction: 0.1, seed: 0}
+data: {out_dir: "${paths.data_dir}/procedural_paper", val_fraction: 0.1, seed: 0}
 models: [v1, v3, v4]
 best_of: 10
-best_of_guidance: segments
+best_of_guidance: segments_tight
 map_ablation: true
 requests: 100
 seed: ${seed}

@@ -1,6 +1,8 @@
 # Paper Table "Controlled planner comparison" (12 pairs, seed 0, planning_map; the paper's diffusion rows are v1).
 defaults:
-  - /guidance@guidance: paper
+  - /guidance@guidance: segments_tight   # ours (chosen on the development split); paper: the paper's
+  - /planner@astar: astar
+  - /planner@gas_astar: gas_astar
   - _self_
 _target_: smelldiff.eval.diffusion_planning.PlannerComparisonSuite
 world: planning_map
@@ -12,4 +14,6 @@ wind: [0.5, -0.1]           # m/s
 diffusivity: 0.1            # m^2/s, room-scale turbulent mixing for the common field
 models: [v1, v4]
 samples: 10
+astar: {name: "A*"}
+gas_astar: {name: "gas A*"}
 seed: ${seed}

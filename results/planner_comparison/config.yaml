@@ -1,4 +1,32 @@
+paths:
+  data_dir: data
+  output_dir: outputs
+  results_dir: results
 suite:
+  guidance:
+    _target_: smelldiff.diffusion.guidance.Guidance
+    scale: 1.0
+    activation: 0.4
+    segment_points: 4
+    last_steps: 16
+  astar:
+    _target_: smelldiff.planning.astar.AStarPlanner
+    name: A*
+    gas_weight: 0.0
+    clearance_weight: 0.5
+    clearance_distance: 0.6
+    shortcut: true
+    line_of_sight: continuous
+    snap: false
+  gas_astar:
+    _target_: smelldiff.planning.astar.AStarPlanner
+    name: gas A*
+    gas_weight: 2.0
+    clearance_weight: 0.5
+    clearance_distance: 0.6
+    shortcut: true
+    line_of_sight: continuous
+    snap: false
   _target_: smelldiff.eval.diffusion_planning.PlannerComparisonSuite
   world: planning_map
   pairs: 12
@@ -12,9 +40,10 @@ suite:
   - 0.5
   - -0.1
   diffusivity: 0.1
-  model: v1
+  models:
+  - v1
+  - v4
   samples: 10
-  guidance: 5.0
   seed: 0
 seed: 0
 out_dir: results/planner_comparison

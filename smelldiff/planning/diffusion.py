@@ -62,7 +62,7 @@ class DiffusionPlanner:
 
     model: str = "v1"
     samples: int = 10
-    guidance: Guidance | float = Guidance()
+    guidance: Guidance = Guidance()  # a number is accepted too: the paper form at that scale
     ddim_steps: int | None = None
     eta: float = 0.0
     selection: str = "max_exposure"

@@ -1,0 +1,70 @@
+paths:
+  data_dir: data
+  output_dir: outputs
+  results_dir: results
+suite:
+  flow:
+    _target_: smelldiff.flow.backends.UniformFlow
+    velocity:
+    - 0.5
+    - 0.0
+  planners:
+    astar:
+      _target_: smelldiff.planning.astar.AStarPlanner
+      name: A*
+      gas_weight: 0.0
+      clearance_weight: 0.5
+      clearance_distance: 0.6
+      shortcut: true
+      line_of_sight: continuous
+      snap: true
+    diffusion:
+      guidance:
+        _target_: smelldiff.diffusion.guidance.Guidance
+        scale: 1.0
+        activation: 0.4
+        segment_points: 4
+        last_steps: 16
+      _target_: smelldiff.planning.diffusion.DiffusionPlanner
+      name: diffusion
+      model: v4
+      samples: 10
+      ddim_steps: null
+      eta: 0.0
+      selection: max_exposure
+      seed: 0
+      repair: true
+      snap: true
+      backend: auto
+  _target_: smelldiff.eval.execution.ExecutionSuite
+  world: arena
+  sources:
+    chlorine:
+    - 19.5
+    - 10.0
+    - 0.5
+    ethanol:
+    - 14.0
+    - 14.0
+    - 0.5
+    methane:
+    - 21.0
+    - 6.0
+    - 0.2
+  queries:
+    chlorine: the swimming-pool smell
+    ethanol: the alcohol smell
+    methane: a natural gas leak
+  sweep:
+    speed: 1.0
+    sample_rate: 2.0
+    spin_up: 60.0
+  filament:
+    obstacle_mode: slide
+  lane_spacing: 0.5
+  follower: {}
+  runs: 10
+  video: true
+  seed: 0
+seed: 0
+out_dir: results/execution

@@ -1,3 +1,0 @@
-# No guidance (the raw model).
-_target_: smelldiff.diffusion.guidance.Guidance
-scale: 0.0

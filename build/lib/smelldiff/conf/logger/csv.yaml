@@ -1,3 +1,0 @@
-_target_: lightning.pytorch.loggers.CSVLogger
-save_dir: ${hydra:runtime.output_dir}
-name: csv

@@ -1,7 +1,0 @@
-# Multi-GPU data parallel (Lightning DDP): python train.py trainer=ddp trainer.devices=4
-defaults:
-  - default
-accelerator: gpu
-devices: -1
-strategy: ddp
-sync_batchnorm: false

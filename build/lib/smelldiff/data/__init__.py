@@ -1,1 +1,0 @@
-"""Procedural expert data set and its Lightning DataModule."""

@@ -1,1 +1,0 @@
-"""Diffusion planner training side: schedule, denoisers, sampler, guidance, Lightning module, releases."""

@@ -1,1 +1,0 @@
-"""Gas dispersion per species: gas catalogue, filament model, concentration queries, mean field."""

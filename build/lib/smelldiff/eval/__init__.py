@@ -1,1 +1,0 @@
-"""Evaluation suites: each writes its tables and figures under ``results/<suite>/``."""

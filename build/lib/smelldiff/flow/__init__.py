@@ -1,1 +1,0 @@
-"""Air flow in rooms: built-in steady Navier-Stokes, OpenFOAM backend, uniform wind, FlowField."""

@@ -1,1 +1,0 @@
-"""Olfactory scene graph, text encoders and language grounding."""

@@ -1,1 +1,0 @@
-"""Gas zones and source estimators on SweepMaps."""

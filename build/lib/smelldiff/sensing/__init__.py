@@ -1,1 +1,0 @@
-"""Virtual e-nose: sensor models, the serpentine sweep and SweepMaps."""

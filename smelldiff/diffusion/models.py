@@ -84,7 +84,32 @@ class V1(nn.Module):
         return self.denoise(x, t, self.condition(start, goal, maps, map_index=map_index))
 
 
-class V3(nn.Module):
+class TemporalDenoiser(nn.Module):
+    """What V3 and V4 share: per-waypoint inputs (``_inputs``) through residual temporal blocks
+    conditioned on a step embedding (``_embedding``), and the sampling step over precomputed tables."""
+
+    def step(self, x, projected: list, cond: dict):
+        """Sampling: eps for x (B, H, 2) given each block's projected step embedding (B, C)."""
+        h = self._inputs(x, cond)
+        for block, p in zip(self.blocks, projected, strict=True):
+            h = block(h, None, p)
+        return rearrange(self.out(h), "b d h -> b h d")
+
+    def denoise(self, x, t, cond):
+        if "table" in cond:  # sampling: one step index for the whole batch, block embeddings precomputed
+            return self.step(x, [table[int(t[0])] for table in cond["table"]], cond)
+        h = self._inputs(x, cond)
+        e = self._embedding(t, cond)
+        for block in self.blocks:
+            h = block(h, e)
+        return rearrange(self.out(h), "b d h -> b h d")
+
+    def forward(self, x, t, start, goal, maps, map_index=None):
+        """``map_index`` (B,): row of ``maps`` for each request (None: one map per request)."""
+        return self.denoise(x, t, self.condition(start, goal, maps, map_index=map_index))
+
+
+class V3(TemporalDenoiser):
     """Map-reading temporal-conv denoiser. Input x (B, H, 2), t (B,), start/goal (B, 2), maps (B, 3, 64, 64)."""
 
     def __init__(self, horizon: int = 32, channels: int = 16, time_dim: int = 64, emb_dim: int = 128,
@@ -97,14 +122,6 @@ class V3(nn.Module):
         self.blocks = nn.ModuleList([ResidualTemporalBlock(channels, channels, emb_dim, kernel)
                                      for _ in range(n_blocks)])
         self.out = nn.Conv1d(channels, 2, 1)
-
-    @staticmethod
-    def read_maps(maps: torch.Tensor, x: torch.Tensor) -> torch.Tensor:
-        """Bilinear map values at waypoints x (B, H, 2) in [-1, 1]^2 -> (B, 3, H)."""
-        # grid_sample reads (x, y) with y = -1 at row 0, which is our y = 0 edge: no flip needed
-        grid = rearrange(x, "b h d -> b 1 h d")
-        feats = F.grid_sample(maps, grid, mode="bilinear", padding_mode="border", align_corners=False)
-        return rearrange(feats, "b c 1 h -> b c h")
 
     def condition(self, start, goal, maps, n_steps: int | None = None, map_index: torch.Tensor | None = None) -> dict:
         """Maps, endpoints, their embedding and (with ``n_steps``) every step's time embedding."""
@@ -119,28 +136,11 @@ class V3(nn.Module):
     STEP_INPUTS = ("maps", "ends")
 
     def _inputs(self, x, cond):
-        return self.inp(torch.cat([self.read_maps(cond["maps"], x), rearrange(x, "b h d -> b d h"), cond["ends"]],
+        return self.inp(torch.cat([read_at(cond["maps"], x), rearrange(x, "b h d -> b d h"), cond["ends"]],
                                   dim=1))
 
-    def step(self, x, projected: list, cond: dict):
-        """Sampling: eps for x (B, H, 2) given each block's projected step embedding (B, C)."""
-        h = self._inputs(x, cond)
-        for block, p in zip(self.blocks, projected, strict=True):
-            h = block(h, None, p)
-        return rearrange(self.out(h), "b d h -> b h d")
-
-    def denoise(self, x, t, cond):
-        if "table" in cond:  # sampling: one step index for the whole batch, block embeddings precomputed
-            return self.step(x, [table[int(t[0])] for table in cond["table"]], cond)
-        h = self._inputs(x, cond)
-        e = self.time(t) + cond["ends_emb"]
-        for block in self.blocks:
-            h = block(h, e)
-        return rearrange(self.out(h), "b d h -> b h d")
-
-    def forward(self, x, t, start, goal, maps, map_index=None):
-        """``map_index`` (B,): row of ``maps`` for each request (None: one map per request)."""
-        return self.denoise(x, t, self.condition(start, goal, maps, map_index=map_index))
+    def _embedding(self, t, cond):
+        return self.time(t) + cond["ends_emb"]
 
 
 def read_at(features: torch.Tensor, x: torch.Tensor) -> torch.Tensor:
@@ -171,7 +171,7 @@ class MapEncoder(nn.Module):
         return self.blocks(self.stem(torch.cat([maps, coords.expand(b, -1, -1, -1)], dim=1)))
 
 
-class V4(nn.Module):
+class V4(TemporalDenoiser):
     """Local-context temporal-conv denoiser. Input x (B, H, 2), t (B,), start/goal (B, 2), maps
     (L, K, h, w) with ``map_index`` (B,) naming each request's map (several requests of a training
     batch share a layout, so the encoder runs once per layout); without ``map_index``, L = B."""
@@ -209,24 +209,8 @@ class V4(nn.Module):
         return self.inp(torch.cat([read_at(cond["features"], x), read_at(cond["maps"], x), xc, cond["goal"] - xc,
                                    xc - cond["start"]], dim=1))
 
-    def step(self, x, projected: list, cond: dict):
-        """Sampling: eps for x (B, H, 2) given each block's projected step embedding (B, C)."""
-        h = self._inputs(x, cond)
-        for block, p in zip(self.blocks, projected, strict=True):
-            h = block(h, None, p)
-        return rearrange(self.out(h), "b d h -> b h d")
-
-    def denoise(self, x, t, cond):
-        if "table" in cond:  # sampling: one step index for the whole batch, block embeddings precomputed
-            return self.step(x, [table[int(t[0])] for table in cond["table"]], cond)
-        h = self._inputs(x, cond)
-        e = self.time(t) + cond["ctx"]
-        for block in self.blocks:
-            h = block(h, e)
-        return rearrange(self.out(h), "b d h -> b h d")
-
-    def forward(self, x, t, start, goal, maps, map_index=None):
-        return self.denoise(x, t, self.condition(start, goal, maps, map_index=map_index))
+    def _embedding(self, t, cond):
+        return self.time(t) + cond["ctx"]
 
 
 MODELS = {"v1": V1, "v3": V3, "v4": V4}

@@ -68,14 +68,19 @@ def _encoder(args: argparse.Namespace):
     return build_encoder(args.encoder, **kwargs)
 
 
+def _grounder(args: argparse.Namespace):
+    from smelldiff.graph.grounding import Grounder, grounding_config
+
+    return Grounder(_encoder(args), grounding_config(args.grounding))
+
+
 def _query(args: argparse.Namespace) -> int:
     from smelldiff.graph.olfactory_graph import load_graph
 
     graph = load_graph(args.graph)
     if args.encoder is None:
         args.encoder = graph.encoder["name"]
-    encoder = _encoder(args)
-    out = graph.query(args.text, encoder, nnn=not args.no_nnn)
+    out = graph.query(args.text, _grounder(args))
     keys = ("gas", "zone", "goal", "score", "absent")
     print(json.dumps({k: out[k] for k in keys} | {"accepted": out["accepted"], "reason": out["reason"]})
           if args.json else f"{out['gas']}: goal {out['goal']} ({out['reason']})")
@@ -83,17 +88,14 @@ def _query(args: argparse.Namespace) -> int:
 
 
 def _ground(args: argparse.Namespace) -> int:
-    from smelldiff.graph.grounding import probe_scorer
-
-    scorer = probe_scorer(_encoder(args), args.representation, nnn=not args.no_nnn)
-    out = [{"query": q, "ranking": [{"gas": g, "score": s} for g, s in ranking]}
-           for q, ranking in zip(args.queries, scorer.rank(args.queries), strict=True)]
+    out = [{"query": a.query, "gas": a.gas, "accepted": a.accepted, "named": a.named, "reason": a.reason,
+            "ranking": [{"gas": g, "score": s} for g, s in a.ranking]}
+           for a in _grounder(args).ground_many(args.queries)]
     if args.json:
         print(json.dumps(out))
     else:
         for item in out:
-            top = item["ranking"][0]
-            print(f"{item['query']!r}: {top['gas']} ({top['score']:.3f})")
+            print(f"{item['query']!r}: {item['gas']} ({item['reason']})")
     return 0
 
 
@@ -123,17 +125,17 @@ def build_parser() -> argparse.ArgumentParser:
     query = sub.add_parser("query", help="ground a request to a zone of an olfactory graph")
     query.add_argument("graph", help="olfactory graph JSON")
     query.add_argument("text", help="the request, e.g. 'the swimming-pool smell'")
-    query.add_argument("--encoder", choices=["minilm", "clip"], default=None, help="default: the graph's encoder")
+    query.add_argument("--encoder", choices=["minilm", "mpnet", "clip"], default=None,
+                       help="default: the graph's encoder")
     query.add_argument("--clip-checkpoint", default=None, help="local open_clip checkpoint (clip encoder)")
-    query.add_argument("--no-nnn", action="store_true", help="plain cosine, no hubness correction")
+    query.add_argument("--grounding", default="default", help="grounding config in conf/grounding (default, paper)")
     query.add_argument("--json", action="store_true")
     query.set_defaults(func=_query)
     ground = sub.add_parser("ground", help="rank the gas catalogue (plus air) for one or more requests")
     ground.add_argument("queries", nargs="+")
-    ground.add_argument("--encoder", choices=["minilm", "clip"], default="minilm")
+    ground.add_argument("--encoder", choices=["minilm", "mpnet", "clip"], default="minilm")
     ground.add_argument("--clip-checkpoint", default=None, help="local open_clip checkpoint (clip encoder)")
-    ground.add_argument("--representation", choices=["enriched", "bare"], default="enriched")
-    ground.add_argument("--no-nnn", action="store_true")
+    ground.add_argument("--grounding", default="default", help="grounding config in conf/grounding (default, paper)")
     ground.add_argument("--json", action="store_true")
     ground.set_defaults(func=_ground)
     validate = sub.add_parser("validate", help="validation against published or analytical references")

@@ -1,5 +1,6 @@
 """End-to-end runs of the eval suites through eval.py on their committed configs."""
 
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -33,16 +34,24 @@ def test_flow_crosscheck_suite(tmp_path):
     assert "openfoam" in (tmp_path / "fc" / "table.md").read_text()
 
 
-def test_language_suite_meets_the_held_out_target(tmp_path):
+def test_language_suite_selects_the_configured_default_and_meets_the_targets(tmp_path):
     out = tmp_path / "lang"
-    run_eval("language", out)
+    run_eval("language", out, "suite.encoders=[{name: minilm}]", "suite.corrections=[none,nnn]",
+             "suite.lexical_weights=[0.0,0.3]")
+    result = json.loads((out / "selection.json").read_text())
+    assert result["agrees"], result  # conf/grounding/default.yaml is the development split's choice
+    best = result["best"]
+    hits, total = map(int, best["test top-1"].split("/"))
+    assert total >= 90 and hits / total >= 0.9
     rows = {tuple(line.split(" | ")[:3]): line.split(" | ")[3].strip(" |")
             for line in (out / "table.md").read_text().splitlines() if line.startswith("| probe") or
             line.startswith("| integrated")}
-    held = rows[("| probe held-out", "enriched + NNN", "minilm")]
-    assert int(held.split("/")[0]) >= 8
+    assert int(rows[("| probe held-out", "enriched + NNN", "minilm")].split("/")[0]) >= 8
     assert rows[("| integrated query test", "pipeline descriptions", "minilm")] == "9/9"
-    assert (out / "graph_minilm.json").exists() and (out / "paper_vs_ours.md").exists()
+    absent = table_rows(out / "absent_cases.csv")
+    named = [r for r in absent if r["kind"] == "named (vocabulary)"]
+    assert named and all(r["absent"] == "True" and r["goal"] == "" for r in named)
+    assert (out / "graph_minilm.json").exists() and "query_ms_median" in (out / "latency.md").read_text()
 
 
 def table_rows(path):

@@ -3,11 +3,35 @@ paths:
   output_dir: outputs
   results_dir: results
 suite:
+  grounding:
+    _target_: smelldiff.graph.grounding.GroundingConfig
+    encoder: minilm
+    representation: ensemble
+    aggregate: max
+    correction: none
+    nnn_k: 12
+    nnn_alpha: 1.0
+    qb_beta: 20.0
+    lexical_weight: 0.3
+    dense: true
+    fuzzy_names: true
+    accept_threshold: 0.3846
   _target_: smelldiff.eval.language.LanguageSuite
   encoders:
   - name: minilm
+  - name: mpnet
   - name: clip
     pretrained: null
+  corrections:
+  - none
+  - nnn
+  - nnn_bank
+  - qbnorm
+  lexical_weights:
+  - 0.0
+  - 0.3
+  - 0.5
+  - 1.0
   world: reference_room
   speed: 1.0
   sources:
@@ -30,8 +54,8 @@ suite:
     sensor: pid
   filament:
     dt: 0.05
-  nnn_k: 12
-  nnn_alpha: 1.0
+  integrated: true
   seed: 0
+  latency_budget_ms: 50.0
 seed: 0
 out_dir: results/language

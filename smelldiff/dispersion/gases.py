@@ -9,7 +9,7 @@ import yaml
 
 from smelldiff.world.room import world_dir
 
-_KEYS = {"name", "display_name", "formula", "specific_gravity", "synonyms", "description"}
+_KEYS = {"name", "display_name", "formula", "specific_gravity", "synonyms", "description", "cues"}
 
 
 class UnknownGasError(KeyError):
@@ -29,6 +29,7 @@ class Gas:
     specific_gravity: float
     synonyms: tuple[str, ...]
     description: str
+    cues: tuple[str, ...] = ()  # short phrases: places, equipment, processes, smell, alarms, slang
 
 
 def gas_dir():
@@ -49,7 +50,7 @@ def gas_catalogue() -> dict[str, Gas]:
             raise ValueError(f"{path}: name {data['name']!r} does not match the file name")
         out[data["name"]] = Gas(data["name"], data["display_name"], str(data["formula"]),
                                 float(data["specific_gravity"]), tuple(data["synonyms"]),
-                                " ".join(str(data["description"]).split()))
+                                " ".join(str(data["description"]).split()), tuple(data["cues"]))
     return out
 
 

@@ -77,16 +77,17 @@ def _query_and_route(out_dir: Path, room, domain) -> list[str]:
 
     from smelldiff.eval.language import build_scene_graph
     from smelldiff.eval.route_figures import plot_routes
-    from smelldiff.graph.encoders import MiniLMEncoder
+    from smelldiff.graph.grounding import default_grounder
     from smelldiff.planning.astar import AStarPlanner
     from smelldiff.planning.requests import planner_config
     from smelldiff.world.occupancy import PlanningMaps
 
-    encoder = MiniLMEncoder()
+    grounder = default_grounder()
+    encoder = grounder.encoder
     graph = build_scene_graph(room.name, 0.5, {g: list(p) for g, p in DEMO_SCENE.items()}, encoder, seed=0,
                               sweep={"speed": 0.5, "sample_rate": 2.0, "spin_up": 60.0})
     graph_path = graph.save(out_dir / "graph" / "olfactory_graph.json")
-    answer = graph.query(DEMO_QUERY, encoder)
+    answer = graph.query(DEMO_QUERY, grounder)
     maps = PlanningMaps(room)
     plane = time_averaged_plane(domain, answer["gas"], DEMO_SCENE[answer["gas"]], FilamentConfig(),
                                 AveragingConfig()).values

@@ -63,13 +63,14 @@ class ExecutionSuite:
     seed: int = 0
 
     def run(self, out_dir):
-        from smelldiff.graph.encoders import MiniLMEncoder
+        from smelldiff.graph.grounding import default_grounder
 
         out_dir = Path(out_dir)
         out_dir.mkdir(parents=True, exist_ok=True)
         room = load_room(self.world)
         maps = PlanningMaps(room)
-        encoder = MiniLMEncoder()
+        grounder = default_grounder()
+        encoder = grounder.encoder
         graph, sweeps = build_scene_graph(self.world, 0.0, self.sources, encoder, self.seed, self.sweep,
                                           self.filament, lane_spacing=self.lane_spacing, flow=self.flow,
                                           return_maps=True)
@@ -82,7 +83,7 @@ class ExecutionSuite:
         runs, routes, goals, executed = [], {}, {}, {}
         for gas, text in self.queries.items():
             truth = np.asarray(self.sources[gas], dtype=float)[:2]
-            answer = graph.query(text, encoder)
+            answer = graph.query(text, grounder)
             if answer["goal"] is None or answer["gas"] != gas:
                 runs.append({"gas": gas, "planner": "-", "seed": None, "status": f"query grounded to "
                              f"{answer['gas']!r} ({answer['reason']})"})

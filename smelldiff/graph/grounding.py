@@ -1,18 +1,28 @@
-"""Grounding a request to a gas: cosine scores, Nearest Neighbor Normalization, the air-contrastive
-acceptance threshold, and the symbolic absent-gas check.
+"""Grounding a request to a catalogue gas: symbolic names first, then dense (and lexical) scores
+with a hubness correction, then a calibrated acceptance threshold.
 
-NNN (Chowdhury et al. 2024): S(q, z) = q.z - alpha * mean of the top-k similarities r.z over a
-fixed set of gas-free reference probes r; the subtracted term depends on the candidate z, so it
-can change the winner (hubness correction). The air-contrastive score s(q, z) - s(q, air) only
-decides acceptance: it subtracts the same number from every candidate and never changes ranking.
-The absent-gas check is symbolic: a request that names a catalogue gas (name or synonym) is
-answered from the vocabulary, `absent` when the graph holds no such gas.
+Order of decisions for one request (:meth:`Grounder.ground`):
+
+1. Symbolic: a request that names catalogue gases (name, display name, formula, synonym; tokens of
+   five or more letters also within a Damerau-Levenshtein distance of 1, or 2 from eight letters,
+   so "metane" and "amonnia" count) is answered from the vocabulary, exactly.
+2. Otherwise every catalogue gas and ``air`` is scored. Dense: cosine between the request and each
+   candidate's texts (``bare``: the name; ``enriched``: the description; ``ensemble``: the
+   description, the names and the cue phrases of conf/gas, reduced by ``max`` or ``mean``), minus a
+   per-candidate hubness bias: NNN (Chowdhury et al. 2024: alpha times the mean of the top-k
+   similarities of gas-free reference probes) with the paper's 12 probes or the larger probe bank,
+   or querybank normalisation (the inverted-softmax form of QB-Norm, Bogolin et al. 2022, over the
+   probe bank). Lexical: BM25 over each candidate's names, description and cues, scaled by the
+   request's best BM25 score, added with ``lexical_weight`` (0: dense only).
+3. Acceptance: the winner is accepted when it is a gas and its score beats air's by
+   ``accept_threshold`` (calibrated on the development split); otherwise the answer is "no
+   confident match" with the top candidates (or "no gas" when air wins).
 """
 
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 from functools import lru_cache
 
 import numpy as np
@@ -23,6 +33,10 @@ from smelldiff.graph.encoders import TextEncoder
 from smelldiff.world.room import world_dir
 
 AIR = "air"
+REPRESENTATIONS = ("bare", "enriched", "ensemble")
+CORRECTIONS = ("none", "nnn", "nnn_bank", "qbnorm")
+STOPWORDS = frozenset("a an the and or of in on at to from for with by is it its this that there here my our "
+                      "your near next up down out off all some any no not be was were are has have had".split())
 
 
 @lru_cache(maxsize=1)
@@ -35,90 +49,253 @@ def language_config() -> dict:
     return out
 
 
-def candidate_texts(representation: str) -> dict[str, str]:
-    """Candidate name -> text for the 8 catalogue gases plus air (``bare`` or ``enriched``)."""
-    cfg = language_config()["air"]
+def candidate_texts(representation: str) -> dict[str, list[str]]:
+    """Candidate name -> its texts, for the 8 catalogue gases plus air."""
+    air = language_config()["air"]
     if representation == "bare":
-        out = {name: gas.display_name for name, gas in gas_catalogue().items()}
-        out[AIR] = cfg["name"]
+        out = {name: [gas.display_name] for name, gas in gas_catalogue().items()}
+        out[AIR] = [air["name"]]
     elif representation == "enriched":
-        out = {name: gas.description for name, gas in gas_catalogue().items()}
-        out[AIR] = cfg["description"]
+        out = {name: [gas.description] for name, gas in gas_catalogue().items()}
+        out[AIR] = [air["description"]]
+    elif representation == "ensemble":
+        out = {name: [gas.description, ", ".join(dict.fromkeys([gas.display_name, *gas.synonyms])), *gas.cues]
+               for name, gas in gas_catalogue().items()}
+        out[AIR] = [air["description"], *air["cues"]]
     else:
-        raise ValueError(f"representation must be 'bare' or 'enriched', got {representation!r}")
+        raise ValueError(f"representation must be one of {REPRESENTATIONS}, got {representation!r}")
     return out
 
 
-def _normalise(text: str) -> str:
-    return " " + re.sub(r"[^a-z0-9]+", " ", text.lower()).strip() + " "
+def _words(text: str) -> list[str]:
+    return re.findall(r"[a-z0-9]+", text.lower())
 
+
+# ---- symbolic names ----------------------------------------------------------------------------
 
 @lru_cache(maxsize=1)
-def _vocabulary() -> list[tuple[str, str]]:
-    terms = []
+def _vocabulary() -> tuple[list[tuple[tuple[str, ...], str]], list[tuple[str, str]]]:
+    """(word-sequence terms, case-sensitive short formulas), longest terms first."""
+    terms, formulas = [], []
     for name, gas in gas_catalogue().items():
         for term in {name.replace("_", " "), gas.display_name, gas.formula, *gas.synonyms}:
-            t = _normalise(term)
-            if t.strip():
-                terms.append((t, name))
-    return sorted(terms, key=lambda x: -len(x[0]))  # longest first
+            if len(term) <= 3 and any(c.isupper() for c in term):
+                formulas.append((term, name))  # "He", "CO": case matters ("he", "co-worker")
+            elif _words(term):
+                terms.append((tuple(_words(term)), name))
+    return sorted(terms, key=lambda x: -len(" ".join(x[0]))), formulas
 
 
-def named_gases(text: str) -> list[str]:
-    """Catalogue gases that ``text`` names explicitly (name, display name, formula or synonym)."""
-    t = _normalise(text)
-    found = []
-    for term, gas in _vocabulary():
-        if term in t:
-            t = t.replace(term, " ")
-            if gas not in found:
-                found.append(gas)
-    return found
+def _close(word: str, target: str) -> bool:
+    if word == target:
+        return True
+    if min(len(word), len(target)) < 5:
+        return False
+    from rapidfuzz.distance import DamerauLevenshtein
+
+    return DamerauLevenshtein.distance(word, target) <= (2 if len(target) >= 8 else 1)
+
+
+def named_gases(text: str, fuzzy: bool = True) -> list[str]:
+    """Catalogue gases that ``text`` names (name, display name, formula or synonym), in order of
+    first mention; with ``fuzzy`` a word of five or more letters may be misspelled."""
+    terms, formulas = _vocabulary()
+    words = _words(text)
+    used = [False] * len(words)
+    found: list[tuple[int, str]] = []
+    for term, gas in terms:
+        n = len(term)
+        for i in range(len(words) - n + 1):
+            if any(used[i:i + n]):
+                continue
+            if all((_close(w, t) if fuzzy else w == t) for w, t in zip(words[i:i + n], term, strict=True)):
+                used[i:i + n] = [True] * n
+                found.append((i, gas))
+    for formula, gas in formulas:
+        for m in re.finditer(rf"(?<![A-Za-z0-9]){re.escape(formula)}(?![A-Za-z0-9])", text):
+            found.append((len(re.findall(r"[A-Za-z0-9]+", text[:m.start()])), gas))
+    out = []
+    for _, gas in sorted(found):
+        if gas not in out:
+            out.append(gas)
+    return out
+
+
+# ---- scoring -----------------------------------------------------------------------------------
+
+@dataclass
+class GroundingConfig:
+    """How requests are scored and accepted (conf/grounding/; defaults chosen on the development split).
+
+    encoder: the default encoder's name (smelldiff.graph.encoders.ENCODERS);
+    representation: bare | enriched | ensemble; aggregate: max | mean over a candidate's texts;
+    correction: none | nnn (the paper's 12 reference probes) | nnn_bank (the probe bank) | qbnorm;
+    nnn_k, nnn_alpha: NNN's top-k and weight; qb_beta: inverse temperature of qbnorm;
+    lexical_weight: weight of the scaled BM25 score (0: dense only); dense: False scores by BM25
+    alone (the lexical baseline); fuzzy_names: misspelled names
+    count as named; accept_threshold: the winner's margin over air needed to accept it.
+    """
+
+    encoder: str
+    representation: str
+    aggregate: str
+    correction: str
+    nnn_k: int
+    nnn_alpha: float
+    qb_beta: float
+    lexical_weight: float
+    dense: bool
+    fuzzy_names: bool
+    accept_threshold: float
+
+    def __post_init__(self):
+        if self.representation not in REPRESENTATIONS:
+            raise ValueError(f"grounding.representation must be one of {REPRESENTATIONS}, got {self.representation!r}")
+        if self.aggregate not in ("max", "mean"):
+            raise ValueError(f"grounding.aggregate must be 'max' or 'mean', got {self.aggregate!r}")
+        if self.correction not in CORRECTIONS:
+            raise ValueError(f"grounding.correction must be one of {CORRECTIONS}, got {self.correction!r}")
+        if self.nnn_k < 1 or self.qb_beta <= 0 or self.lexical_weight < 0:
+            raise ValueError("grounding needs nnn_k >= 1, qb_beta > 0 and lexical_weight >= 0, got "
+                             f"{self.nnn_k}, {self.qb_beta}, {self.lexical_weight}")
+        if not self.dense and self.lexical_weight <= 0:
+            raise ValueError("grounding with dense: false needs lexical_weight > 0 (nothing would score)")
+
+
+def default_grounder(name: str = "default", **encoder_kwargs) -> Grounder:
+    """The grounder of conf/grounding/<name>.yaml with its encoder built (kwargs go to the encoder)."""
+    from smelldiff.graph.encoders import build_encoder
+
+    config = grounding_config(name)
+    return Grounder(build_encoder(config.encoder, **encoder_kwargs), config)
+
+
+def grounding_config(name: str = "default", **overrides) -> GroundingConfig:
+    """conf/grounding/<name>.yaml as a GroundingConfig, with ``overrides`` applied."""
+    path = world_dir().parent / "grounding" / f"{name}.yaml"
+    if not path.exists():
+        known = sorted(p.stem for p in path.parent.glob("*.yaml"))
+        raise ValueError(f"unknown grounding config {name!r}; known: {known}")
+    data = {k: v for k, v in yaml.safe_load(path.read_text()).items() if k != "_target_"}
+    unknown = set(overrides) - set(data)
+    if unknown:
+        raise ValueError(f"unknown grounding settings {sorted(unknown)}; known: {sorted(data)}")
+    return GroundingConfig(**(data | overrides))
 
 
 @dataclass
-class Scorer:
-    """Scores queries against named candidate embeddings, optionally with NNN.
+class Grounding:
+    """One request's answer over the catalogue: ``gas`` (a gas, ``air``, or None for no confident
+    match), whether it was ``named``, ``accepted``, the ``margin`` over air, the ``ranking``
+    [(candidate, score)] best first, and a ``reason``."""
 
-    Parameters
-    ----------
-    encoder
-        Text encoder.
-    candidates
-        Candidate name -> embedding (dim,) (unit norm).
-    nnn, nnn_k, nnn_alpha
-        Nearest Neighbor Normalization with the committed reference probes.
-    """
+    query: str
+    gas: str | None
+    named: list[str]
+    accepted: bool
+    margin: float | None
+    ranking: list[tuple[str, float]] = field(default_factory=list)
+    reason: str = ""
 
-    encoder: TextEncoder
-    candidates: dict[str, np.ndarray]
-    nnn: bool = True
-    nnn_k: int = 12
-    nnn_alpha: float = 1.0
+    def top(self, k: int) -> list[str]:
+        return [g for g, _ in self.ranking[:k]]
 
-    def __post_init__(self):
-        self.names = list(self.candidates)
-        self.matrix = np.stack([self.candidates[n] for n in self.names])  # (C, d)
-        probes = self.encoder.encode(language_config()["reference_probes"])
-        sims = probes @ self.matrix.T  # (R, C)
-        k = min(self.nnn_k, len(probes))
-        self.bias = self.nnn_alpha * np.sort(sims, axis=0)[-k:].mean(axis=0) if self.nnn else np.zeros(len(self.names))
 
-    def scores(self, queries: list[str]) -> np.ndarray:
-        """(Q, C) scores: cosine minus the NNN bias of each candidate."""
-        return self.encoder.encode(queries) @ self.matrix.T - self.bias[None, :]
+class Grounder:
+    """Scores requests against the catalogue's gases plus air (see the module docstring)."""
 
-    def rank(self, queries: list[str]) -> list[list[tuple[str, float]]]:
-        out = []
-        for row in self.scores(queries):
-            order = np.argsort(-row, kind="stable")
-            out.append([(self.names[i], float(row[i])) for i in order])
+    def __init__(self, encoder: TextEncoder, config: GroundingConfig | None = None):
+        self.encoder = encoder
+        self.config = config or grounding_config()
+        texts = candidate_texts(self.config.representation)
+        self.names = list(texts)
+        flat = [t for n in self.names for t in texts[n]]
+        self.owner = np.repeat(np.arange(len(self.names)), [len(texts[n]) for n in self.names])
+        self.text_matrix = encoder.encode(flat)  # (T, d)
+        self.bias = self._bias() if self.config.dense else np.zeros(len(self.names))
+        self.bm25 = self._bm25() if self.config.lexical_weight > 0 else None
+
+    def with_threshold(self, accept_threshold: float) -> Grounder:
+        """The same grounder (shared embeddings) with another acceptance threshold."""
+        import copy
+
+        out = copy.copy(self)
+        out.config = replace(self.config, accept_threshold=float(accept_threshold))
         return out
 
+    def _dense(self, emb: np.ndarray) -> np.ndarray:
+        """(Q, C) cosine of each row of ``emb`` with each candidate, reduced over its texts."""
+        sims = emb @ self.text_matrix.T  # (Q, T)
+        out = np.empty((len(emb), len(self.names)), dtype=np.float64)
+        for c in range(len(self.names)):
+            block = sims[:, self.owner == c]
+            out[:, c] = block.max(axis=1) if self.config.aggregate == "max" else block.mean(axis=1)
+        return out
 
-def probe_scorer(encoder: TextEncoder, representation: str = "enriched", nnn: bool = True, nnn_k: int = 12,
-                 nnn_alpha: float = 1.0) -> Scorer:
-    """Scorer over the catalogue's 8 gases plus air."""
-    texts = candidate_texts(representation)
-    emb = encoder.encode(list(texts.values()))
-    return Scorer(encoder, dict(zip(texts, emb, strict=True)), nnn, nnn_k, nnn_alpha)
+    def _bias(self) -> np.ndarray:
+        cfg = self.config
+        if cfg.correction == "none":
+            return np.zeros(len(self.names))
+        probes = language_config()["reference_probes" if cfg.correction == "nnn" else "probe_bank"]
+        sims = self._dense(self.encoder.encode(probes))  # (R, C)
+        if cfg.correction == "qbnorm":
+            b = cfg.qb_beta * sims
+            top = b.max(axis=0)
+            return (top + np.log(np.exp(b - top).sum(axis=0))) / cfg.qb_beta
+        k = min(cfg.nnn_k, len(probes))
+        return cfg.nnn_alpha * np.sort(sims, axis=0)[-k:].mean(axis=0)
+
+    def _bm25(self):
+        from rank_bm25 import BM25Okapi
+
+        docs = candidate_texts("ensemble")
+        return BM25Okapi([_tokens(" ".join(docs[n])) for n in self.names])
+
+    def scores(self, queries: list[str]) -> np.ndarray:
+        """(Q, C) scores over ``self.names``: corrected dense plus weighted, scaled BM25."""
+        if self.config.dense:
+            out = self._dense(self.encoder.encode(queries)) - self.bias[None, :]
+        else:
+            out = np.zeros((len(queries), len(self.names)))
+        if self.bm25 is not None:
+            for i, q in enumerate(queries):
+                lex = np.asarray(self.bm25.get_scores(_tokens(q)), dtype=np.float64)
+                if lex.max() > 0:
+                    out[i] += self.config.lexical_weight * lex / lex.max()
+        return out
+
+    def ground_many(self, queries: list[str]) -> list[Grounding]:
+        score = self.scores(queries)
+        air = self.names.index(AIR)
+        out = []
+        for q, row in zip(queries, score, strict=True):
+            order = np.argsort(-row, kind="stable")
+            ranking = [(self.names[i], float(row[i])) for i in order]
+            named = named_gases(q, self.config.fuzzy_names)
+            if named:
+                ranking = [r for r in ranking if r[0] in named] + [r for r in ranking if r[0] not in named]
+                out.append(Grounding(q, ranking[0][0], named, True, None, ranking,
+                                     f"the request names {', '.join(named)}"))
+                continue
+            best = ranking[0][0]
+            gas_best = next(r for r in ranking if r[0] != AIR)
+            margin = float(gas_best[1] - row[air])
+            if best == AIR:
+                out.append(Grounding(q, AIR, [], False, margin, ranking, "the no-gas (air) candidate scores highest"))
+            elif margin < self.config.accept_threshold:
+                top = ", ".join(f"{g} {s:.3f}" for g, s in ranking[:3])
+                out.append(Grounding(q, None, [], False, margin, ranking,
+                                     f"no confident match (margin over air {margin:.3f} < "
+                                     f"{self.config.accept_threshold:.3f}); top candidates: {top}"))
+            else:
+                out.append(Grounding(q, best, [], True, margin, ranking, "highest score"))
+        return out
+
+    def ground(self, query: str) -> Grounding:
+        return self.ground_many([query])[0]
+
+
+def _tokens(text: str) -> list[str]:
+    """Lower-case words without stop words, with a trailing plural 's' removed (BM25 tokens)."""
+    return [w[:-1] if len(w) > 3 and w.endswith("s") and not w.endswith("ss") else w
+            for w in _words(text) if w not in STOPWORDS]

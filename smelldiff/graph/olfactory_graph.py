@@ -12,11 +12,9 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import numpy as np
-
 from smelldiff.dispersion.gases import get_gas
 from smelldiff.graph.encoders import TextEncoder
-from smelldiff.graph.grounding import AIR, Scorer, language_config, named_gases
+from smelldiff.graph.grounding import AIR, Grounder
 from smelldiff.mapping.estimators import SourceEstimate
 from smelldiff.mapping.zones import Zone
 from smelldiff.npz_files import read_json_document
@@ -105,41 +103,38 @@ class OlfactoryGraph:
                 f"not {encoder.name!r} ({encoder.dim}-d): rebuild the graph or query with --encoder "
                 f"{self.encoder['name']}")
 
-    def query(self, text: str, encoder: TextEncoder, nnn: bool = True, accept_margin: float = 0.0) -> dict:
+    def query(self, text: str, grounder: Grounder) -> dict:
         """Ground ``text`` to one zone's source.
 
-        Returns {"gas", "zone", "goal": [x, y], "score", "absent", "accepted", "reason"}: a request that
-        names a catalogue gas the graph lacks is ``absent`` with that gas named; one that names a
-        held gas goes to it; otherwise the zones (plus air) are ranked by NNN-corrected cosine and
-        the winner is accepted when it beats air by ``accept_margin`` (air-contrastive threshold).
+        Returns {"gas", "zone", "goal": [x, y] or None, "score", "absent", "accepted", "reason",
+        "candidates"}. The request is grounded over the whole catalogue (``grounder``), then:
+        a gas the graph holds gives its zone's corrected source as the goal; a catalogue gas the
+        graph lacks gives ``absent`` with that gas named; air, or no confident match, gives no goal
+        and the top candidates.
         """
-        self.check_encoder(encoder)
-        named = named_gases(text)
-        held = set(self.gases())
-        missing = [g for g in named if g not in held]
-        present = [g for g in named if g in held]
-        if missing and not present:
-            return {"gas": missing[0], "zone": None, "goal": None, "score": None, "absent": True,
-                    "accepted": False, "reason": f"the graph holds no {missing[0]} zone (holds: {sorted(held)})"}
-        candidates = {z.id: np.asarray(z.embedding, dtype=np.float32) for z in self.zones}
-        candidates[AIR] = encoder.encode([language_config()["air"]["description"]])[0]
-        scorer = Scorer(encoder, candidates, nnn=nnn)
-        row = scorer.scores([text])[0]
-        scores = dict(zip(scorer.names, row.tolist(), strict=True))
-        if len(present) == 1:
-            best = next(z.id for z in self.zones if z.gas == present[0])
-            reason = f"the request names {present[0]}"
+        self.check_encoder(grounder.encoder)
+        answer = grounder.ground(text)
+        held = self.gases()
+        candidates = [{"gas": g, "score": s} for g, s in answer.ranking[:3]]
+        out = {"gas": answer.gas, "zone": None, "goal": None, "score": None, "absent": False, "accepted": False,
+               "reason": answer.reason, "candidates": candidates}
+        if answer.named:
+            present = [g for g in answer.named if g in held]
+            if not present:
+                return out | {"gas": answer.named[0], "absent": True,
+                              "reason": f"the graph holds no {answer.named[0]} zone (holds: {sorted(held)})"}
+            gas = present[0]
+        elif answer.gas is None or answer.gas == AIR or not answer.accepted:
+            return out
+        elif answer.gas not in held:
+            return out | {"absent": True, "reason": f"the request matches {answer.gas} ({answer.reason}), and the "
+                                                    f"graph holds no {answer.gas} zone (holds: {sorted(held)})"}
         else:
-            best = max((n for n in scorer.names if n != AIR), key=scores.get, default=None)
-            reason = "highest corrected similarity"
-        if best is None:
-            return {"gas": None, "zone": None, "goal": None, "score": None, "absent": False, "accepted": False,
-                    "reason": "the graph has no zones"}
-        accepted = bool(present) or scores[best] - scores[AIR] >= accept_margin
-        zone = next(z for z in self.zones if z.id == best)
-        return {"gas": zone.gas, "zone": zone.id, "goal": zone.source.estimate[:2], "score": scores[best],
-                "absent": False, "accepted": accepted,
-                "reason": reason if accepted else "no zone beats the no-gas (air) candidate"}
+            gas = answer.gas
+        zone = next(z for z in self.zones if z.gas == gas)
+        score = dict(answer.ranking).get(gas)
+        return out | {"gas": gas, "zone": zone.id, "goal": zone.source.estimate[:2], "score": score,
+                      "accepted": True, "reason": answer.reason}
 
 
 def _require(cond: bool, path, msg: str) -> None:

@@ -1,0 +1,49 @@
+"""The protocol-written grounding requests (conf/language/requests.yaml) and their fixed split.
+
+Each request has a ``query``, an expected ``gas`` (a catalogue gas, ``air`` for no gas, or ``none``
+for something outside the catalogue, which must get no confident match) and a ``style``. The
+split is a function of the text alone (:func:`split_of`), so adding a request never moves another.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from dataclasses import dataclass
+from functools import lru_cache
+
+import yaml
+
+from smelldiff.world.room import world_dir
+
+NONE = "none"
+SPLITS = ("development", "test")
+DEV_BYTE_LIMIT = 103  # first SHA-1 byte below this: development (about 40 %)
+
+
+@dataclass(frozen=True)
+class Request:
+    query: str
+    gas: str
+    style: str
+    split: str
+
+
+def split_of(query: str) -> str:
+    """``development`` or ``test``, from the SHA-1 of the request text."""
+    return SPLITS[0] if hashlib.sha1(query.encode("utf-8")).digest()[0] < DEV_BYTE_LIMIT else SPLITS[1]
+
+
+@lru_cache(maxsize=1)
+def all_requests() -> tuple[Request, ...]:
+    rows = yaml.safe_load((world_dir().parent / "language" / "requests.yaml").read_text())["requests"]
+    out = tuple(Request(r["query"], r["gas"], r["style"], split_of(r["query"])) for r in rows)
+    if len({r.query for r in out}) != len(out):
+        raise ValueError("conf/language/requests.yaml holds a request twice")
+    return out
+
+
+def requests(split: str) -> list[Request]:
+    """The requests of one split (``development`` or ``test``)."""
+    if split not in SPLITS:
+        raise ValueError(f"split must be one of {SPLITS}, got {split!r}")
+    return [r for r in all_requests() if r.split == split]

@@ -54,6 +54,30 @@ def test_language_suite_selects_the_configured_default_and_meets_the_targets(tmp
     assert (out / "graph_minilm.json").exists() and "query_ms_median" in (out / "latency.md").read_text()
 
 
+def test_source_correction_suite_on_a_small_study(tmp_path):
+    out = tmp_path / "sc"
+    run_eval("source_correction", out, "suite.study.inlets=[0.5,1.0]", "suite.study.spacing=1.5",
+             f"suite.study_dir={tmp_path / 'studies'}", "suite.variants=[{physics: mean_field}]", "suite.workers=2",
+             "suite.progress=false", "suite.study.averaging={duration: 90.0, spin_up: 30.0, sample_every: 1.0}")
+    counts = table_rows(out / "displaced.csv")
+    assert {r["observed peak"] for r in counts} == {"sweep_smoothed", "sweep_raw", "field_smoothed", "field_raw"}
+    n = int(counts[0]["configurations"])
+    records = table_rows(out / "records.csv")
+    assert len(records) == 2 * n
+    table = {r["method"]: r for r in table_rows(out / "correction_sweep_smoothed.csv")}
+    n_eval = int(table["peak alone"]["calls"].split("/")[1])
+    assert 0 < n_eval < len(records) and table["matching everywhere"]["calls"] == f"{n_eval}/{n_eval}"
+    for r in table.values():
+        assert float(r["all mean"]) >= 0 and int(r["improved"]) + int(r["degraded"]) <= n_eval
+    physics = table_rows(out / "physics.csv")
+    assert [r["physics"] for r in physics] == ["filament (gaden)", "mean_field"]
+    from smelldiff.correction.model import CorrectionModel
+
+    model = CorrectionModel.load(out / "correction_model.json")
+    assert len(model.inlets) == n * 2 - n_eval and model.observed == "sweep_smoothed"
+    assert (out / "correction_sweep_smoothed.png").exists() and "paper" in (out / "paper_vs_ours.md").read_text()
+
+
 def table_rows(path):
     import csv
 

@@ -75,18 +75,37 @@ def _query_and_route(out_dir: Path, room, domain) -> list[str]:
 
     import hydra
 
+    from smelldiff.correction.model import CorrectionModel, released_model_path
     from smelldiff.eval.language import build_scene_graph
     from smelldiff.eval.route_figures import plot_routes
     from smelldiff.graph.grounding import default_grounder
-    from smelldiff.planning.astar import AStarPlanner
     from smelldiff.planning.requests import planner_config
     from smelldiff.world.occupancy import PlanningMaps
 
     grounder = default_grounder()
     encoder = grounder.encoder
+    model_path = released_model_path(room.name)
+    correction = CorrectionModel.load(model_path) if model_path.exists() else None
     graph = build_scene_graph(room.name, 0.5, {g: list(p) for g, p in DEMO_SCENE.items()}, encoder, seed=0,
-                              sweep={"speed": 0.5, "sample_rate": 2.0, "spin_up": 60.0})
+                              sweep={"speed": 0.5, "sample_rate": 2.0, "spin_up": 60.0}, correction=correction)
     graph_path = graph.save(out_dir / "graph" / "olfactory_graph.json")
+    correction_lines = ["", "## Source estimates and the correction gate", ""]
+    if correction is None:
+        correction_lines.append("- no released correction model for this room: estimates are the raw smoothed peaks")
+    else:
+        correction_lines.append(f"- gate (calibrated on the {correction.world} study): fires when the ray from the "
+                                f"peak along the local flow meets the obstacle within {correction.l_max} m and the "
+                                f"flow is at least {correction.u_min} m/s; then forward matching over "
+                                f"{len(correction.inlets)} training simulations")
+        for z in graph.zones:
+            truth = np.asarray(DEMO_SCENE[z.gas][:2])
+            raw, est, gate = np.asarray(z.source.raw), np.asarray(z.source.estimate[:2]), z.source.gate
+            ray = "no obstacle hit" if gate["l_p"] is None else f"l_p = {gate['l_p']:.2f} m"
+            correction_lines.append(
+                f"- {z.gas}: raw {np.round(raw, 2).tolist()} m ({np.linalg.norm(raw - truth):.2f} m from the true "
+                f"source), {ray}, |u_p| = {gate['u_p']:.2f} m/s, gate {'fires' if gate['fires'] else 'holds'}"
+                + (f" -> corrected {np.round(est, 2).tolist()} m ({np.linalg.norm(est - truth):.2f} m)"
+                   if gate["fires"] else ""))
     answer = graph.query(DEMO_QUERY, grounder)
     maps = PlanningMaps(room)
     plane = time_averaged_plane(domain, answer["gas"], DEMO_SCENE[answer["gas"]], FilamentConfig(),
@@ -94,7 +113,8 @@ def _query_and_route(out_dir: Path, room, domain) -> list[str]:
     c = np.clip(plane / max(plane.max(), 1e-12), 0, 1)
     start = room.spawn[:2]
     goal = np.asarray(answer["goal"])
-    planners = {"A*": AStarPlanner(snap=True), "gas A*": AStarPlanner(gas_weight=2.0, snap=True)}
+    planners = {label: hydra.utils.instantiate(planner_config(name, {"snap": True}))  # conf/planner/
+                for label, name in (("A*", "astar"), ("gas A*", "gas_astar"))}
     diffusion = hydra.utils.instantiate(planner_config("diffusion", {"snap": True}))  # the default planner
     planners[f"diffusion ({diffusion.meta['architecture']}, best of {diffusion.samples})"] = diffusion
     for p in planners.values():
@@ -107,7 +127,8 @@ def _query_and_route(out_dir: Path, room, domain) -> list[str]:
     summary = {"query": DEMO_QUERY, "answer": answer,
                "routes": {n: r.to_json() | {"path": None} for n, r in results.items()}}
     (out_dir / "routes" / "query_routes.json").write_text(json.dumps(summary, indent=1, default=float))
-    lines = ["", "## Query to route", "", f"- graph: [{graph_path.name}]({graph_path.relative_to(out_dir)})",
+    lines = correction_lines + ["", "## Query to route", "",
+                                f"- graph: [{graph_path.name}]({graph_path.relative_to(out_dir)})",
              f"- query {DEMO_QUERY!r} -> {answer['gas']} (zone {answer['zone']}), goal {answer['goal']}",
              f"- routes: [{png.name}]({png.relative_to(out_dir)})"]
     for name, r in results.items():

@@ -50,12 +50,14 @@ REPRESENTATIONS = [("bare", "max"), ("enriched", "max"), ("ensemble", "max"), ("
 
 def build_scene_graph(world: str, speed: float, sources: dict, encoder, seed: int, sweep: dict | None = None,
                       filament: dict | None = None, zones: dict | None = None, lane_spacing: float = 0.5,
-                      flow=None, return_maps: bool = False):
+                      flow=None, return_maps: bool = False, correction=None):
     """Sweep the room with one leak per gas and build the graph (smoothed-peak source per zone).
     ``flow``: a flow backend (``conf/flow/``); by default the built-in solver at inlet ``speed``.
+    ``correction``: a CorrectionModel; each estimate then passes its gate (inlet ``speed``).
     With ``return_maps``: (graph, {gas: SweepMap})."""
     room = load_room(world)
-    domain = DispersionDomain.build(room, (flow or BuiltinFlow(speed=speed)).solve(room))
+    flow_field = (flow or BuiltinFlow(speed=speed)).solve(room)
+    domain = DispersionDomain.build(room, flow_field)
     path = serpentine_path(room, lane_spacing=lane_spacing)
     maps, _ = run_sweep(domain, {g: np.asarray(p, dtype=float)[None] for g, p in sources.items()}, path,
                         SweepConfig(**(sweep or {})), FilamentConfig(**(filament or {})), seed)
@@ -67,7 +69,11 @@ def build_scene_graph(world: str, speed: float, sources: dict, encoder, seed: in
         if zs:
             estimates[gas] = smoothed_peak(zs[0], smooth)
     provenance = {"world": world, "inlet_speed": speed, "sources": sources, "seed": seed, "sweep": sweep or {}}
-    graph = OlfactoryGraph.build(room, found, estimates, encoder, provenance)
+    corrections = None
+    if correction is not None:
+        corrections = {gas: correction.correct(est.position, speed, flow_field, room.boxes(planar=True))
+                       for gas, est in estimates.items()}
+    graph = OlfactoryGraph.build(room, found, estimates, encoder, provenance, corrections)
     return (graph, maps) if return_maps else graph
 
 

@@ -34,10 +34,15 @@ class EncoderMismatchError(ValueError):
 
 @dataclass
 class SourceNode:
+    """``estimate``: the goal (the corrected estimate when a correction gate ran); ``raw``: the
+    estimator's output before correction; ``gate``: the gate's inputs and decision."""
+
     estimate: list[float]  # [x, y] or [x, y, z] m
     method: str
     corrected: bool = False
     provenance: dict = field(default_factory=dict)
+    raw: list[float] | None = None
+    gate: dict | None = None
 
 
 @dataclass
@@ -62,8 +67,11 @@ class OlfactoryGraph:
 
     @classmethod
     def build(cls, room: Room, zones: dict[str, list[Zone]], estimates: dict[str, SourceEstimate],
-              encoder: TextEncoder, provenance: dict | None = None) -> OlfactoryGraph:
-        """One ZoneNode per gas's strongest zone with its estimate (gases without a zone are left out)."""
+              encoder: TextEncoder, provenance: dict | None = None,
+              corrections: dict[str, dict] | None = None) -> OlfactoryGraph:
+        """One ZoneNode per gas's strongest zone with its estimate (gases without a zone are left out).
+        ``corrections``: {gas: CorrectionModel.correct output}; the goal becomes its corrected
+        estimate, and the raw estimate and the gate's inputs are kept beside it."""
         graph = cls({"name": room.name, "size": [float(v) for v in room.size], "resolution": room.resolution,
                      "room_hash": room.content_hash()}, {"name": encoder.name, "dim": int(encoder.dim)})
         for gas, gas_zones in zones.items():
@@ -74,7 +82,7 @@ class OlfactoryGraph:
             graph.zones.append(ZoneNode(
                 f"{gas}/{z.index}", gas, z.cells.tolist(), float(z.area), float(z.peak), z.peak_position.tolist(),
                 float(z.mean), description, encoder.encode([description])[0].astype(float).tolist(),
-                SourceNode([float(v) for v in est.position], est.method, False, dict(provenance or {}))))
+                source_node(est, provenance, (corrections or {}).get(gas))))
         return graph
 
     def gases(self) -> list[str]:
@@ -85,7 +93,8 @@ class OlfactoryGraph:
             return {**{k: getattr(z, k) for k in ("id", "gas", "cells", "area", "peak", "peak_position", "mean",
                                                   "description", "embedding")},
                     "source": {"estimate": z.source.estimate, "method": z.source.method,
-                               "corrected": z.source.corrected, "provenance": z.source.provenance}}
+                               "corrected": z.source.corrected, "provenance": z.source.provenance, "raw": z.source.raw,
+                    "gate": z.source.gate}}
 
         return {"schema": GRAPH_SCHEMA, "version": GRAPH_VERSION, "environment": self.environment,
                 "encoder": self.encoder, "zones": [zone(z) for z in self.zones]}
@@ -137,6 +146,15 @@ class OlfactoryGraph:
                       "accepted": True, "reason": answer.reason}
 
 
+def source_node(est: SourceEstimate, provenance: dict | None, correction: dict | None) -> SourceNode:
+    raw = [float(v) for v in est.position]
+    if correction is None:
+        return SourceNode(raw, est.method, False, dict(provenance or {}))
+    return SourceNode([float(v) for v in correction["corrected"]], f"{est.method} + gated forward matching",
+                      bool(correction["fires"]), dict(provenance or {}), raw,
+                      {k: v for k, v in correction.items() if k not in ("raw", "corrected")})
+
+
 def _require(cond: bool, path, msg: str) -> None:
     if not cond:
         raise GraphFileError(f"{path}: {msg}")
@@ -176,5 +194,5 @@ def load_graph(path: str | Path) -> OlfactoryGraph:
                  f"zones[{i}].source.estimate {est[:2]} lies outside the room {size[:2]} m")
         zones.append(ZoneNode(z["id"], z["gas"], z["cells"], z["area"], z["peak"], z["peak_position"], z["mean"],
                               z["description"], emb, SourceNode(s["estimate"], s["method"], s.get("corrected", False),
-                                                                s.get("provenance", {}))))
+                                                                s.get("provenance", {}), s.get("raw"), s.get("gate"))))
     return OlfactoryGraph(data["environment"], enc, zones)

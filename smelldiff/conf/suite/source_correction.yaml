@@ -1,0 +1,18 @@
+# The geometry study and the paper's correction analysis (Section "Obstacle-Aware Source
+# Estimation"): python eval.py suite=source_correction [suite.workers=2]
+# Study settings: conf/study/reference_room.yaml; override any, e.g. suite.study.inlets='[1.0]'
+# suite.study.spacing=1.0 for a quick run. Records are kept under study_dir and reused, so an
+# interrupted run resumes.
+defaults:
+  - /study@study: reference_room
+_target_: smelldiff.eval.source_correction.SourceCorrectionSuite
+study:
+  seed: ${seed}
+variants:                 # the physics table: same positions and inlets
+  - {obstacle_mode: slide}
+  - {physics: mean_field}
+primary: sweep_smoothed   # observed peak of the main table: the sweep map's smoothed peak
+study_dir: ${paths.data_dir}/studies
+workers: 2
+progress: true
+release: false            # true: write the correction model the pipeline uses (smelldiff/checkpoints/correction/)

@@ -1,0 +1,230 @@
+"""The paper's analysis of the geometry study (Section "Obstacle-Aware Source Estimation").
+
+Deduplication, the position-hash split, displacement (peak-to-source > 0.5 m), the
+source-referenced fit d = l - c, the peak-local gate G(p) = [l_p <= l_max and |u_p| >= u_min]
+with thresholds chosen by training F1 on the paper's grid, forward matching J(p, v) (the training
+simulation at the same inlet whose peak is nearest; equidistant sources within 1e-12 m averaged),
+the ported gate (source-local thresholds applied to peak-local variables without refitting), and
+a learned gate over more peak-local features. Everything is chosen on the training split.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from smelldiff.world.raycast import PAPER_MAX_RANGE, ray_box_distance
+
+DISPLACED_M = 0.5
+TIE_M = 1e-12
+CHANGE_M = 0.05
+ALTERNATIVE = {"sweep_smoothed": "sweep_raw", "sweep_raw": "sweep_smoothed", "field_smoothed": "field_raw",
+               "field_raw": "field_smoothed"}
+TRAIN_PERCENT = 52  # position hashes below this percentile go to training (paper: 220 / 204)
+
+
+@dataclass
+class StudyArrays:
+    """One row per unique configuration; positions (N, 2) m, flows (N, 2) m/s."""
+
+    ids: list[str]
+    inlet: np.ndarray
+    source: np.ndarray
+    peak: np.ndarray
+    alt_peak: np.ndarray  # the other peak definition of the same map (raw <-> smoothed)
+    flow_peak: np.ndarray
+    flow_source: np.ndarray
+    train: np.ndarray
+    boxes: np.ndarray  # (M, 2, 2) planar CAD obstacles
+    size: np.ndarray  # (2,) room extent, m
+    n_duplicates: int
+
+    @property
+    def error(self) -> np.ndarray:
+        return np.linalg.norm(self.peak - self.source, axis=1)
+
+    @property
+    def displaced(self) -> np.ndarray:
+        return self.error > DISPLACED_M
+
+
+def study_arrays(records: list[dict], observed: str, boxes: np.ndarray, size) -> StudyArrays:
+    """Exact duplicates (same inlet, source and peaks) removed, then the position-hash split."""
+    seen, unique = set(), []
+    for r in sorted(records, key=lambda r: r["id"]):
+        key = (r["inlet"], tuple(r["source"]), tuple(tuple(p) for p in r["peaks"].values()))
+        if key not in seen:
+            seen.add(key)
+            unique.append(r)
+    if not unique:
+        raise ValueError("the study holds no records")
+    if observed not in unique[0]["peaks"]:
+        raise ValueError(f"observed peak must be one of {sorted(unique[0]['peaks'])}, got {observed!r}")
+    hashes = np.array([r["position_hash"] for r in unique], dtype=np.int64)
+    return StudyArrays([r["id"] for r in unique], np.array([r["inlet"] for r in unique]),
+                       np.array([r["source"][:2] for r in unique]), np.array([r["peaks"][observed] for r in unique]),
+                       np.array([r["peaks"][ALTERNATIVE[observed]] for r in unique]),
+                       np.array([r["flow"][observed] for r in unique]), np.array([r["flow"]["source"] for r in unique]),
+                       (hashes % 100) < TRAIN_PERCENT, np.asarray(boxes, dtype=float), np.asarray(size, dtype=float),
+                       len(records) - len(unique))
+
+
+def ray_distance(points: np.ndarray, flows: np.ndarray, boxes: np.ndarray) -> np.ndarray:
+    """Exact distance (m) from each point along its flow to the first CAD obstacle (inf: a miss,
+    no flow, or beyond the paper's 8 m limit)."""
+    out = np.full(len(points), np.inf)
+    moving = np.linalg.norm(flows, axis=1) > 1e-12
+    if moving.any():
+        out[moving] = ray_box_distance(points[moving], flows[moving], boxes, PAPER_MAX_RANGE)
+    return out
+
+
+def source_referenced_fit(s: StudyArrays) -> dict:
+    """d = l - c on the displaced training cases whose source ray meets the obstacle (l finite);
+    held-out MAE and R^2 on the eligible displaced evaluation cases, beside the training-mean baseline."""
+    ell = ray_distance(s.source, s.flow_source, s.boxes)
+    d = s.error
+    fit = s.train & s.displaced & np.isfinite(ell)
+    held = ~s.train & s.displaced & np.isfinite(ell)
+    out = {"n_fit": int(fit.sum()), "n_eval": int(held.sum()),
+           "n_displaced_without_hit": int((s.displaced & ~np.isfinite(ell)).sum())}
+    if fit.sum() == 0:
+        return out | {"c": None, "mae": None, "r2": None, "baseline_mae": None}
+    c = float(np.mean(ell[fit] - d[fit]))
+    if held.sum() == 0:
+        return out | {"c": c, "mae": None, "r2": None, "baseline_mae": None}
+    pred = ell[held] - c
+    resid = d[held] - pred
+    ss = float(np.sum((d[held] - d[held].mean()) ** 2))
+    return out | {"c": c, "mae": float(np.mean(np.abs(resid))), "r2": 1 - float(np.sum(resid**2)) / ss if ss > 0
+                  else None, "baseline_mae": float(np.mean(np.abs(d[held] - d[fit].mean())))}
+
+
+def f1(pred: np.ndarray, truth: np.ndarray) -> float:
+    tp = float(np.sum(pred & truth))
+    return 2 * tp / max(float(np.sum(pred) + np.sum(truth)), 1e-12)
+
+
+def fit_threshold_gate(ell: np.ndarray, speed: np.ndarray, truth: np.ndarray) -> dict:
+    """(l_max, u_min) maximising F1 on the paper's grid (0.25 m and 0.05 m/s steps); ties: the
+    first in grid order (smallest l_max, then smallest u_min)."""
+    l_grid = np.arange(0.25, PAPER_MAX_RANGE + 1e-9, 0.25)
+    u_grid = np.arange(0.0, float(np.max(speed, initial=0.0)) + 0.05 + 1e-9, 0.05)
+    best = (-1.0, None, None)
+    for lm in l_grid:
+        for um in u_grid:
+            score = f1((ell <= lm) & (speed >= um), truth)
+            if score > best[0] + 1e-12:
+                best = (score, float(lm), round(float(um), 4))
+    return {"l_max": best[1], "u_min": best[2], "train_f1": best[0]}
+
+
+def gate_decision(ell: np.ndarray, speed: np.ndarray, gate: dict) -> np.ndarray:
+    return (ell <= gate["l_max"]) & (speed >= gate["u_min"])
+
+
+def forward_match(peaks: np.ndarray, inlets: np.ndarray, lib_peaks: np.ndarray, lib_sources: np.ndarray,
+                  lib_inlets: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Sources of the nearest library peaks at the same inlet (ties within 1e-12 m averaged).
+    Returns (N, 2) estimates and (N,) tie counts; a query with no library case at its inlet
+    keeps its own peak (tie count 0)."""
+    est = peaks.astype(float).copy()
+    ties = np.zeros(len(peaks), dtype=int)
+    for i, (p, v) in enumerate(zip(peaks, inlets, strict=True)):
+        same = lib_inlets == v
+        if not same.any():
+            continue
+        dist = np.linalg.norm(lib_peaks[same] - p, axis=1)
+        hit = dist <= dist.min() + TIE_M
+        est[i] = lib_sources[same][hit].mean(axis=0)
+        ties[i] = int(hit.sum())
+    return est, ties
+
+
+def peak_features(s: StudyArrays) -> np.ndarray:
+    """(N, F) peak-local inputs of the learned gate (no source information): ray distance along
+    the flow (capped at 8 m), flow speed, distance to the nearest obstacle face, distance to the
+    nearest wall, the flow's component towards the nearest obstacle, the inlet setting, and the
+    distance between the map's raw and smoothed peaks (a map that disagrees with itself)."""
+    ell = np.minimum(ray_distance(s.peak, s.flow_peak, s.boxes), PAPER_MAX_RANGE)
+    speed = np.linalg.norm(s.flow_peak, axis=1)
+    lo, hi = s.boxes[:, 0][None], s.boxes[:, 1][None]  # (1, M, 2)
+    nearest = np.clip(s.peak[:, None, :], lo, hi)  # closest point of each box
+    gap = np.linalg.norm(s.peak[:, None, :] - nearest, axis=2)  # (N, M)
+    k = np.argmin(gap, axis=1)
+    to_box = nearest[np.arange(len(s.peak)), k] - s.peak
+    towards = np.sum(s.flow_peak * to_box, axis=1) / np.maximum(np.linalg.norm(to_box, axis=1), 1e-9)
+    wall = np.minimum(s.peak, s.size[None] - s.peak).min(axis=1)
+    spread = np.linalg.norm(s.peak - s.alt_peak, axis=1)
+    return np.column_stack([ell, speed, gap.min(axis=1), wall, towards, s.inlet, spread])
+
+
+def fit_learned_gate(features: np.ndarray, truth: np.ndarray, seed: int = 0) -> dict:
+    """Logistic regression on standardised peak-local features; the probability threshold is the
+    training-F1 maximiser over cross-validated probabilities (5 folds), so it is not tuned on the
+    cases it was fitted to."""
+    from sklearn.linear_model import LogisticRegression
+    from sklearn.model_selection import StratifiedKFold, cross_val_predict
+    from sklearn.pipeline import make_pipeline
+    from sklearn.preprocessing import PolynomialFeatures, StandardScaler
+
+    def model():
+        return make_pipeline(StandardScaler(), PolynomialFeatures(2), StandardScaler(),
+                             LogisticRegression(C=1.0, max_iter=5000, class_weight="balanced"))
+
+    folds = min(5, int(truth.sum()), int((~truth).sum()))
+    if folds < 2:
+        raise ValueError(f"the learned gate needs at least 2 displaced and 2 other training cases, got "
+                         f"{int(truth.sum())} and {int((~truth).sum())}")
+    cv = StratifiedKFold(folds, shuffle=True, random_state=seed)
+    prob = cross_val_predict(model(), features, truth, cv=cv, method="predict_proba")[:, 1]
+    grid = np.unique(np.round(prob, 4))
+    scores = [f1(prob >= t, truth) for t in grid]
+    threshold = float(grid[int(np.argmax(scores))])
+    return {"model": model().fit(features, truth), "threshold": threshold, "train_f1": float(max(scores))}
+
+
+def method_rows(s: StudyArrays) -> tuple[list[dict], dict]:
+    """Table "Held-out source error after peak retrieval" on the evaluation split, and the details."""
+    ev, tr = ~s.train, s.train
+    ell_p = ray_distance(s.peak, s.flow_peak, s.boxes)
+    u_p = np.linalg.norm(s.flow_peak, axis=1)
+    ell_s = ray_distance(s.source, s.flow_source, s.boxes)
+    u_s = np.linalg.norm(s.flow_source, axis=1)
+    calibrated = fit_threshold_gate(ell_p[tr], u_p[tr], s.displaced[tr])
+    ported = fit_threshold_gate(ell_s[tr], u_s[tr], s.displaced[tr])
+    feats = peak_features(s)
+    learned = fit_learned_gate(feats[tr], s.displaced[tr])
+    matched, ties = forward_match(s.peak[ev], s.inlet[ev], s.peak[tr], s.source[tr], s.inlet[tr])
+    decisions = {"peak alone": np.zeros(ev.sum(), dtype=bool), "matching everywhere": np.ones(ev.sum(), dtype=bool),
+                 "ported gate": gate_decision(ell_p[ev], u_p[ev], ported),
+                 "calibrated gate": gate_decision(ell_p[ev], u_p[ev], calibrated),
+                 "learned gate (ours)": learned["model"].predict_proba(feats[ev])[:, 1] >= learned["threshold"],
+                 "oracle gate (true displacement)": s.displaced[ev]}
+    base = np.linalg.norm(s.peak[ev] - s.source[ev], axis=1)
+    disp = s.displaced[ev]
+    rows = []
+    for name, call in decisions.items():
+        est = np.where(call[:, None], matched, s.peak[ev])
+        err = np.linalg.norm(est - s.source[ev], axis=1)
+        tp = int(np.sum(call & disp))
+        rows.append({"method": name, "all mean": float(err.mean()), "P95": float(np.percentile(err, 95)),
+                     "displaced": float(err[disp].mean()) if disp.any() else None,
+                     "non-displaced": float(err[~disp].mean()) if (~disp).any() else None,
+                     "calls": f"{int(call.sum())}/{len(call)}",
+                     "precision": tp / call.sum() if call.sum() else None,
+                     "recall": tp / disp.sum() if disp.sum() else None,
+                     "improved": int(np.sum(err < base - CHANGE_M)), "degraded": int(np.sum(err > base + CHANGE_M)),
+                     "non-displaced degraded": int(np.sum((err > base + CHANGE_M) & ~disp))})
+    details = {"calibrated": calibrated, "ported": ported,
+               "learned": {k: v for k, v in learned.items() if k != "model"}, "tied_queries": int(np.sum(ties > 1)),
+               "errors": {name: np.linalg.norm(np.where(call[:, None], matched, s.peak[ev]) - s.source[ev], axis=1)
+                          for name, call in decisions.items()}}
+    return rows, details
+
+
+def displaced_counts(s: StudyArrays) -> list[dict]:
+    """Displaced configurations per inlet setting (all unique configurations)."""
+    return [{"inlet (m/s)": float(v), "displaced": int(np.sum(s.displaced & (s.inlet == v))),
+             "configurations": int(np.sum(s.inlet == v))} for v in np.unique(s.inlet)]

@@ -1,0 +1,258 @@
+"""The geometry study: one record per (room, inlet setting, source position), from our own physics.
+
+For every configuration the generator simulates the gas, sweeps the room with the e-nose, and
+records the source, the inlet setting, the true peak of the time-averaged field at z = 0.5 m (raw
+grid maximum and Gaussian-smoothed), the observed peak of the sweep map (raw maximum over the
+visited cells and the smoothed zone peak), and the mean flow within 0.4 m of the source and of
+each peak. The flow is solved once per (room, inlet) and cached; configurations run in a process
+pool with a progress bar. Each record is written atomically to ``<out>/records/<id>.json``, so an
+interrupted study resumes where it stopped and gives identical records (every configuration
+draws from its own seed).
+
+``physics``: ``filament`` (the GADEN-style model, ``obstacle_mode`` gaden or slide) or
+``mean_field`` (the steady Eulerian solver; its sweep samples the field along the same path).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import zlib
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+from scipy import ndimage
+
+RECORD_SCHEMA = "smelldiff.correction_record"
+RECORD_VERSION = 1
+FLOW_RADIUS = 0.4  # m: the paper's neighbourhood for the mean flow at a peak
+
+
+@dataclass
+class StudyConfig:
+    """What to simulate. Positions: a lattice of ``spacing`` m over the free space, at least
+    ``margin`` m from walls and obstacles, at height ``z``; every inlet setting sees the same
+    positions (the split is by position). Settings live in conf/study/ (:func:`study_config`)."""
+
+    world: str
+    inlets: list[float]
+    spacing: float
+    margin: float
+    z: float
+    gas: str
+    physics: str
+    obstacle_mode: str
+    dt: float
+    averaging: dict
+    sweep: dict
+    lane_spacing: float
+    smoothing_sigma: float  # m, for the smoothed peaks
+    flow: dict  # BuiltinFlow settings besides the inlet speed
+    seed: int
+
+    def __post_init__(self):
+        if self.physics not in ("filament", "mean_field"):
+            raise ValueError(f"study physics must be 'filament' or 'mean_field', got {self.physics!r}")
+        if self.spacing <= 0 or self.margin < 0 or not self.inlets or min(self.inlets) <= 0:
+            raise ValueError(f"study needs spacing > 0, margin >= 0 and positive inlet speeds, got spacing "
+                             f"{self.spacing}, margin {self.margin}, inlets {self.inlets}")
+
+    def key(self) -> str:
+        """Hash of everything that changes a record (the out folder must match it)."""
+        return hashlib.sha256(json.dumps(asdict(self), sort_keys=True).encode()).hexdigest()[:16]
+
+
+def study_config(name: str = "reference_room", **overrides) -> StudyConfig:
+    """conf/study/<name>.yaml as a StudyConfig, with ``overrides`` applied."""
+    import yaml
+
+    from smelldiff.world.room import world_dir
+
+    path = world_dir().parent / "study" / f"{name}.yaml"
+    if not path.exists():
+        raise ValueError(f"unknown study {name!r}; known: {sorted(p.stem for p in path.parent.glob('*.yaml'))}")
+    data = {k: v for k, v in yaml.safe_load(path.read_text()).items() if k != "_target_"}
+    unknown = set(overrides) - set(data)
+    if unknown:
+        raise ValueError(f"unknown study settings {sorted(unknown)}; known: {sorted(data)}")
+    return StudyConfig(**(data | overrides))
+
+
+def source_positions(config: StudyConfig) -> np.ndarray:
+    """(N, 3) lattice positions in free space, ``margin`` m clear of walls and obstacles."""
+    from smelldiff.world.room import load_room
+
+    room = load_room(config.world)
+    size = np.asarray(room.size[:2], dtype=float)
+    xs = np.arange(config.spacing, size[0] - config.margin + 1e-9, config.spacing)
+    ys = np.arange(config.spacing, size[1] - config.margin + 1e-9, config.spacing)
+    pts = np.array([(x, y) for x in xs for y in ys if x >= config.margin and y >= config.margin])
+    boxes = room.boxes(planar=True)  # (M, 2, 2)
+    inside = np.zeros(len(pts), dtype=bool)
+    for lo, hi in boxes:
+        inside |= np.all((pts >= lo - config.margin) & (pts <= hi + config.margin), axis=1)
+    pts = pts[~inside]
+    return np.column_stack([pts, np.full(len(pts), config.z)])
+
+
+def config_id(inlet: float, source) -> str:
+    return f"v{inlet:.3f}_x{source[0]:.3f}_y{source[1]:.3f}"
+
+
+def position_hash(source) -> int:
+    """A stable integer per source position (rounded to 1 mm): the split key."""
+    return zlib.crc32(f"{round(float(source[0]), 3):.3f},{round(float(source[1]), 3):.3f}".encode())
+
+
+def _peak(values: np.ndarray, grid, valid: np.ndarray | None = None) -> list[float]:
+    v = np.where(valid, values, -np.inf) if valid is not None else values
+    idx = np.unravel_index(int(np.argmax(v)), v.shape)
+    return [float(c) for c in grid.centre_of(np.array(idx))]
+
+
+def mean_flow_near(flow, point, radius: float = FLOW_RADIUS) -> list[float]:
+    """Mean velocity (m/s) over the fluid cells within ``radius`` of ``point`` (2-D)."""
+    centres = flow.grid.cell_centres()
+    near = (np.linalg.norm(centres - np.asarray(point[:2])[None, None, :], axis=-1) <= radius) & flow.fluid
+    if not near.any():
+        return [0.0, 0.0]
+    return [float(c) for c in flow.velocity[near].mean(axis=0)]
+
+
+def flow_backend(settings: dict, speed: float):
+    """The flow backend of a study at one inlet speed: ``settings`` is a conf/flow/ entry with its
+    ``_target_`` (e.g. OpenFOAMFlow), or BuiltinFlow keyword arguments (``{}``: its defaults)."""
+    import hydra
+
+    from smelldiff.flow.backends import BuiltinFlow
+
+    if "_target_" in settings:
+        return hydra.utils.instantiate({**settings, "speed": speed})
+    return BuiltinFlow(speed=speed, **settings)
+
+
+class _Worker:
+    """Per-process state: the room, one flow and domain per inlet, the sweep path."""
+
+    def __init__(self, config: StudyConfig):
+        from smelldiff.dispersion.domain import DispersionDomain
+        from smelldiff.world.room import load_room
+        from smelldiff.world.sweep import serpentine_path
+
+        self.config = config
+        self.room = load_room(config.world)
+        self.flows = {v: flow_backend(config.flow, v).solve(self.room) for v in config.inlets}
+        self.domains = {v: DispersionDomain.build(self.room, f) for v, f in self.flows.items()}
+        self.path = serpentine_path(self.room, lane_spacing=config.lane_spacing)
+        self.solvers: dict = {}
+
+    def run(self, inlet: float, source: np.ndarray) -> dict:
+        from smelldiff.dispersion.filaments import FilamentConfig
+        from smelldiff.dispersion.scene import AveragingConfig, mean_field_plane, time_averaged_plane
+        from smelldiff.mapping.zones import ZoneConfig, extract_zones
+        from smelldiff.sensing.sweep import SweepConfig, fast_sweep, run_sweep
+        from smelldiff.world.occupancy import PlanningMaps
+
+        cfg = self.config
+        cid = config_id(inlet, source)
+        seed = int(np.random.SeedSequence([cfg.seed, zlib.crc32(cid.encode())]).generate_state(1)[0])
+        domain, flow = self.domains[inlet], self.flows[inlet]
+        filament = FilamentConfig(dt=cfg.dt, obstacle_mode=cfg.obstacle_mode)
+        grid = domain.grid.planar()
+        if cfg.physics == "filament":
+            plane = time_averaged_plane(domain, cfg.gas, source, filament, AveragingConfig(z=cfg.z, **cfg.averaging),
+                                        seed, cache=False).values
+            sweeps, _ = run_sweep(domain, {cfg.gas: source[None]}, self.path, SweepConfig(**cfg.sweep), filament,
+                                  seed)
+        else:
+            f, self.solvers[inlet] = mean_field_plane(domain, cfg.gas, source[None], filament, z=cfg.z,
+                                                      solver=self.solvers.get(inlet))
+            plane = f.values
+            sweeps = fast_sweep({cfg.gas: f}, self.path, PlanningMaps(self.room), SweepConfig(**cfg.sweep))
+        sweep = sweeps[cfg.gas]
+        smooth_field = ndimage.gaussian_filter(plane, cfg.smoothing_sigma / grid.resolution, mode="nearest")
+        zones, _ = extract_zones(sweep, ZoneConfig(sigma=cfg.smoothing_sigma))
+        peaks = {"field_raw": _peak(plane, grid, flow.fluid),
+                 "field_smoothed": _peak(smooth_field, grid, flow.fluid),
+                 "sweep_raw": _peak(sweep.mean, grid, sweep.observed)}
+        peaks["sweep_smoothed"] = [float(c) for c in zones[0].peak_position] if zones else peaks["sweep_raw"]
+        return {"schema": RECORD_SCHEMA, "version": RECORD_VERSION, "study_key": cfg.key(), "id": cid,
+                "world": cfg.world, "inlet": float(inlet), "source": [float(c) for c in source],
+                "position_hash": position_hash(source), "physics": cfg.physics, "obstacle_mode": cfg.obstacle_mode,
+                "seed": seed, "peaks": peaks, "peak_ppm": float(plane.max()),
+                "flow": {"source": mean_flow_near(flow, source),
+                         **{k: mean_flow_near(flow, p) for k, p in peaks.items()}}}
+
+
+_WORKER: _Worker | None = None
+
+
+def _init(config: StudyConfig) -> None:
+    global _WORKER
+    _WORKER = _Worker(config)
+
+
+def _run_one(job: tuple[float, list[float], str]) -> str:
+    inlet, source, out = job
+    record = _WORKER.run(inlet, np.asarray(source, dtype=float))
+    path = Path(out) / f"{record['id']}.json"
+    tmp = path.with_suffix(".tmp")
+    tmp.write_text(json.dumps(record, indent=1))
+    os.replace(tmp, path)  # atomic: a record on disk is always complete
+    return record["id"]
+
+
+def generate_study(config: StudyConfig, out_dir: str | Path, workers: int = 1, progress: bool = True) -> list[dict]:
+    """Simulate every missing configuration into ``<out_dir>/records`` and return all records.
+
+    A folder made by another configuration is refused (its ``study.json`` key differs)."""
+    out_dir = Path(out_dir)
+    records_dir = out_dir / "records"
+    records_dir.mkdir(parents=True, exist_ok=True)
+    meta = out_dir / "study.json"
+    if meta.exists():
+        old = json.loads(meta.read_text())
+        if old.get("key") != config.key():
+            raise ValueError(f"{out_dir} holds a study of another configuration (key {old.get('key')} vs "
+                             f"{config.key()}); use another folder or delete it")
+    else:
+        meta.write_text(json.dumps({"key": config.key(), "config": asdict(config)}, indent=1))
+    for tmp in records_dir.glob("*.tmp"):
+        tmp.unlink()  # a write that was cut off
+    positions = source_positions(config)
+    jobs = [(float(v), [float(c) for c in s], str(records_dir)) for v in config.inlets for s in positions
+            if not (records_dir / f"{config_id(v, s)}.json").exists()]
+    if jobs:
+        from tqdm import tqdm
+
+        bar = tqdm(total=len(jobs), desc=f"study {config.world} ({config.physics})", disable=not progress)
+        if workers <= 1:
+            _init(config)
+            for job in jobs:
+                _run_one(job)
+                bar.update()
+        else:
+            with ProcessPoolExecutor(workers, initializer=_init, initargs=(config,)) as pool:
+                for _ in pool.map(_run_one, jobs, chunksize=4):
+                    bar.update()
+        bar.close()
+    return load_records(out_dir, config)
+
+
+def load_records(out_dir: str | Path, config: StudyConfig | None = None) -> list[dict]:
+    """Every record of a study folder, sorted by id (a damaged record is an error naming it)."""
+    out = []
+    for path in sorted((Path(out_dir) / "records").glob("*.json")):
+        try:
+            rec = json.loads(path.read_text())
+        except (json.JSONDecodeError, UnicodeDecodeError) as e:
+            raise ValueError(f"study record {path} is damaged ({e}); delete it and rerun the study") from None
+        if rec.get("schema") != RECORD_SCHEMA or rec.get("version") != RECORD_VERSION:
+            raise ValueError(f"{path} is not a version-{RECORD_VERSION} study record")
+        if config is not None and rec.get("study_key") != config.key():
+            raise ValueError(f"{path} comes from another study configuration")
+        out.append(rec)
+    return out

@@ -1,0 +1,188 @@
+"""Suite ``source_correction``: the geometry study from our own physics and the paper's analysis
+(Section "Obstacle-Aware Source Estimation": displaced counts, the source-referenced fit, Table
+"Held-out source error after peak retrieval"), for every observed-peak definition, plus the
+physics table (filament model with GADEN's skip-move and with sliding walls, mean-field solver).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from smelldiff.correction.analysis import (
+    DISPLACED_M,
+    displaced_counts,
+    method_rows,
+    ray_distance,
+    source_referenced_fit,
+    study_arrays,
+)
+from smelldiff.correction.model import CorrectionModel, released_model_path
+from smelldiff.correction.study import StudyConfig, generate_study, study_config
+from smelldiff.eval.tables import markdown_table, write_csv, write_table
+from smelldiff.world.room import load_room
+
+PAPER_COUNTS = {0.1: "0/40", 0.5: "0/192", 1.0: "28/192"}
+PAPER_TABLE = [("peak alone", 0.205, 0.377, 1.468, "0/204"), ("matching everywhere", 0.356, 0.919, 0.517, "204/204"),
+               ("ported gate", 0.222, 0.826, 1.468, "11/204"), ("calibrated gate", 0.180, 0.353, 0.592, "14/204")]
+OBSERVED = ("sweep_smoothed", "sweep_raw", "field_smoothed", "field_raw")
+
+
+@dataclass
+class SourceCorrectionSuite:
+    study: StudyConfig | None = None  # conf/study/ (default: reference_room)
+    variants: list[dict] = field(default_factory=list)  # physics variants (StudyConfig overrides)
+    primary: str = "sweep_smoothed"  # the observed peak of the main table (what the robot measures)
+    study_dir: str = "data/studies"
+    workers: int = 2
+    progress: bool = True
+    release: bool = False  # also write the correction model into the package (smelldiff/checkpoints/correction/)
+
+    def _run_study(self, overrides: dict) -> tuple[StudyConfig, list[dict], float]:
+        base = self.study or study_config()
+        cfg = StudyConfig(**(asdict(base) | overrides))
+        folder = Path(self.study_dir) / f"{cfg.world}_{cfg.key()}"
+        t0 = time.perf_counter()
+        records = generate_study(cfg, folder, self.workers, self.progress)
+        return cfg, records, time.perf_counter() - t0
+
+    def run(self, out_dir: str | Path) -> dict:
+        import matplotlib.pyplot as plt
+
+        out_dir = Path(out_dir)
+        out_dir.mkdir(parents=True, exist_ok=True)
+        cfg, records, seconds = self._run_study({})
+        room = load_room(cfg.world)
+        boxes, size = room.boxes(planar=True), np.asarray(room.size[:2])
+        write_csv(out_dir / "records.csv", [flatten(r) for r in records])
+        counts, fits, tables, summary = [], [], {}, {}
+        for observed in OBSERVED:
+            s = study_arrays(records, observed, boxes, size)
+            for row in displaced_counts(s):
+                counts.append({"observed peak": observed, **row,
+                               "paper": PAPER_COUNTS.get(round(row["inlet (m/s)"], 3), "-")})
+            fits.append({"observed peak": observed, **source_referenced_fit(s)})
+            if int(s.displaced[s.train].sum()) >= 2 and int((~s.displaced[s.train]).sum()) >= 2:
+                rows, details = method_rows(s)
+                tables[observed] = (rows, details, s)
+        write_table(out_dir, counts, ["observed peak", "inlet (m/s)", "displaced", "configurations", "paper"],
+                    f"Displaced configurations (peak-to-source > {DISPLACED_M} m) per inlet, {cfg.world}, "
+                    f"{len(records)} configurations.", "tab:displaced", name="displaced")
+        write_table(out_dir, fits, list(fits[0]), "Source-referenced fit d = l - c (paper: c = 0.497 m, 12 fit / 9 "
+                    "eval cases, MAE 0.265 m, R^2 0.832, baseline 0.538 m).", "tab:fit", name="fit")
+        columns = ["method", "all mean", "P95", "displaced", "non-displaced", "calls", "precision", "recall",
+                   "improved", "degraded", "non-displaced degraded"]
+        for observed, (rows, details, s) in tables.items():
+            write_table(out_dir, rows, columns, f"Held-out source error (m) after peak retrieval; observed peak: "
+                        f"{observed}; {int((~s.train).sum())} evaluation configurations.", "tab:correction",
+                        name=f"correction_{observed}")
+            summary[observed] = {k: v for k, v in details.items() if k != "errors"}
+            self.figures(plt, out_dir, observed, details, s)
+        if self.primary in tables:
+            model = self.correction_model(cfg, room, tables[self.primary])
+            model.save(out_dir / "correction_model.json")
+            if self.release:
+                model.save(released_model_path(cfg.world))
+        physics = self.physics_table(boxes, size, records, cfg)
+        write_table(out_dir, physics, list(physics[0]), "Displaced configurations under other physics (same "
+                    "positions and inlets).", "tab:physics", name="physics")
+        (out_dir / "timing.md").write_text(f"# Study timing\n\n{cfg.world}: {len(records)} configurations, "
+                                           f"{seconds:.1f} s in this run (records already on disk are reused).\n")
+        self.write_comparison(out_dir, counts, fits, tables)
+        return {"summary": summary, "counts": counts}
+
+    def correction_model(self, cfg: StudyConfig, room, table) -> CorrectionModel:
+        """The calibrated gate and the training library of the primary observed peak."""
+        _, details, s = table
+        gate = details["calibrated"]
+        tr = s.train
+        return CorrectionModel(cfg.world, room.content_hash(), cfg.gas, self.primary, gate["l_max"], gate["u_min"],
+                               s.inlet[tr].tolist(), s.peak[tr].tolist(), s.source[tr].tolist())
+
+    def physics_table(self, boxes, size, main_records: list[dict], main_cfg: StudyConfig) -> list[dict]:
+        runs = [(physics_label(main_cfg), main_records)]
+        for overrides in self.variants:
+            cfg, records, _ = self._run_study(overrides)
+            runs.append((physics_label(cfg), records))
+        out = []
+        for label, records in runs:
+            row = {"physics": label}
+            for observed in OBSERVED:
+                s = study_arrays(records, observed, boxes, size)
+                row[observed] = " / ".join(f"{c['displaced']}" for c in displaced_counts(s)) + \
+                    f" of {displaced_counts(s)[0]['configurations']}"
+            out.append(row)
+        return out
+
+    @staticmethod
+    def figures(plt, out_dir: Path, observed: str, details: dict, s) -> None:
+        errs = details["errors"]
+        fig, ax = plt.subplots(1, 3, figsize=(15, 4.2))
+        for name in ("peak alone", "matching everywhere", "calibrated gate", "learned gate (ours)"):
+            e = np.sort(errs[name])
+            ax[0].step(e, np.arange(1, len(e) + 1) / len(e), where="post", label=name)
+        ax[0].set(xlabel="source error (m)", ylabel="fraction of evaluation cases", title=f"error CDF ({observed})")
+        ax[0].legend(fontsize=8)
+        ev = ~s.train
+        disp = np.flatnonzero(s.displaced[ev])
+        order = disp[np.lexsort((s.source[ev][disp, 1], s.source[ev][disp, 0]))]
+        x = np.arange(len(order))
+        for k, name in enumerate(("peak alone", "calibrated gate", "learned gate (ours)")):
+            ax[1].bar(x + 0.27 * (k - 1), errs[name][order], width=0.27, label=name)
+        ax[1].set(xlabel="displaced evaluation case (by source x, y)", ylabel="error (m)",
+                  title="every displaced case, before and after")
+        ax[1].legend(fontsize=8)
+        ell = ray_distance(s.source, s.flow_source, s.boxes)
+        hit = np.isfinite(ell)
+        ax[2].scatter(ell[hit & ~s.displaced], s.error[hit & ~s.displaced], s=8, c="0.6", label="not displaced")
+        ax[2].scatter(ell[hit & s.displaced & s.train], s.error[hit & s.displaced & s.train], s=14,
+                      label="displaced, train")
+        ax[2].scatter(ell[hit & s.displaced & ~s.train], s.error[hit & s.displaced & ~s.train], s=14, marker="^",
+                      label="displaced, eval")
+        fit = source_referenced_fit(s)
+        if fit["c"] is not None:
+            line = np.linspace(0, 8, 50)
+            ax[2].plot(line, line - fit["c"], "k--", label=f"d = l - {fit['c']:.2f}")
+        ax[2].set(xlabel="ray distance l from the true source along the flow (m)", ylabel="peak displacement (m)",
+                  title="displacement against l", xlim=(0, 8))
+        ax[2].legend(fontsize=8)
+        fig.tight_layout()
+        fig.savefig(out_dir / f"correction_{observed}.png", dpi=110)
+        plt.close(fig)
+
+    def write_comparison(self, out_dir: Path, counts, fits, tables) -> None:
+        text = ["# Source correction: paper vs ours\n",
+                "Paper: GADEN filaments in OpenFOAM flow, 424 unique configurations. Ours: the built-in flow solver "
+                "and our filament model (GADEN's skip-move rule) on a 0.5 m lattice of source positions at every "
+                "inlet. Observed peak of the main rows: " + self.primary + ".\n",
+                "## Displaced configurations\n", markdown_table(counts, list(counts[0])),
+                "\n## Source-referenced fit\n", markdown_table(fits, list(fits[0]))]
+        for observed, (rows, _, _) in tables.items():
+            paper = {r[0]: r for r in PAPER_TABLE}
+            merged = [{"method": r["method"], "ours all mean": r["all mean"], "paper all mean": paper.get(r["method"],
+                       (None,) * 5)[1], "ours P95": r["P95"], "paper P95": paper.get(r["method"], (None,) * 5)[2],
+                       "ours displaced": r["displaced"], "paper displaced": paper.get(r["method"], (None,) * 5)[3],
+                       "ours calls": r["calls"], "paper calls": paper.get(r["method"], (None,) * 5)[4],
+                       "precision": r["precision"], "recall": r["recall"]} for r in rows]
+            text += [f"\n## Held-out source error after peak retrieval (observed peak: {observed})\n",
+                     markdown_table(merged, list(merged[0]))]
+        (out_dir / "paper_vs_ours.md").write_text("\n".join(text))
+
+
+def physics_label(cfg: StudyConfig) -> str:
+    label = cfg.physics if cfg.physics == "mean_field" else f"{cfg.physics} ({cfg.obstacle_mode})"
+    target = cfg.flow.get("_target_", "BuiltinFlow").rsplit(".", 1)[-1]
+    return label + ("" if target == "BuiltinFlow" else f", {target.removesuffix('Flow')} flow")
+
+
+def flatten(record: dict) -> dict:
+    out = {k: record[k] for k in ("id", "inlet", "physics", "obstacle_mode", "seed", "position_hash", "peak_ppm")}
+    out |= {"source_x": record["source"][0], "source_y": record["source"][1]}
+    for name, p in record["peaks"].items():
+        out |= {f"{name}_x": p[0], f"{name}_y": p[1]}
+    for name, u in record["flow"].items():
+        out |= {f"flow_{name}_u": u[0], f"flow_{name}_v": u[1]}
+    return out

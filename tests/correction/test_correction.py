@@ -1,0 +1,155 @@
+import json
+
+import numpy as np
+import pytest
+
+from smelldiff.correction.analysis import (
+    fit_threshold_gate,
+    forward_match,
+    gate_decision,
+    method_rows,
+    ray_distance,
+    study_arrays,
+)
+from smelldiff.correction.study import generate_study, load_records, source_positions, study_config
+from smelldiff.world.room import load_room
+
+SMALL = dict(inlets=[0.5, 1.0], spacing=2.0, averaging={"duration": 90.0, "spin_up": 30.0, "sample_every": 1.0},
+             sweep={"speed": 1.0, "sample_rate": 2.0, "spin_up": 20.0, "sensor": "pid"}, lane_spacing=1.0)
+
+
+@pytest.fixture(scope="module")
+def small_study(tmp_path_factory):
+    cfg = study_config(**SMALL)
+    folder = tmp_path_factory.mktemp("study")
+    return cfg, folder, generate_study(cfg, folder, workers=1, progress=False)
+
+
+def test_positions_keep_clear_of_obstacles_and_walls():
+    cfg = study_config()
+    pts = source_positions(cfg)
+    room = load_room(cfg.world)
+    assert len(pts) > 150 and np.all(pts[:, 2] == cfg.z)
+    for lo, hi in room.boxes(planar=True):
+        assert not np.any(np.all((pts[:, :2] > lo - cfg.margin + 1e-9) & (pts[:, :2] < hi + cfg.margin - 1e-9), axis=1))
+    assert pts[:, :2].min() >= cfg.margin and np.all(pts[:, :2] <= np.asarray(room.size[:2]) - cfg.margin)
+
+
+def test_resuming_an_interrupted_study_gives_identical_records(small_study, tmp_path):
+    cfg, folder, records = small_study
+    assert len(records) == 2 * len(source_positions(cfg))
+    part = tmp_path / "part"
+    (part / "records").mkdir(parents=True)
+    (part / "study.json").write_text((folder / "study.json").read_text())
+    for r in records[: len(records) // 2]:  # half done, one write cut off mid-way
+        (part / "records" / f"{r['id']}.json").write_text((folder / "records" / f"{r['id']}.json").read_text())
+    (part / "records" / f"{records[-1]['id']}.tmp").write_text('{"schema": "smell')
+    again = generate_study(cfg, part, workers=2, progress=False)
+    assert json.dumps(again, sort_keys=True) == json.dumps(records, sort_keys=True)
+    assert not list((part / "records").glob("*.tmp"))
+    with pytest.raises(ValueError, match="another configuration"):
+        generate_study(study_config(**(SMALL | {"spacing": 2.5})), part, progress=False)
+    (part / "records" / f"{records[0]['id']}.json").write_text("{broken")
+    with pytest.raises(ValueError, match="is damaged"):
+        load_records(part)
+
+
+def test_split_keeps_every_position_on_one_side(small_study):
+    cfg, _, records = small_study
+    room = load_room(cfg.world)
+    s = study_arrays(records + records[:3], "sweep_smoothed", room.boxes(planar=True), room.size[:2])
+    assert s.n_duplicates == 3 and len(s.ids) == len(records)
+    train = {tuple(p) for p in s.source[s.train]}
+    evaluation = {tuple(p) for p in s.source[~s.train]}
+    assert train and evaluation and train.isdisjoint(evaluation)
+
+
+def test_gate_threshold_search_and_decision():
+    ell = np.array([0.2, 0.6, 0.9, 3.0, np.inf, 0.4])
+    speed = np.array([0.8, 0.7, 0.1, 0.9, 0.9, 0.05])
+    truth = np.array([True, True, False, False, False, False])
+    gate = fit_threshold_gate(ell, speed, truth)
+    assert gate["train_f1"] == pytest.approx(1.0)
+    assert gate["l_max"] == 0.75 and gate["u_min"] == pytest.approx(0.1)  # first perfect cell of the grid
+    np.testing.assert_array_equal(gate_decision(ell, speed, gate), truth)
+
+
+def test_forward_matching_averages_equidistant_sources_in_any_order():
+    lib_peaks = np.array([[1.0, 1.0], [3.0, 1.0], [2.0, 2.5], [2.0, 1.0]])
+    lib_sources = np.array([[0.0, 0.0], [4.0, 0.0], [9.0, 9.0], [5.0, 5.0]])
+    lib_inlets = np.array([1.0, 1.0, 1.0, 0.5])
+    query = np.array([[2.0, 1.0]])  # equidistant (1 m) from the first two; the third is farther
+    est, ties = forward_match(query, np.array([1.0]), lib_peaks, lib_sources, lib_inlets)
+    np.testing.assert_allclose(est, [[2.0, 0.0]])
+    assert ties.tolist() == [2]
+    perm = [1, 3, 0, 2]
+    est2, _ = forward_match(query, np.array([1.0]), lib_peaks[perm], lib_sources[perm], lib_inlets[perm])
+    np.testing.assert_array_equal(est, est2)
+    same_inlet, _ = forward_match(query, np.array([0.5]), lib_peaks, lib_sources, lib_inlets)
+    np.testing.assert_allclose(same_inlet, [[5.0, 5.0]])  # only the library case at the same inlet
+
+
+def test_ray_distance_is_exact_against_the_obstacle():
+    boxes = load_room("reference_room").boxes(planar=True)
+    d = ray_distance(np.array([[2.0, 3.0], [2.0, 3.0], [2.0, 1.0], [2.0, 3.0]]),
+                     np.array([[1.0, 0.0], [-1.0, 0.0], [1.0, 0.0], [0.0, 0.0]]), boxes)
+    assert d[0] == pytest.approx(2.0) and np.isinf(d[1:]).all()
+
+
+def test_methods_table_on_the_small_study(small_study):
+    cfg, _, records = small_study
+    room = load_room(cfg.world)
+    s = study_arrays(records, "field_smoothed", room.boxes(planar=True), room.size[:2])
+    if s.displaced[s.train].sum() < 2 or (~s.displaced[s.train]).sum() < 2:
+        raise AssertionError("the small study lost its displaced training cases")
+    rows, details = method_rows(s)
+    by = {r["method"]: r for r in rows}
+    n_eval = int((~s.train).sum())
+    assert by["peak alone"]["calls"] == f"0/{n_eval}" and by["matching everywhere"]["calls"] == f"{n_eval}/{n_eval}"
+    assert by["peak alone"]["improved"] == 0 and by["peak alone"]["degraded"] == 0
+    base = np.linalg.norm(s.peak[~s.train] - s.source[~s.train], axis=1)
+    assert by["peak alone"]["all mean"] == pytest.approx(base.mean())
+    assert by["oracle gate (true displacement)"]["recall"] in (None, 1.0)
+
+
+def test_correction_model_gates_matches_and_round_trips(tmp_path):
+    from smelldiff.correction.model import CorrectionModel, CorrectionModelError
+    from smelldiff.flow.backends import UniformFlow
+
+    room = load_room("reference_room")
+    flow = UniformFlow((1.0, 0.0)).solve(room)
+    model = CorrectionModel(room.name, room.content_hash(), "ethanol", "sweep_smoothed", 1.0, 0.35,
+                            [1.0, 1.0, 0.5], [[3.5, 3.0], [3.5, 3.0], [7.0, 1.0]], [[2.0, 3.0], [2.4, 3.2], [6.0, 1.0]])
+    near = model.correct([3.4, 3.0], 1.0, flow, room.boxes(planar=True))  # 0.6 m upstream of the obstacle face
+    assert near["fires"] and near["l_p"] == pytest.approx(0.6, abs=1e-9) and near["ties"] == 2
+    np.testing.assert_allclose(near["corrected"], [2.2, 3.1])  # the two equidistant library sources averaged
+    far = model.correct([1.0, 1.0], 1.0, flow, room.boxes(planar=True))  # the ray misses the obstacle
+    assert not far["fires"] and far["corrected"] == [1.0, 1.0] and far["l_p"] is None
+    with pytest.raises(CorrectionModelError, match="no case at inlet 0.1"):
+        model.correct([3.4, 3.0], 0.1, flow, room.boxes(planar=True))
+    again = CorrectionModel.load(model.save(tmp_path / "m.json"))
+    assert again == model
+    (tmp_path / "bad.json").write_text('{"schema": "smelldiff.correction_model", "version": 1}')
+    with pytest.raises(CorrectionModelError, match="lacks"):
+        CorrectionModel.load(tmp_path / "bad.json")
+
+
+def test_graph_keeps_the_raw_estimate_and_the_gate_beside_the_corrected_goal(tmp_path):
+    from smelldiff.graph.encoders import MiniLMEncoder
+    from smelldiff.graph.grounding import Grounder
+    from smelldiff.graph.olfactory_graph import OlfactoryGraph, load_graph
+    from smelldiff.mapping.estimators import SourceEstimate
+    from smelldiff.mapping.zones import Zone
+
+    room = load_room("reference_room")
+    zones = {"chlorine": [Zone("chlorine", 0, np.array([[30, 34], [30, 35]]), 0.02, 5.0, np.array([3.4, 3.0]), 3.0,
+                               1.5)]}
+    est = {"chlorine": SourceEstimate("chlorine", "smoothed_peak", np.array([3.4, 3.0]), 0)}
+    gate = {"raw": [3.4, 3.0], "corrected": [2.2, 3.1], "fires": True, "l_p": 0.6, "u_p": 1.0, "l_max": 1.0,
+            "u_min": 0.35, "inlet": 1.0, "ties": 2}
+    encoder = MiniLMEncoder()
+    graph = OlfactoryGraph.build(room, zones, est, encoder, {}, {"chlorine": gate})
+    loaded = load_graph(graph.save(tmp_path / "g.json"))
+    src = loaded.zones[0].source
+    assert src.estimate == [2.2, 3.1] and src.raw == [3.4, 3.0] and src.corrected and src.gate["l_p"] == 0.6
+    assert loaded.query("the swimming-pool smell", Grounder(encoder))["goal"] == [2.2, 3.1]

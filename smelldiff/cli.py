@@ -71,7 +71,10 @@ def _encoder(args: argparse.Namespace):
 def _grounder(args: argparse.Namespace):
     from smelldiff.graph.grounding import Grounder, grounding_config
 
-    return Grounder(_encoder(args), grounding_config(args.grounding))
+    config = grounding_config(args.grounding)
+    if args.encoder is None:
+        args.encoder = config.encoder
+    return Grounder(_encoder(args), config)
 
 
 def _query(args: argparse.Namespace) -> int:
@@ -125,7 +128,7 @@ def build_parser() -> argparse.ArgumentParser:
     query = sub.add_parser("query", help="ground a request to a zone of an olfactory graph")
     query.add_argument("graph", help="olfactory graph JSON")
     query.add_argument("text", help="the request, e.g. 'the swimming-pool smell'")
-    query.add_argument("--encoder", choices=["minilm", "mpnet", "clip"], default=None,
+    query.add_argument("--encoder", default=None,
                        help="default: the graph's encoder")
     query.add_argument("--clip-checkpoint", default=None, help="local open_clip checkpoint (clip encoder)")
     query.add_argument("--grounding", default="default", help="grounding config in conf/grounding (default, paper)")
@@ -133,7 +136,7 @@ def build_parser() -> argparse.ArgumentParser:
     query.set_defaults(func=_query)
     ground = sub.add_parser("ground", help="rank the gas catalogue (plus air) for one or more requests")
     ground.add_argument("queries", nargs="+")
-    ground.add_argument("--encoder", choices=["minilm", "mpnet", "clip"], default="minilm")
+    ground.add_argument("--encoder", default=None, help="conf/encoder/ name; default: conf/grounding/default.yaml")
     ground.add_argument("--clip-checkpoint", default=None, help="local open_clip checkpoint (clip encoder)")
     ground.add_argument("--grounding", default="default", help="grounding config in conf/grounding (default, paper)")
     ground.add_argument("--json", action="store_true")

@@ -177,11 +177,29 @@ class CLIPEncoder(TextEncoder):
             return self.model.encode_text(self.tokenizer(texts)).float().numpy()
 
 
-ENCODERS = {"minilm": MiniLMEncoder, "mpnet": MPNetEncoder, "clip": CLIPEncoder}
+def encoder_names() -> list[str]:
+    """The encoders of conf/encoder/."""
+    from smelldiff.world.room import world_dir
+
+    return sorted(p.stem for p in (world_dir().parent / "encoder").glob("*.yaml"))
 
 
 def build_encoder(name: str, **kwargs) -> TextEncoder:
-    """The encoder called ``name`` (a key of ``ENCODERS``; kwargs go to its constructor)."""
-    if name not in ENCODERS:
-        raise EncoderError(f"unknown encoder {name!r}; choose one of {sorted(ENCODERS)}")
-    return ENCODERS[name](**kwargs)
+    """The encoder of conf/encoder/<name>.yaml, instantiated from its ``_target_`` (kwargs override
+    its settings)."""
+    import hydra
+    import yaml
+
+    from smelldiff.world.room import world_dir
+
+    if name not in encoder_names():
+        raise EncoderError(f"unknown encoder {name!r}; choose one of {encoder_names()}")
+    cfg = yaml.safe_load((world_dir().parent / "encoder" / f"{name}.yaml").read_text())
+    unknown = set(kwargs) - set(cfg) - {"allow_random_weights", "device"}
+    if unknown:
+        raise EncoderError(f"encoder {name!r} has no settings {sorted(unknown)}; it takes "
+                           f"{sorted(set(cfg) - {'_target_'})}")
+    try:
+        return hydra.utils.instantiate(cfg | kwargs)
+    except hydra.errors.InstantiationException as err:
+        raise (err.__cause__ if isinstance(err.__cause__, EncoderError) else err) from None

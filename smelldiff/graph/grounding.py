@@ -127,7 +127,7 @@ def named_gases(text: str, fuzzy: bool = True) -> list[str]:
 class GroundingConfig:
     """How requests are scored and accepted (conf/grounding/; defaults chosen on the development split).
 
-    encoder: the default encoder's name (smelldiff.graph.encoders.ENCODERS);
+    encoder: the default encoder's name (conf/encoder/);
     representation: bare | enriched | ensemble; aggregate: max | mean over a candidate's texts;
     correction: none | nnn (the paper's 12 reference probes) | nnn_bank (the probe bank) | qbnorm;
     nnn_k, nnn_alpha: NNN's top-k and weight; qb_beta: inverse temperature of qbnorm;

@@ -3,6 +3,12 @@
 # Trained on procedural_large (1,000 layouts of another seed than procedural_paper, whose validation
 # layouts the held-out suite uses). Batches of 16 layouts x 16 trajectories (the map encoder runs
 # once per layout). Resume an interrupted run with ckpt_path=<run>/checkpoints/last.ckpt.
+# The release was trained in two legs: 10 epochs (one cosine cycle, 10,540 steps), then resumed
+# from that run's last.ckpt with trainer.max_epochs=20: the cosine schedule is recomputed for 20
+# epochs, so the second leg is a warm restart at half the peak rate decaying to zero at step
+# 21,080 (SGDR-style). Reproduce: python train.py experiment=v4 hydra.run.dir=outputs/train/v4, then
+# python train.py experiment=v4 hydra.run.dir=outputs/train/v4 trainer.max_epochs=20
+#   ckpt_path=outputs/train/v4/checkpoints/last.ckpt
 defaults:
   - override /model: v4
   - override /data: procedural_large

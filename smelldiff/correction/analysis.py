@@ -142,6 +142,42 @@ def forward_match(peaks: np.ndarray, inlets: np.ndarray, lib_peaks: np.ndarray, 
     return est, ties
 
 
+def displacement_transfer(peaks: np.ndarray, inlets: np.ndarray, lib_peaks: np.ndarray, lib_sources: np.ndarray,
+                          lib_inlets: np.ndarray, k: int, exclude: np.ndarray | None = None) -> np.ndarray:
+    """Ours: move each peak back by the mean displacement (peak - source) of the k library cases at
+    the same inlet whose peaks are nearest, so the estimate is not snapped to a library source.
+    ``exclude``: (N, L) library cases a query may not use (its own position, for leave-one-out)."""
+    est = peaks.astype(float).copy()
+    shift = lib_peaks - lib_sources
+    for i, (p, v) in enumerate(zip(peaks, inlets, strict=True)):
+        ok = lib_inlets == v
+        if exclude is not None:
+            ok &= ~exclude[i]
+        idx = np.flatnonzero(ok)
+        if not len(idx):
+            continue
+        dist = np.linalg.norm(lib_peaks[idx] - p, axis=1)
+        near = idx[np.lexsort((idx, dist))[:k]]  # nearest first, ties by library order
+        est[i] = p - shift[near].mean(axis=0)
+    return est
+
+
+def choose_transfer_k(s: StudyArrays, ks=(1, 2, 3, 5, 8)) -> dict:
+    """k of :func:`displacement_transfer` with the lowest leave-one-position-out error on the
+    displaced training cases (each case may not use library cases at its own position)."""
+    tr = np.flatnonzero(s.train)
+    disp = tr[s.displaced[tr]]
+    if not len(disp):
+        return {"k": ks[0], "loo_error": None}
+    same = np.all(s.source[disp][:, None, :] == s.source[tr][None, :, :], axis=2)
+    errors = {}
+    for k in ks:
+        est = displacement_transfer(s.peak[disp], s.inlet[disp], s.peak[tr], s.source[tr], s.inlet[tr], k, same)
+        errors[k] = float(np.linalg.norm(est - s.source[disp], axis=1).mean())
+    best = min(ks, key=lambda k: (errors[k], k))
+    return {"k": best, "loo_error": errors[best], "loo_errors": errors}
+
+
 def peak_features(s: StudyArrays) -> np.ndarray:
     """(N, F) peak-local inputs of the learned gate (no source information): ray distance along
     the flow (capped at 8 m), flow speed, distance to the nearest obstacle face, distance to the
@@ -197,16 +233,21 @@ def method_rows(s: StudyArrays) -> tuple[list[dict], dict]:
     feats = peak_features(s)
     learned = fit_learned_gate(feats[tr], s.displaced[tr])
     matched, ties = forward_match(s.peak[ev], s.inlet[ev], s.peak[tr], s.source[tr], s.inlet[tr])
+    transfer_k = choose_transfer_k(s)
+    moved = displacement_transfer(s.peak[ev], s.inlet[ev], s.peak[tr], s.source[tr], s.inlet[tr], transfer_k["k"])
     decisions = {"peak alone": np.zeros(ev.sum(), dtype=bool), "matching everywhere": np.ones(ev.sum(), dtype=bool),
                  "ported gate": gate_decision(ell_p[ev], u_p[ev], ported),
                  "calibrated gate": gate_decision(ell_p[ev], u_p[ev], calibrated),
                  "learned gate (ours)": learned["model"].predict_proba(feats[ev])[:, 1] >= learned["threshold"],
                  "oracle gate (true displacement)": s.displaced[ev]}
+    decisions["learned gate + displacement transfer (ours)"] = decisions["learned gate (ours)"]
+    decisions["oracle gate + displacement transfer"] = decisions["oracle gate (true displacement)"]
     base = np.linalg.norm(s.peak[ev] - s.source[ev], axis=1)
     disp = s.displaced[ev]
-    rows = []
+    rows, estimates = [], {}
     for name, call in decisions.items():
-        est = np.where(call[:, None], matched, s.peak[ev])
+        est = np.where(call[:, None], moved if "transfer" in name else matched, s.peak[ev])
+        estimates[name] = est
         err = np.linalg.norm(est - s.source[ev], axis=1)
         tp = int(np.sum(call & disp))
         rows.append({"method": name, "all mean": float(err.mean()), "P95": float(np.percentile(err, 95)),
@@ -217,10 +258,9 @@ def method_rows(s: StudyArrays) -> tuple[list[dict], dict]:
                      "recall": tp / disp.sum() if disp.sum() else None,
                      "improved": int(np.sum(err < base - CHANGE_M)), "degraded": int(np.sum(err > base + CHANGE_M)),
                      "non-displaced degraded": int(np.sum((err > base + CHANGE_M) & ~disp))})
-    details = {"calibrated": calibrated, "ported": ported,
+    details = {"calibrated": calibrated, "ported": ported, "transfer": transfer_k,
                "learned": {k: v for k, v in learned.items() if k != "model"}, "tied_queries": int(np.sum(ties > 1)),
-               "errors": {name: np.linalg.norm(np.where(call[:, None], matched, s.peak[ev]) - s.source[ev], axis=1)
-                          for name, call in decisions.items()}}
+               "errors": {name: np.linalg.norm(est - s.source[ev], axis=1) for name, est in estimates.items()}}
     return rows, details
 
 

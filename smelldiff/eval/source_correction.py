@@ -29,6 +29,7 @@ PAPER_COUNTS = {0.1: "0/40", 0.5: "0/192", 1.0: "28/192"}
 PAPER_TABLE = [("peak alone", 0.205, 0.377, 1.468, "0/204"), ("matching everywhere", 0.356, 0.919, 0.517, "204/204"),
                ("ported gate", 0.222, 0.826, 1.468, "11/204"), ("calibrated gate", 0.180, 0.353, 0.592, "14/204")]
 OBSERVED = ("sweep_smoothed", "sweep_raw", "field_smoothed", "field_raw")
+OURS = "learned gate + displacement transfer (ours)"
 
 
 @dataclass
@@ -121,7 +122,7 @@ class SourceCorrectionSuite:
     def figures(plt, out_dir: Path, observed: str, details: dict, s) -> None:
         errs = details["errors"]
         fig, ax = plt.subplots(1, 3, figsize=(15, 4.2))
-        for name in ("peak alone", "matching everywhere", "calibrated gate", "learned gate (ours)"):
+        for name in ("peak alone", "matching everywhere", "calibrated gate", "learned gate (ours)", OURS):
             e = np.sort(errs[name])
             ax[0].step(e, np.arange(1, len(e) + 1) / len(e), where="post", label=name)
         ax[0].set(xlabel="source error (m)", ylabel="fraction of evaluation cases", title=f"error CDF ({observed})")
@@ -130,7 +131,7 @@ class SourceCorrectionSuite:
         disp = np.flatnonzero(s.displaced[ev])
         order = disp[np.lexsort((s.source[ev][disp, 1], s.source[ev][disp, 0]))]
         x = np.arange(len(order))
-        for k, name in enumerate(("peak alone", "calibrated gate", "learned gate (ours)")):
+        for k, name in enumerate(("peak alone", "calibrated gate", OURS)):
             ax[1].bar(x + 0.27 * (k - 1), errs[name][order], width=0.27, label=name)
         ax[1].set(xlabel="displaced evaluation case (by source x, y)", ylabel="error (m)",
                   title="every displaced case, before and after")
@@ -168,8 +169,25 @@ class SourceCorrectionSuite:
                        "ours calls": r["calls"], "paper calls": paper.get(r["method"], (None,) * 5)[4],
                        "precision": r["precision"], "recall": r["recall"]} for r in rows]
             text += [f"\n## Held-out source error after peak retrieval (observed peak: {observed})\n",
-                     markdown_table(merged, list(merged[0]))]
+                     markdown_table(merged, list(merged[0])), "\n" + targets(rows) + "\n"]
         (out_dir / "paper_vs_ours.md").write_text("\n".join(text))
+
+
+def targets(rows: list[dict]) -> str:
+    """Our best row against the issue's targets (precision >= 0.8 at recall >= 0.9, displaced error
+    cut >= 70 %, all-case cut >= 25 %, <= 3 % of non-displaced cases degraded by > 0.05 m)."""
+    by = {r["method"]: r for r in rows}
+    base, ours = by["peak alone"], by[OURS]
+    n_eval = int(base["calls"].split("/")[1])
+    non_disp = n_eval - int(by["oracle gate (true displacement)"]["calls"].split("/")[0])
+    disp_cut = 100 * (1 - ours["displaced"] / base["displaced"]) if base["displaced"] else float("nan")
+    all_cut = 100 * (1 - ours["all mean"] / base["all mean"])
+    degraded = 100 * ours["non-displaced degraded"] / max(non_disp, 1)
+    precision = float("nan") if ours["precision"] is None else ours["precision"]
+    return (f"Ours ({OURS}) against the targets: precision {precision:.2f} at recall {ours['recall']:.2f} "
+            f"(target >= 0.8 at >= 0.9); displaced-case error cut {disp_cut:.0f} % (target >= 70 %); all-case "
+            f"mean error cut {all_cut:.0f} % (target >= 25 %); non-displaced cases degraded by more than 0.05 m: "
+            f"{ours['non-displaced degraded']}/{non_disp} = {degraded:.1f} % (target <= 3 %).")
 
 
 def physics_label(cfg: StudyConfig) -> str:

@@ -153,3 +153,19 @@ def test_graph_keeps_the_raw_estimate_and_the_gate_beside_the_corrected_goal(tmp
     src = loaded.zones[0].source
     assert src.estimate == [2.2, 3.1] and src.raw == [3.4, 3.0] and src.corrected and src.gate["l_p"] == 0.6
     assert loaded.query("the swimming-pool smell", Grounder(encoder))["goal"] == [2.2, 3.1]
+
+
+def test_displacement_transfer_moves_the_peak_by_the_neighbours_shift():
+    from smelldiff.correction.analysis import displacement_transfer
+
+    lib_peaks = np.array([[3.0, 3.0], [3.2, 3.0], [8.0, 1.0]])
+    lib_sources = np.array([[2.0, 3.0], [2.4, 3.0], [8.0, 1.0]])  # shifts (1, 0), (0.8, 0), (0, 0)
+    inlets = np.array([1.0, 1.0, 1.0])
+    q = np.array([[3.1, 2.9]])
+    one = displacement_transfer(q, np.array([1.0]), lib_peaks, lib_sources, inlets, k=1)
+    np.testing.assert_allclose(one, [[2.1, 2.9]])  # nearest is the first (a tie, broken by library order)
+    two = displacement_transfer(q, np.array([1.0]), lib_peaks, lib_sources, inlets, k=2)
+    np.testing.assert_allclose(two, [[2.2, 2.9]])  # not snapped to any library source
+    barred = displacement_transfer(q, np.array([1.0]), lib_peaks, lib_sources, inlets, k=1,
+                                   exclude=np.array([[True, False, False]]))
+    np.testing.assert_allclose(barred, [[2.3, 2.9]])

@@ -108,6 +108,7 @@ class DiffusionHeldOutSuite:
     best_of: int = 10
     best_of_guidance: str = "paper"
     map_ablation: bool = True
+    ddim_steps: list = field(default_factory=list)  # extra rows: DDIM with these step counts (best_of_guidance)
     requests: int = 100
     seed: int = 0
 
@@ -150,16 +151,28 @@ class DiffusionHeldOutSuite:
                         (raw,), _ = diff.propose(q.withheld(), q.start, q.goal, None)
                         stats.append(raw_route_stats(q.maps, raw, q.expert))
                     record("one proposal, map withheld", model, name, 1, stats)
-            diff = DiffusionPlanner(model=model, samples=self.best_of, guidance=self.guidance[self.best_of_guidance],
-                                    seed=self.seed)
-            stats, any_valid, ms = [], [], []
-            for q in requests:
-                proposals, t = diff.propose(q.maps, q.start, q.goal, q.concentration)
-                best, sel = diff.select(proposals, q.maps, PathEvaluator(q.maps, q.concentration))
-                stats.append(raw_route_stats(q.maps, proposals[best], q.expert))
-                any_valid.append(sel["raw_valid_proposals"] > 0)
-                ms.append(t)
-            record(f"best of {self.best_of}", model, self.best_of_guidance, self.best_of, stats, any_valid, ms)
+            for steps in [None, *self.ddim_steps]:
+                sampler = "" if steps is None else f", DDIM-{steps}"
+                if steps is not None:
+                    diff = DiffusionPlanner(model=model, samples=1, guidance=self.guidance[self.best_of_guidance],
+                                            seed=self.seed, ddim_steps=steps)
+                    stats, ms = [], []
+                    for q in requests:
+                        (raw,), t = diff.propose(q.maps, q.start, q.goal, q.concentration)
+                        stats.append(raw_route_stats(q.maps, raw, q.expert))
+                        ms.append(t)
+                    record(f"one proposal{sampler}", model, self.best_of_guidance, 1, stats, ms=ms)
+                diff = DiffusionPlanner(model=model, samples=self.best_of, seed=self.seed, ddim_steps=steps,
+                                        guidance=self.guidance[self.best_of_guidance])
+                stats, any_valid, ms = [], [], []
+                for q in requests:
+                    proposals, t = diff.propose(q.maps, q.start, q.goal, q.concentration)
+                    best, sel = diff.select(proposals, q.maps, PathEvaluator(q.maps, q.concentration))
+                    stats.append(raw_route_stats(q.maps, proposals[best], q.expert))
+                    any_valid.append(sel["raw_valid_proposals"] > 0)
+                    ms.append(t)
+                record(f"best of {self.best_of}{sampler}", model, self.best_of_guidance, self.best_of, stats,
+                       any_valid, ms)
         write_table(out_dir, rows, list(rows[0]), f"{len(requests)} requests from the validation layouts of "
                     f"{Path(self.data['out_dir']).name}: raw proposals against the straight line and the expert; "
                     "repair workload and validity of the deployed route.", "tab:heldout")

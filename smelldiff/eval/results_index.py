@@ -9,6 +9,8 @@ from pathlib import Path
 
 SUITES = {
     "source_estimation": ("Table \"Source-estimation error\"", "python eval.py suite=source_estimation"),
+    "source_correction": ("Table \"Held-out source error after peak retrieval\", displaced counts, the fit",
+                          "python eval.py suite=source_correction"),
     "language": ("Table \"Language evaluation\"", "python eval.py suite=language"),
     "planner_comparison": ("Table \"Controlled planner comparison\"", "python eval.py suite=planner_comparison"),
     "guidance_ablation": ("Table \"Guidance ablation\"", "python eval.py suite=guidance_ablation"),

@@ -12,5 +12,6 @@ models: [v1, v3, v4]
 best_of: 10
 best_of_guidance: segments_tight
 map_ablation: true
+ddim_steps: [8, 16]        # extra rows: DDIM samplers with best_of_guidance (latency lever)
 requests: 100
 seed: ${seed}

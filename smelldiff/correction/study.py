@@ -228,9 +228,9 @@ def generate_study(config: StudyConfig, out_dir: str | Path, workers: int = 1, p
     if jobs:
         from tqdm import tqdm
 
+        _init(config)  # solves (and caches) each inlet's flow once, before any worker starts
         bar = tqdm(total=len(jobs), desc=f"study {config.world} ({config.physics})", disable=not progress)
         if workers <= 1:
-            _init(config)
             for job in jobs:
                 _run_one(job)
                 bar.update()

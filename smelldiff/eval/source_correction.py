@@ -36,6 +36,8 @@ OURS = "learned gate + displacement transfer (ours)"
 class SourceCorrectionSuite:
     study: StudyConfig | None = None  # conf/study/ (default: reference_room)
     variants: list[dict] = field(default_factory=list)  # physics variants (StudyConfig overrides)
+    rooms: list[str] = field(default_factory=list)  # additional rooms (one-sided Fisher test against the main one)
+    rooms_spacing: float = 1.0  # m, lattice of the additional rooms
     primary: str = "sweep_smoothed"  # the observed peak of the main table (what the robot measures)
     study_dir: str = "data/studies"
     workers: int = 2
@@ -87,6 +89,11 @@ class SourceCorrectionSuite:
             model.save(out_dir / "correction_model.json")
             if self.release:
                 model.save(released_model_path(cfg.world))
+        rooms = self.rooms_table(records, cfg, boxes, size)
+        if rooms:
+            write_table(out_dir, rooms, list(rooms[0]), "Displaced configurations in the additional rooms against "
+                        "the main room (one-sided Fisher exact test, H1: the main room displaces more).",
+                        "tab:rooms", name="rooms")
         physics = self.physics_table(boxes, size, records, cfg)
         write_table(out_dir, physics, list(physics[0]), "Displaced configurations under other physics (same "
                     "positions and inlets).", "tab:physics", name="physics")
@@ -102,6 +109,29 @@ class SourceCorrectionSuite:
         tr = s.train
         return CorrectionModel(cfg.world, room.content_hash(), cfg.gas, self.primary, gate["l_max"], gate["u_min"],
                                s.inlet[tr].tolist(), s.peak[tr].tolist(), s.source[tr].tolist())
+
+    def rooms_table(self, main_records: list[dict], main_cfg: StudyConfig, boxes, size) -> list[dict]:
+        from scipy.stats import fisher_exact
+
+        if not self.rooms:
+            return []
+        studies = []
+        for world in self.rooms:
+            cfg, records, _ = self._run_study({"world": world, "spacing": self.rooms_spacing})
+            room = load_room(world)
+            studies.append((world, records, room.boxes(planar=True), np.asarray(room.size[:2])))
+        out = []
+        for observed in OBSERVED:
+            main = study_arrays(main_records, observed, boxes, size)
+            a, n = int(main.displaced.sum()), len(main.ids)
+            rows = {w: study_arrays(r, observed, b, sz) for w, r, b, sz in studies}
+            b = sum(int(s.displaced.sum()) for s in rows.values())
+            m = sum(len(s.ids) for s in rows.values())
+            p = fisher_exact([[a, n - a], [b, m - b]], alternative="greater").pvalue
+            out.append({"observed peak": observed, main_cfg.world: f"{a}/{n}",
+                        **{w: f"{int(s.displaced.sum())}/{len(s.ids)}" for w, s in rows.items()},
+                        "additional rooms": f"{b}/{m}", "Fisher p (one-sided)": float(p)})
+        return out
 
     def physics_table(self, boxes, size, main_records: list[dict], main_cfg: StudyConfig) -> list[dict]:
         runs = [(physics_label(main_cfg), main_records)]

@@ -11,6 +11,9 @@ study:
 variants:                 # the physics table: same positions and inlets
   - {obstacle_mode: slide}
   - {physics: mean_field}
+  - {flow: {_target_: smelldiff.flow.backends.OpenFOAMFlow}}   # the paper's kind of CFD (simpleFoam)
+rooms: [study_twin_blocks, study_cross_flow, study_offset_vents]   # paper: three more solved rooms
+rooms_spacing: 1.0        # m, a coarser lattice there
 primary: sweep_smoothed   # observed peak of the main table: the sweep map's smoothed peak
 study_dir: ${paths.data_dir}/studies
 workers: 2

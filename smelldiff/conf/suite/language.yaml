@@ -19,4 +19,4 @@ sweep: {speed: 0.5, sample_rate: 2.0, spin_up: 60.0, sensor: pid}
 filament: {dt: 0.05}
 integrated: true
 seed: ${seed}
-latency_budget_ms: 50.0
+max_parameters_m: 50.0    # default-eligible encoders: the 50 ms-per-request budget (MiniLM 22.7 M: 14 ms; MPNet 109.5 M: 80-100 ms)

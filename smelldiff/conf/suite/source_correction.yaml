@@ -13,7 +13,7 @@ variants:                 # the physics table: same positions and inlets
   - {physics: mean_field}
   - {flow: {_target_: smelldiff.flow.backends.OpenFOAMFlow}}   # the paper's kind of CFD (simpleFoam)
 rooms: [study_twin_blocks, study_cross_flow, study_offset_vents]   # paper: three more solved rooms
-rooms_spacing: 1.0        # m, a coarser lattice there
+rooms_spacing: 1.5        # m, a coarser lattice there
 primary: sweep_smoothed   # observed peak of the main table: the sweep map's smoothed peak
 study_dir: ${paths.data_dir}/studies
 workers: 2

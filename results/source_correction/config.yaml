@@ -1,0 +1,48 @@
+paths:
+  data_dir: data
+  output_dir: outputs
+  results_dir: results
+suite:
+  study:
+    _target_: smelldiff.correction.study.StudyConfig
+    world: reference_room
+    inlets:
+    - 0.1
+    - 0.5
+    - 1.0
+    spacing: 0.5
+    margin: 0.3
+    z: 0.5
+    gas: ethanol
+    physics: filament
+    obstacle_mode: gaden
+    dt: 0.05
+    averaging:
+      duration: 180.0
+      spin_up: 60.0
+      sample_every: 1.0
+    sweep:
+      speed: 0.5
+      sample_rate: 2.0
+      spin_up: 60.0
+      sensor: pid
+    lane_spacing: 0.5
+    smoothing_sigma: 0.25
+    flow: {}
+    seed: 0
+  _target_: smelldiff.eval.source_correction.SourceCorrectionSuite
+  variants:
+  - physics: mean_field
+  - obstacle_mode: slide
+  rooms:
+  - study_twin_blocks
+  - study_cross_flow
+  - study_offset_vents
+  rooms_spacing: 1.5
+  primary: sweep_smoothed
+  study_dir: data/studies
+  workers: 1
+  progress: true
+  release: true
+seed: 0
+out_dir: results/source_correction

@@ -30,6 +30,9 @@ suite:
   best_of: 10
   best_of_guidance: segments_tight
   map_ablation: true
+  ddim_steps:
+  - 8
+  - 16
   requests: 100
   seed: 0
 seed: 0

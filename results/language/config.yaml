@@ -56,6 +56,6 @@ suite:
     dt: 0.05
   integrated: true
   seed: 0
-  latency_budget_ms: 50.0
+  max_parameters_m: 50.0
 seed: 0
 out_dir: results/language

@@ -100,6 +100,19 @@ def summary(label: str, model: str, guidance: str, samples: int, stats: list[dic
     return row
 
 
+def write_latency(out_dir: Path, rows: list[dict], timings: list[dict]) -> Path:
+    """``timings.md``: median sampling time per table row (kept apart from the reproducible tables)."""
+    latency = [{"proposal": r["proposal"], "model": r["model"], "guidance": r["guidance"], "samples": r["samples"],
+                "sampling ms (median)": float(np.median([float(t["sample_ms"]) for t in timings
+                                                         if (t["proposal"], t["model"], t["guidance"]) ==
+                                                         (r["proposal"], r["model"], r["guidance"])]))}
+               for r in rows if r["model"] != "-" and "withheld" not in r["proposal"]]
+    path = Path(out_dir) / "timings.md"
+    path.write_text("Sampling time per request (this machine, default threads; the benchmark measures latency "
+                    "properly)\n\n" + markdown_table(latency, list(latency[0])))
+    return path
+
+
 @dataclass
 class DiffusionHeldOutSuite:
     data: dict = field(default_factory=lambda: {"out_dir": "data/procedural_paper", "val_fraction": 0.1, "seed": 0})
@@ -178,12 +191,5 @@ class DiffusionHeldOutSuite:
                     "repair workload and validity of the deployed route.", "tab:heldout")
         write_csv(out_dir / "per_case.csv", cases)
         write_csv(out_dir / "timings.csv", timings)
-        latency = [{"model": r["model"], "guidance": r["guidance"], "samples": r["samples"],
-                    "sampling ms (median)": float(np.median([t["sample_ms"] for t in timings
-                                                             if (t["proposal"], t["model"], t["guidance"]) ==
-                                                             (r["proposal"], r["model"], r["guidance"])]))}
-                   for r in rows if r["model"] != "-" and "withheld" not in r["proposal"]]
-        (out_dir / "timings.md").write_text("Sampling time per request (this machine, default threads; the "
-                                            "benchmark measures latency properly)\n\n"
-                                            + markdown_table(latency, list(latency[0])))
+        write_latency(out_dir, rows, timings)
         return {"rows": rows}

@@ -11,7 +11,10 @@ ROOT = Path(__file__).resolve().parents[1]
 def test_demo_writes_world_pictures(tmp_path, capsys):
     assert main(["demo", "--out", str(tmp_path / "demo")]) == 0
     pngs = sorted(p.name for p in (tmp_path / "demo" / "worlds").glob("*.png"))
-    assert pngs == ["arena_maps.png", "planning_map_maps.png", "reference_room_maps.png"]
+    from smelldiff.world.room import committed_worlds
+
+    assert pngs == sorted(f"{w}_maps.png" for w in committed_worlds())  # every committed world pictured
+    assert {"arena_maps.png", "planning_map_maps.png", "reference_room_maps.png"} <= set(pngs)
     assert all((tmp_path / "demo" / "worlds" / p).stat().st_size > 10_000 for p in pngs)
     assert "demo report written to" in capsys.readouterr().out
     page = (tmp_path / "demo" / "index.html").read_text()

@@ -47,3 +47,14 @@ def test_config_typo_is_reported():
     with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
         with pytest.raises(Exception, match="suite"):
             compose("eval", overrides=["suite=no_such_suite"])
+
+
+def test_every_config_group_is_composed_or_read():
+    """A group nobody composes (defaults list) or reads (code) is dead configuration."""
+    texts = [p.read_text() for p in CONF.rglob("*.yaml")]
+    texts += [p.read_text() for p in (Path(__file__).resolve().parents[1] / "smelldiff").rglob("*.py")]
+    blob = "\n".join(texts)
+    for group in sorted(p.name for p in CONF.iterdir() if p.is_dir() and p.name != "hydra"):  # hydra/: CLI only
+        used = (f"/{group}@" in blob or f"- {group}:" in blob or f'"{group}"' in blob
+                or f"/ \"{group}\"" in blob or f"override /{group}" in blob)
+        assert used, f"conf/{group}/ is composed by no config and read by no code"

@@ -55,7 +55,7 @@ class ExecutionSuite:
     queries: dict = field(default_factory=dict)  # gas -> request text
     planners: dict = field(default_factory=dict)  # label -> planner (conf/planner/)
     sweep: dict = field(default_factory=dict)
-    filament: dict = field(default_factory=dict)
+    filament: object = field(default_factory=dict)  # FilamentConfig (conf/dispersion/) or its fields
     lane_spacing: float = 0.5
     follower: dict = field(default_factory=dict)
     runs: int = 10

@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from smelldiff.dispersion.domain import DispersionDomain
-from smelldiff.dispersion.filaments import FilamentConfig
+from smelldiff.dispersion.filaments import FilamentConfig, as_filament_config
 from smelldiff.dispersion.gases import gas_catalogue
 from smelldiff.eval.tables import markdown_table, write_csv, write_table
 from smelldiff.flow.backends import BuiltinFlow
@@ -60,7 +60,7 @@ def build_scene_graph(world: str, speed: float, sources: dict, encoder, seed: in
     domain = DispersionDomain.build(room, flow_field)
     path = serpentine_path(room, lane_spacing=lane_spacing)
     maps, _ = run_sweep(domain, {g: np.asarray(p, dtype=float)[None] for g, p in sources.items()}, path,
-                        SweepConfig(**(sweep or {})), FilamentConfig(**(filament or {})), seed)
+                        SweepConfig(**(sweep or {})), as_filament_config(filament), seed)
     zcfg = ZoneConfig(**(zones or {}))
     found, estimates = {}, {}
     for gas, m in maps.items():
@@ -116,7 +116,7 @@ class LanguageSuite:
     speed: float = 1.0
     sources: dict = field(default_factory=dict)
     sweep: dict = field(default_factory=dict)
-    filament: dict = field(default_factory=dict)
+    filament: FilamentConfig | dict = field(default_factory=dict)  # conf/dispersion/
     integrated: bool = True
     # Encoders above this size cannot be the default: the proxy of the 50 ms-per-request budget that
     # benchmarks/language.py measures (a timing would make the selection depend on the machine's load).

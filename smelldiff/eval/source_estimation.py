@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from smelldiff.dispersion.domain import DispersionDomain
-from smelldiff.dispersion.filaments import FilamentConfig
+from smelldiff.dispersion.filaments import FilamentConfig, as_filament_config
 from smelldiff.dispersion.mean_field import matched_diffusivity
 from smelldiff.dispersion.scene import AveragingConfig, time_averaged_plane
 from smelldiff.eval.sweep_figures import plot_sweep_maps
@@ -55,7 +55,7 @@ class SourceEstimationSuite:
                                                    "carbon_monoxide": [3.6, 3.2, 0.5]})
     reference: dict = field(default_factory=lambda: {"gas": "ethanol", "source": [3.7, 2.7, 0.5]})
     sweep: dict = field(default_factory=dict)
-    filament: dict = field(default_factory=dict)
+    filament: FilamentConfig = field(default_factory=FilamentConfig)  # conf/dispersion/
     zones: dict = field(default_factory=dict)
     lane_spacing: float = 0.5
     seed: int = 0
@@ -80,7 +80,7 @@ class SourceEstimationSuite:
         flow = self.flow.solve(room)
         speed = float(flow.meta.get("speed", float("nan")))
         domain = DispersionDomain.build(room, flow)
-        fcfg = FilamentConfig(**self.filament)
+        fcfg = as_filament_config(self.filament)
         scfg = SweepConfig(**self.sweep)
         zcfg = ZoneConfig(**self.zones)
         path = serpentine_path(room, lane_spacing=self.lane_spacing, height=0.5)

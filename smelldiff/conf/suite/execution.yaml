@@ -5,6 +5,7 @@ defaults:
   - /flow@flow: uniform
   - /planner@planners.astar: astar
   - /planner@planners.diffusion: diffusion
+  - /dispersion@filament: filament
   - _self_
 _target_: smelldiff.eval.execution.ExecutionSuite
 world: arena

@@ -4,6 +4,7 @@
 # stagnation region should displace its peak), ethanol beside the obstacle's front corner.
 defaults:
   - /flow@flow: builtin     # or: python eval.py suite=source_estimation flow@suite.flow=openfoam
+  - /dispersion@filament: filament
   - _self_
 _target_: smelldiff.eval.source_estimation.SourceEstimationSuite
 world: reference_room

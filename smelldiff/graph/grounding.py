@@ -239,9 +239,9 @@ class Grounder:
         probes = language_config()["reference_probes" if cfg.correction == "nnn" else "probe_bank"]
         sims = self._dense(self.encoder.encode(probes))  # (R, C)
         if cfg.correction == "qbnorm":
-            b = cfg.qb_beta * sims
-            top = b.max(axis=0)
-            return (top + np.log(np.exp(b - top).sum(axis=0))) / cfg.qb_beta
+            from scipy.special import logsumexp
+
+            return logsumexp(cfg.qb_beta * sims, axis=0) / cfg.qb_beta
         k = min(cfg.nnn_k, len(probes))
         return cfg.nnn_alpha * np.sort(sims, axis=0)[-k:].mean(axis=0)
 

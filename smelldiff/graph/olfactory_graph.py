@@ -93,8 +93,8 @@ class OlfactoryGraph:
             return {**{k: getattr(z, k) for k in ("id", "gas", "cells", "area", "peak", "peak_position", "mean",
                                                   "description", "embedding")},
                     "source": {"estimate": z.source.estimate, "method": z.source.method,
-                               "corrected": z.source.corrected, "provenance": z.source.provenance, "raw": z.source.raw,
-                    "gate": z.source.gate}}
+                               "corrected": z.source.corrected, "provenance": z.source.provenance,
+                               "raw": z.source.raw, "gate": z.source.gate}}
 
         return {"schema": GRAPH_SCHEMA, "version": GRAPH_VERSION, "environment": self.environment,
                 "encoder": self.encoder, "zones": [zone(z) for z in self.zones]}

@@ -16,6 +16,9 @@ suite:
     dense: true
     fuzzy_names: true
     accept_threshold: 0.3846
+  filament:
+    _target_: smelldiff.dispersion.filaments.FilamentConfig
+    dt: 0.05
   _target_: smelldiff.eval.language.LanguageSuite
   encoders:
   - name: minilm
@@ -52,8 +55,6 @@ suite:
     sample_rate: 2.0
     spin_up: 60.0
     sensor: pid
-  filament:
-    dt: 0.05
   integrated: true
   seed: 0
   max_parameters_m: 50.0

@@ -42,7 +42,7 @@ suite:
   primary: sweep_smoothed
   study_dir: data/studies
   workers: 1
-  progress: true
+  progress: false
   release: true
 seed: 0
 out_dir: results/source_correction

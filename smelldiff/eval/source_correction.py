@@ -57,6 +57,7 @@ class SourceCorrectionSuite:
 
         out_dir = Path(out_dir)
         out_dir.mkdir(parents=True, exist_ok=True)
+        self._out_dir = out_dir
         cfg, records, seconds = self._run_study({})
         room = load_room(cfg.world)
         boxes, size = room.boxes(planar=True), np.asarray(room.size[:2])
@@ -118,6 +119,7 @@ class SourceCorrectionSuite:
         studies = []
         for world in self.rooms:
             cfg, records, _ = self._run_study({"world": world, "spacing": self.rooms_spacing})
+            write_csv(self._out_dir / f"records_{world}.csv", [flatten(r) for r in records])
             room = load_room(world)
             studies.append((world, records, room.boxes(planar=True), np.asarray(room.size[:2])))
         out = []
@@ -138,6 +140,8 @@ class SourceCorrectionSuite:
         for overrides in self.variants:
             cfg, records, _ = self._run_study(overrides)
             runs.append((physics_label(cfg), records))
+            slug = "".join(c if c.isalnum() else "_" for c in physics_label(cfg)).strip("_")
+            write_csv(self._out_dir / f"records_{slug}.csv", [flatten(r) for r in records])
         out = []
         for label, records in runs:
             row = {"physics": label}

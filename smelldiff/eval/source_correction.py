@@ -37,7 +37,7 @@ class SourceCorrectionSuite:
     study: StudyConfig | None = None  # conf/study/ (default: reference_room)
     variants: list[dict] = field(default_factory=list)  # physics variants (StudyConfig overrides)
     rooms: list[str] = field(default_factory=list)  # additional rooms (one-sided Fisher test against the main one)
-    rooms_spacing: float = 1.0  # m, lattice of the additional rooms
+    rooms_spacing: float = 1.5  # m, lattice of the additional rooms
     primary: str = "sweep_smoothed"  # the observed peak of the main table (what the robot measures)
     study_dir: str = "data/studies"
     workers: int = 2

@@ -67,18 +67,9 @@ class StudyConfig:
 
 def study_config(name: str = "reference_room", **overrides) -> StudyConfig:
     """conf/study/<name>.yaml as a StudyConfig, with ``overrides`` applied."""
-    import yaml
+    from smelldiff.config_files import settings
 
-    from smelldiff.world.room import world_dir
-
-    path = world_dir().parent / "study" / f"{name}.yaml"
-    if not path.exists():
-        raise ValueError(f"unknown study {name!r}; known: {sorted(p.stem for p in path.parent.glob('*.yaml'))}")
-    data = {k: v for k, v in yaml.safe_load(path.read_text()).items() if k != "_target_"}
-    unknown = set(overrides) - set(data)
-    if unknown:
-        raise ValueError(f"unknown study settings {sorted(unknown)}; known: {sorted(data)}")
-    return StudyConfig(**(data | overrides))
+    return settings("study", name, StudyConfig, overrides)
 
 
 def source_positions(config: StudyConfig) -> np.ndarray:

@@ -148,15 +148,19 @@ class DiffusionHeldOutSuite:
         record("straight line", "-", "-", 1,
                [raw_route_stats(q.maps, np.linspace(q.start, q.goal, len(q.expert)), q.expert) for q in requests])
         record("expert (A*)", "-", "-", 1, [raw_route_stats(q.maps, q.expert, q.expert) for q in requests])
+        def one_proposal(diff: DiffusionPlanner) -> tuple[list[dict], list[float]]:
+            stats, ms = [], []
+            for q in requests:
+                (raw,), t = diff.propose(q.maps, q.start, q.goal, q.concentration)
+                stats.append(raw_route_stats(q.maps, raw, q.expert))
+                ms.append(t)
+            return stats, ms
+
         unguided = next((name for name, g in self.guidance.items() if g.scale == 0.0), None)
         for model in self.models:
             for name, guidance in self.guidance.items():
                 diff = DiffusionPlanner(model=model, samples=1, guidance=guidance, seed=self.seed)
-                stats, ms = [], []
-                for q in requests:
-                    (raw,), t = diff.propose(q.maps, q.start, q.goal, q.concentration)
-                    stats.append(raw_route_stats(q.maps, raw, q.expert))
-                    ms.append(t)
+                stats, ms = one_proposal(diff)
                 record("one proposal", model, name, 1, stats, ms=ms)
                 if self.map_ablation and name == unguided:
                     stats = []
@@ -167,13 +171,8 @@ class DiffusionHeldOutSuite:
             for steps in [None, *self.ddim_steps]:
                 sampler = "" if steps is None else f", DDIM-{steps}"
                 if steps is not None:
-                    diff = DiffusionPlanner(model=model, samples=1, guidance=self.guidance[self.best_of_guidance],
-                                            seed=self.seed, ddim_steps=steps)
-                    stats, ms = [], []
-                    for q in requests:
-                        (raw,), t = diff.propose(q.maps, q.start, q.goal, q.concentration)
-                        stats.append(raw_route_stats(q.maps, raw, q.expert))
-                        ms.append(t)
+                    stats, ms = one_proposal(DiffusionPlanner(model=model, samples=1, seed=self.seed, ddim_steps=steps,
+                                                              guidance=self.guidance[self.best_of_guidance]))
                     record(f"one proposal{sampler}", model, self.best_of_guidance, 1, stats, ms=ms)
                 diff = DiffusionPlanner(model=model, samples=self.best_of, seed=self.seed, ddim_steps=steps,
                                         guidance=self.guidance[self.best_of_guidance])

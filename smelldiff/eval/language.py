@@ -148,15 +148,16 @@ class LanguageSuite:
 
     def evaluate(self, encoder, cfg: GroundingConfig, dev: list[Request], test: list[Request]) -> dict:
         grounder = Grounder(encoder, cfg)
-        answers = {s: grounder.ground_many([r.query for r in rs]) for s, rs in (("dev", dev), ("test", test))}
-        unnamed = [(r, a) for r, a in zip(dev, answers["dev"], strict=True) if not a.named and r.gas != AIR]
+        scores = {split: grounder.scores([r.query for r in rs]) for split, rs in (("dev", dev), ("test", test))}
+        dev_answers = grounder.ground_many([r.query for r in dev], scores["dev"])
+        unnamed = [(r, a) for r, a in zip(dev, dev_answers, strict=True) if not a.named and r.gas != AIR]
         tau = calibrate_threshold(np.array([a.margin for _, a in unnamed]),
                                   np.array([r.gas != NONE for r, _ in unnamed]),
                                   np.array([a.ranking[0][0] == r.gas for r, a in unnamed]))
         calibrated = grounder.with_threshold(tau)
         row = {"accept_threshold": tau}
         for split, rs in (("dev", dev), ("test", test)):
-            got = calibrated.ground_many([r.query for r in rs])
+            got = calibrated.ground_many([r.query for r in rs], scores[split])
             res = [outcome(r, a) for r, a in zip(rs, got, strict=True)]
             gas = [x for r, x in zip(rs, res, strict=True) if r.gas not in (AIR, NONE)]
             air = [x for r, x in zip(rs, res, strict=True) if r.gas == AIR]

@@ -57,7 +57,6 @@ class SourceCorrectionSuite:
 
         out_dir = Path(out_dir)
         out_dir.mkdir(parents=True, exist_ok=True)
-        self._out_dir = out_dir
         cfg, records, seconds = self._run_study({})
         room = load_room(cfg.world)
         boxes, size = room.boxes(planar=True), np.asarray(room.size[:2])
@@ -90,12 +89,12 @@ class SourceCorrectionSuite:
             model.save(out_dir / "correction_model.json")
             if self.release:
                 model.save(released_model_path(cfg.world))
-        rooms = self.rooms_table(records, cfg, boxes, size)
+        rooms = self.rooms_table(out_dir, records, cfg, boxes, size)
         if rooms:
             write_table(out_dir, rooms, list(rooms[0]), "Displaced configurations in the additional rooms against "
                         "the main room (one-sided Fisher exact test, H1: the main room displaces more).",
                         "tab:rooms", name="rooms")
-        physics = self.physics_table(boxes, size, records, cfg)
+        physics = self.physics_table(out_dir, boxes, size, records, cfg)
         write_table(out_dir, physics, list(physics[0]), "Displaced configurations under other physics (same "
                     "positions and inlets).", "tab:physics", name="physics")
         (out_dir / "timing.md").write_text(f"# Study timing\n\n{cfg.world}: {len(records)} configurations, "
@@ -111,7 +110,7 @@ class SourceCorrectionSuite:
         return CorrectionModel(cfg.world, room.content_hash(), cfg.gas, self.primary, gate["l_max"], gate["u_min"],
                                s.inlet[tr].tolist(), s.peak[tr].tolist(), s.source[tr].tolist())
 
-    def rooms_table(self, main_records: list[dict], main_cfg: StudyConfig, boxes, size) -> list[dict]:
+    def rooms_table(self, out_dir: Path, main_records: list[dict], main_cfg: StudyConfig, boxes, size) -> list[dict]:
         from scipy.stats import fisher_exact
 
         if not self.rooms:
@@ -119,7 +118,7 @@ class SourceCorrectionSuite:
         studies = []
         for world in self.rooms:
             cfg, records, _ = self._run_study({"world": world, "spacing": self.rooms_spacing})
-            write_csv(self._out_dir / f"records_{world}.csv", [flatten(r) for r in records])
+            write_csv(out_dir / f"records_{world}.csv", [flatten(r) for r in records])
             room = load_room(world)
             studies.append((world, records, room.boxes(planar=True), np.asarray(room.size[:2])))
         out = []
@@ -135,20 +134,19 @@ class SourceCorrectionSuite:
                         "additional rooms": f"{b}/{m}", "Fisher p (one-sided)": float(p)})
         return out
 
-    def physics_table(self, boxes, size, main_records: list[dict], main_cfg: StudyConfig) -> list[dict]:
+    def physics_table(self, out_dir: Path, boxes, size, main_records: list[dict], main_cfg: StudyConfig) -> list[dict]:
         runs = [(physics_label(main_cfg), main_records)]
         for overrides in self.variants:
             cfg, records, _ = self._run_study(overrides)
             runs.append((physics_label(cfg), records))
             slug = "".join(c if c.isalnum() else "_" for c in physics_label(cfg)).strip("_")
-            write_csv(self._out_dir / f"records_{slug}.csv", [flatten(r) for r in records])
+            write_csv(out_dir / f"records_{slug}.csv", [flatten(r) for r in records])
         out = []
         for label, records in runs:
             row = {"physics": label}
             for observed in OBSERVED:
-                s = study_arrays(records, observed, boxes, size)
-                row[observed] = " / ".join(f"{c['displaced']}" for c in displaced_counts(s)) + \
-                    f" of {displaced_counts(s)[0]['configurations']}"
+                counts = displaced_counts(study_arrays(records, observed, boxes, size))
+                row[observed] = " / ".join(str(c["displaced"]) for c in counts) + f" of {counts[0]['configurations']}"
             out.append(row)
         return out
 

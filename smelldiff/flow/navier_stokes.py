@@ -84,6 +84,7 @@ class SteadySolution:
 
 
 OUTSIDE = 3  # beyond the padded grid (only used while classifying faces)
+RETRY_CONTINUATION = 1.25  # viscosity ratio between continuation stages when a solve is repeated
 
 
 class _Layout:
@@ -315,7 +316,20 @@ class SteadyNavierStokes:
     def solve(self, nu: float, tol: float = 1e-8, max_newton: int = 30, re_start: float = 100.0,
               continuation_factor: float = 2.0) -> SteadySolution:
         """Newton's method from the Stokes solution, with viscosity continuation when the domain
-        Reynolds number U L / nu exceeds ``re_start``.
+        Reynolds number U L / nu exceeds ``re_start``. If a stage's Newton basin is missed, the
+        solve is repeated once with stages ``RETRY_CONTINUATION`` apart and twice the Newton steps
+        (halving the viscosity per stage is too coarse for some geometries).
+        """
+        try:
+            return self._solve(nu, tol, max_newton, re_start, continuation_factor)
+        except FlowSolverError:
+            if continuation_factor <= RETRY_CONTINUATION:
+                raise
+            return self._solve(nu, tol, 2 * max_newton, re_start, RETRY_CONTINUATION)
+
+    def _solve(self, nu: float, tol: float, max_newton: int, re_start: float,
+               continuation_factor: float) -> SteadySolution:
+        """One continuation run (see :meth:`solve`).
 
         Parameters
         ----------

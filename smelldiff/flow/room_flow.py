@@ -18,15 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from smelldiff.flow.navier_stokes import (
-    FLUID,
-    OUTLET,
-    WALL,
-    FlowDomain,
-    FlowSolverError,
-    SteadyNavierStokes,
-    SteadySolution,
-)
+from smelldiff.flow.navier_stokes import FLUID, OUTLET, WALL, FlowDomain, SteadyNavierStokes, SteadySolution
 from smelldiff.world.grid import Grid
 from smelldiff.world.occupancy import free_components, rasterize_boxes
 from smelldiff.world.room import Room
@@ -119,9 +111,6 @@ def average_to_room(solution: SteadySolution, domain: FlowDomain, refine: int) -
     return cells.reshape(ny, refine, nx, refine, 2).mean(axis=(1, 3))
 
 
-RETRY_CONTINUATION = 1.25  # viscosity ratio between continuation stages on the retry
-
-
 def solve_room_flow(room: Room, speed: float, closure: TurbulenceClosure = TurbulenceClosure(),
                     refine: int = 1, tol: float = 1e-8, max_newton: int = 30) -> tuple[np.ndarray, SteadySolution]:
     """Steady flow in ``room`` with every inlet blowing at ``speed`` m/s.
@@ -132,13 +121,7 @@ def solve_room_flow(room: Room, speed: float, closure: TurbulenceClosure = Turbu
     solution : the solver's padded-grid solution with its Newton residual history
     """
     domain = room_domain(room, speed, refine)
-    solver, nu = SteadyNavierStokes(domain), closure.effective_viscosity(speed)
-    try:
-        solution = solver.solve(nu, tol=tol, max_newton=max_newton)
-    except FlowSolverError:
-        # Viscosity halving per stage is too coarse for some geometries (the Newton basin of the
-        # next stage is missed); retry with 1.25x stages and twice the Newton steps per stage.
-        solution = solver.solve(nu, tol=tol, max_newton=2 * max_newton, continuation_factor=RETRY_CONTINUATION)
+    solution = SteadyNavierStokes(domain).solve(closure.effective_viscosity(speed), tol=tol, max_newton=max_newton)
     velocity = average_to_room(solution, domain, refine)
     velocity[rasterize_boxes(room.boxes(planar=True), room.grid2d)] = 0.0
     return velocity, solution

@@ -179,22 +179,21 @@ class CLIPEncoder(TextEncoder):
 
 def encoder_names() -> list[str]:
     """The encoders of conf/encoder/."""
-    from smelldiff.world.room import world_dir
+    from smelldiff.config_files import config_names
 
-    return sorted(p.stem for p in (world_dir().parent / "encoder").glob("*.yaml"))
+    return config_names("encoder")
 
 
 def build_encoder(name: str, **kwargs) -> TextEncoder:
     """The encoder of conf/encoder/<name>.yaml, instantiated from its ``_target_`` (kwargs override
     its settings)."""
     import hydra
-    import yaml
 
-    from smelldiff.world.room import world_dir
+    from smelldiff.config_files import config_entry
 
     if name not in encoder_names():
         raise EncoderError(f"unknown encoder {name!r}; choose one of {encoder_names()}")
-    cfg = yaml.safe_load((world_dir().parent / "encoder" / f"{name}.yaml").read_text())
+    cfg = config_entry("encoder", name, EncoderError)
     unknown = set(kwargs) - set(cfg) - {"allow_random_weights", "device"}
     if unknown:
         raise EncoderError(f"encoder {name!r} has no settings {sorted(unknown)}; it takes "

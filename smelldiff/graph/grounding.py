@@ -27,10 +27,11 @@ from functools import lru_cache
 
 import numpy as np
 import yaml
+from rapidfuzz.distance import DamerauLevenshtein
 
+from smelldiff.config_files import conf_dir, settings
 from smelldiff.dispersion.gases import gas_catalogue
 from smelldiff.graph.encoders import TextEncoder
-from smelldiff.world.room import world_dir
 
 AIR = "air"
 REPRESENTATIONS = ("bare", "enriched", "ensemble")
@@ -42,7 +43,7 @@ STOPWORDS = frozenset("a an the and or of in on at to from for with by is it its
 @lru_cache(maxsize=1)
 def language_config() -> dict:
     """conf/language/probes.yaml and queries.yaml merged."""
-    folder = world_dir().parent / "language"
+    folder = conf_dir() / "language"
     out = {}
     for name in ("probes", "queries"):
         out.update(yaml.safe_load((folder / f"{name}.yaml").read_text()))
@@ -91,8 +92,6 @@ def _close(word: str, target: str) -> bool:
         return True
     if min(len(word), len(target)) < 5:
         return False
-    from rapidfuzz.distance import DamerauLevenshtein
-
     return DamerauLevenshtein.distance(word, target) <= (2 if len(target) >= 8 else 1)
 
 
@@ -172,15 +171,7 @@ def default_grounder(name: str = "default", **encoder_kwargs) -> Grounder:
 
 def grounding_config(name: str = "default", **overrides) -> GroundingConfig:
     """conf/grounding/<name>.yaml as a GroundingConfig, with ``overrides`` applied."""
-    path = world_dir().parent / "grounding" / f"{name}.yaml"
-    if not path.exists():
-        known = sorted(p.stem for p in path.parent.glob("*.yaml"))
-        raise ValueError(f"unknown grounding config {name!r}; known: {known}")
-    data = {k: v for k, v in yaml.safe_load(path.read_text()).items() if k != "_target_"}
-    unknown = set(overrides) - set(data)
-    if unknown:
-        raise ValueError(f"unknown grounding settings {sorted(unknown)}; known: {sorted(data)}")
-    return GroundingConfig(**(data | overrides))
+    return settings("grounding", name, GroundingConfig, overrides)
 
 
 @dataclass
@@ -209,9 +200,10 @@ class Grounder:
         self.config = config or grounding_config()
         texts = candidate_texts(self.config.representation)
         self.names = list(texts)
-        flat = [t for n in self.names for t in texts[n]]
-        self.owner = np.repeat(np.arange(len(self.names)), [len(texts[n]) for n in self.names])
-        self.text_matrix = encoder.encode(flat)  # (T, d)
+        counts = np.array([len(texts[n]) for n in self.names])
+        self.starts = np.concatenate([[0], np.cumsum(counts)[:-1]])  # each candidate's texts are contiguous
+        self.counts = counts
+        self.text_matrix = encoder.encode([t for n in self.names for t in texts[n]])  # (T, d)
         self.bias = self._bias() if self.config.dense else np.zeros(len(self.names))
         self.bm25 = self._bm25() if self.config.lexical_weight > 0 else None
 
@@ -225,12 +217,10 @@ class Grounder:
 
     def _dense(self, emb: np.ndarray) -> np.ndarray:
         """(Q, C) cosine of each row of ``emb`` with each candidate, reduced over its texts."""
-        sims = emb @ self.text_matrix.T  # (Q, T)
-        out = np.empty((len(emb), len(self.names)), dtype=np.float64)
-        for c in range(len(self.names)):
-            block = sims[:, self.owner == c]
-            out[:, c] = block.max(axis=1) if self.config.aggregate == "max" else block.mean(axis=1)
-        return out
+        sims = (emb @ self.text_matrix.T).astype(np.float64)  # (Q, T)
+        if self.config.aggregate == "max":
+            return np.maximum.reduceat(sims, self.starts, axis=1)
+        return np.add.reduceat(sims, self.starts, axis=1) / self.counts
 
     def _bias(self) -> np.ndarray:
         cfg = self.config
@@ -264,8 +254,10 @@ class Grounder:
                     out[i] += self.config.lexical_weight * lex / lex.max()
         return out
 
-    def ground_many(self, queries: list[str]) -> list[Grounding]:
-        score = self.scores(queries)
+    def ground_many(self, queries: list[str], scores: np.ndarray | None = None) -> list[Grounding]:
+        """Answers for ``queries``; ``scores`` (from :meth:`scores`) saves recomputing them when
+        only the acceptance threshold differs."""
+        score = self.scores(queries) if scores is None else scores
         air = self.names.index(AIR)
         out = []
         for q, row in zip(queries, score, strict=True):

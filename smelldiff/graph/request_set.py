@@ -11,9 +11,7 @@ import hashlib
 from dataclasses import dataclass
 from functools import lru_cache
 
-import yaml
-
-from smelldiff.world.room import world_dir
+from smelldiff.config_files import config_entry
 
 NONE = "none"
 SPLITS = ("development", "test")
@@ -35,7 +33,7 @@ def split_of(query: str) -> str:
 
 @lru_cache(maxsize=1)
 def all_requests() -> tuple[Request, ...]:
-    rows = yaml.safe_load((world_dir().parent / "language" / "requests.yaml").read_text())["requests"]
+    rows = config_entry("language", "requests")["requests"]
     out = tuple(Request(r["query"], r["gas"], r["style"], split_of(r["query"])) for r in rows)
     if len({r.query for r in out}) != len(out):
         raise ValueError("conf/language/requests.yaml holds a request twice")

@@ -7,25 +7,23 @@ import resource
 import shutil
 import tempfile
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from benchmarks.common import measure_table, write
-from smelldiff.data.generate import generate
+from smelldiff.data.generate import dataset_spec
 from smelldiff.data.store import load_dataset
-from smelldiff.world.room import world_dir
 from smelldiff.world.segments import path_valid
 
 
 def main() -> None:
-    cfg = yaml.safe_load((world_dir().parent / "data" / "procedural_paper.yaml").read_text())
     folder = Path(tempfile.mkdtemp(prefix="smelldiff-dataset-"))
+    spec = replace(dataset_spec("procedural_paper"), out_dir=str(folder))
     try:
         t0 = time.perf_counter()
-        manifest = generate(folder, cfg["n_layouts"], cfg["seed"], cfg["expert"], cfg["shard_size"],
-                            cfg["workers"], progress=False)
+        manifest = spec.generate(progress=False)
         gen_s = time.perf_counter() - t0
         peak_children = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024  # MiB (Linux: KiB)
         peak_self = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024

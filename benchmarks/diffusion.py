@@ -14,6 +14,7 @@ import numpy as np
 import torch
 
 from benchmarks.common import write
+from smelldiff.data.generate import dataset_spec
 from smelldiff.diffusion.datamodule import ProceduralDataModule
 from smelldiff.eval.diffusion_heldout import held_out_requests
 from smelldiff.eval.tables import markdown_table
@@ -40,8 +41,8 @@ def main() -> None:
     torch.set_num_threads(1)
     maps = PlanningMaps(load_room("planning_map"))
     a, b = np.array([1.0, 1.0]), np.array([9.0, 5.0])
-    requests = held_out_requests(ProceduralDataModule("data/procedural_paper", map_size=(60, 100), augment=False),
-                                 VALIDITY_REQUESTS, 0)
+    loader = ProceduralDataModule(dataset_spec("procedural_paper"), map_size=(60, 100), augment=False)
+    requests = held_out_requests(loader, VALIDITY_REQUESTS, 0)
     rows = []
     for model, samplers in SAMPLERS.items():
         for steps, backend in samplers:

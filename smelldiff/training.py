@@ -57,7 +57,7 @@ def train(cfg: DictConfig) -> dict:
                              "resume only from checkpoints you made")
     L.seed_everything(int(cfg.seed), workers=True)
     torch.set_num_threads(int(cfg.get("threads") or torch.get_num_threads()))
-    datamodule = hydra.utils.instantiate(cfg.data, _convert_="all")
+    datamodule = hydra.utils.instantiate(cfg.loader, _convert_="all")
     model = hydra.utils.instantiate(cfg.model, _convert_="all")
     callbacks = [hydra.utils.instantiate(c) for c in (cfg.get("callbacks") or {}).values()]
     logger = hydra.utils.instantiate(cfg.logger) if cfg.get("logger") else False

@@ -3,6 +3,7 @@ defaults:
   - paths: default
   - model: ???          # v1 | v3 | v4 (conf/model/)
   - data: ???           # procedural_paper | procedural_large | procedural_tiny (conf/data/)
+  - loader: layout_groups
   - diffusion: ddpm64
   - trainer: default
   - logger: csv

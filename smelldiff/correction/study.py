@@ -131,7 +131,7 @@ class _Worker:
     def __init__(self, config: StudyConfig):
         from smelldiff.dispersion.domain import DispersionDomain
         from smelldiff.world.room import load_room
-        from smelldiff.world.sweep import serpentine_path
+        from smelldiff.world.coverage import serpentine_path
 
         self.config = config
         self.room = load_room(config.world)

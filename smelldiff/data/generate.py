@@ -11,7 +11,7 @@ import hashlib
 import json
 import multiprocessing as mp
 import time
-from dataclasses import asdict
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import hydra
@@ -20,8 +20,41 @@ from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
 from smelldiff.cache import config_key
+from smelldiff.config_files import config_entry
 from smelldiff.data.expert import ExpertConfig, make_layout
 from smelldiff.data.store import DATA_FORMAT, DATA_VERSION, content_hash, read_shard, sha256_file, write_shard
+
+
+@dataclass(frozen=True)
+class DatasetSpec:
+    """One procedural data set (``conf/data/<name>.yaml``): where it lives, how it is generated, and
+    which of its layouts are held out. ``expert`` holds the :class:`ExpertConfig` settings;
+    ``val_fraction`` of the layouts (a permutation seeded by ``seed``) form the validation split."""
+
+    name: str
+    out_dir: str
+    n_layouts: int
+    seed: int
+    shard_size: int
+    workers: int
+    expert: dict
+    val_fraction: float
+
+    def key(self) -> str:
+        """The config key a data set made from this spec carries in its manifest."""
+        return dataset_key(self.n_layouts, self.seed, self.expert, self.shard_size)
+
+    def generate(self, progress: bool = True) -> dict:
+        """Make (or resume) this data set; return the manifest."""
+        return generate(self.out_dir, self.n_layouts, self.seed, self.expert, self.shard_size, self.workers,
+                        progress)
+
+
+def dataset_spec(name: str, data_dir: str | Path = "data") -> DatasetSpec:
+    """The committed spec ``conf/data/<name>.yaml``, its folder under ``data_dir`` (``paths.data_dir``)."""
+    entry = {k: v for k, v in config_entry("data", name).items() if k != "_target_"}
+    cfg = OmegaConf.create({"paths": {"data_dir": str(data_dir)}, "data": entry})
+    return DatasetSpec(**OmegaConf.to_container(cfg.data, resolve=True))
 
 
 def _shard_job(args) -> dict:
@@ -100,12 +133,9 @@ def generate(out_dir: str | Path, n_layouts: int, seed: int, expert: dict, shard
 
 @hydra.main(version_base="1.3", config_path="../conf", config_name="generate")
 def main(cfg: DictConfig) -> dict:
-    # only the generation keys: the data config's loader keys (map_size) refer to a model group
-    # that generation does not compose
-    d = {k: OmegaConf.to_container(cfg.data[k], resolve=True) if OmegaConf.is_config(cfg.data[k]) else cfg.data[k]
-         for k in ("out_dir", "n_layouts", "seed", "expert", "shard_size", "workers")}
-    manifest = generate(d["out_dir"], d["n_layouts"], d["seed"], d["expert"], d["shard_size"], d["workers"])
-    print(json.dumps({"out_dir": d["out_dir"], **manifest["counts"], "dataset_hash": manifest["dataset_hash"],
+    spec = hydra.utils.instantiate(cfg.data, _convert_="all")
+    manifest = spec.generate()
+    print(json.dumps({"out_dir": spec.out_dir, **manifest["counts"], "dataset_hash": manifest["dataset_hash"],
                       "generation_s": round(manifest["generation_s"], 2)}))
     return manifest["counts"]
 

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from smelldiff.npz_files import read_json, read_npz, write_npz
+from smelldiff.versioned_files import read_json, read_npz, write_npz
 
 DATA_FORMAT = "smelldiff.procedural_dataset"
 DATA_VERSION = 1

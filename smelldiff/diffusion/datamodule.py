@@ -13,6 +13,7 @@ every worker set-up and after a resume.
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import lightning as L
@@ -20,6 +21,7 @@ import numpy as np
 import torch
 from torch.utils.data import DataLoader, Dataset, Sampler
 
+from smelldiff.data.generate import DatasetSpec
 from smelldiff.data.store import load_dataset
 from smelldiff.diffusion.inputs import PAPER_INPUTS, map_tensor
 from smelldiff.world.frame import to_normalised
@@ -121,52 +123,51 @@ def split_layouts(layout_ids: np.ndarray, val_fraction: float, seed: int) -> tup
 
 
 class ProceduralDataModule(L.LightningDataModule):
-    """Parameters mirror ``conf/data/*.yaml``; ``map_size`` (H, W) and ``map_inputs`` are the model's
-    map input (v1: (60, 100), v3: (64, 64); v1 / v3 read the paper's three channels). ``group_size``
-    trajectories of one layout form a group of a training batch (:class:`LayoutBatchSampler`).
-    When ``out_dir`` holds no data set, or one made from other generation keys (``n_layouts``,
-    ``expert``, ...), ``prepare_data`` generates (or completes) it."""
+    """Loader over one procedural data set (``conf/loader/*.yaml``). ``dataset`` is its
+    :class:`~smelldiff.data.generate.DatasetSpec` (``prepare_data`` generates or completes the set
+    when ``out_dir`` holds none, or one made from other generation settings) or the folder of an
+    existing set (then ``val_fraction`` is required and the split seed is the set's own).
+    ``map_size`` (H, W) and ``map_inputs`` are the model's map input (v1: (60, 100), v3: (64, 64);
+    v1 / v3 read the paper's three channels). ``group_size`` trajectories of one layout form a
+    group of a training batch (:class:`LayoutBatchSampler`)."""
 
-    def __init__(self, out_dir: str, map_size=(60, 100), val_fraction: float = 0.1, batch_size: int = 256,
-                 augment: bool = True, num_workers: int = 0, seed: int = 0, n_layouts: int | None = None,
-                 expert: dict | None = None, shard_size: int = 25, workers: int = 2, name: str = "",
-                 map_inputs=PAPER_INPUTS, group_size: int = 1):
+    def __init__(self, dataset: DatasetSpec | str | Path, map_size=(60, 100), batch_size: int = 256,
+                 augment: bool = True, num_workers: int = 0, map_inputs=PAPER_INPUTS, group_size: int = 1,
+                 val_fraction: float | None = None):
         super().__init__()
-        self.out_dir = Path(out_dir)
+        self.spec = dataset if isinstance(dataset, DatasetSpec) else None
+        if self.spec is None and val_fraction is None:
+            raise ValueError(f"data set folder {dataset}: give val_fraction (or pass its DatasetSpec)")
+        self.out_dir = Path(self.spec.out_dir if self.spec else dataset)
+        self.val_fraction = float(self.spec.val_fraction if val_fraction is None else val_fraction)
         self.map_size = tuple(map_size)
         self.map_inputs = tuple(map_inputs)
-        self.val_fraction = val_fraction
         self.batch_size = batch_size
         self.group_size = group_size
         self.augment = augment
         self.num_workers = num_workers
-        self.seed = seed
-        self.generation = {"n_layouts": n_layouts, "seed": seed, "expert": expert or {}, "shard_size": shard_size,
-                           "workers": workers}
+        self.seed = self.spec.seed if self.spec else None  # a folder's: read from its manifest in setup
         self.manifest = None
 
     def prepare_data(self) -> None:
-        if self.generation["n_layouts"] is None:
+        if self.spec is None:
             return
-        from smelldiff.data.generate import dataset_key, generate
-
-        g = self.generation
         manifest = self.out_dir / "manifest.json"
         if manifest.exists():
-            import json
-
             try:
                 stored = json.loads(manifest.read_text()).get("config_key")
             except (OSError, ValueError, AttributeError):
                 stored = None
-            if stored == dataset_key(g["n_layouts"], g["seed"], g["expert"], g["shard_size"]):
+            if stored == self.spec.key():
                 return
-        generate(self.out_dir, **g)
+        self.spec.generate()
 
     def setup(self, stage: str | None = None) -> None:
         if self.manifest is not None:
             return
         self.manifest, arrays = load_dataset(self.out_dir)
+        if self.seed is None:
+            self.seed = int(self.manifest["seed"])
         extent = np.asarray(self.manifest["config"]["size"][:2], dtype=float)
         used = arrays["layout_index"][~arrays["skipped"]]
         train_ids, val_ids = split_layouts(used, self.val_fraction, self.seed)

@@ -13,7 +13,7 @@ import torch
 from safetensors.torch import load_file, save_file
 
 from smelldiff.diffusion.models import MODELS
-from smelldiff.npz_files import read_json
+from smelldiff.versioned_files import read_json
 
 RELEASE_FORMAT = "smelldiff.denoiser"
 RELEASE_VERSION = 1

@@ -19,6 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
+from smelldiff.data.generate import DatasetSpec
 from smelldiff.diffusion.datamodule import ProceduralDataModule
 from smelldiff.diffusion.guidance import Guidance
 from smelldiff.eval.tables import markdown_table, write_csv, write_table
@@ -115,7 +116,7 @@ def write_latency(out_dir: Path, rows: list[dict], timings: list[dict]) -> Path:
 
 @dataclass
 class DiffusionHeldOutSuite:
-    data: dict = field(default_factory=lambda: {"out_dir": "data/procedural_paper", "val_fraction": 0.1, "seed": 0})
+    data: DatasetSpec  # the held-out requests come from its validation layouts
     models: list = field(default_factory=lambda: ["v1", "v3"])
     guidance: dict = field(default_factory=lambda: {"unguided": Guidance(scale=0.0), "paper": Guidance()})
     best_of: int = 10
@@ -132,7 +133,7 @@ class DiffusionHeldOutSuite:
 
     def run(self, out_dir):
         out_dir = Path(out_dir)
-        requests = held_out_requests(ProceduralDataModule(**self.data, map_size=(60, 100), augment=False),
+        requests = held_out_requests(ProceduralDataModule(self.data, map_size=(60, 100), augment=False),
                                      self.requests, self.seed)
         rows, cases, timings = [], [], []
 

@@ -11,12 +11,13 @@ requests as the baseline. The figure shows both curves.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import torch
 
+from smelldiff.data.generate import DatasetSpec
 from smelldiff.diffusion.datamodule import ProceduralDataModule
 from smelldiff.diffusion.inputs import PAPER_INPUTS, map_tensor
 from smelldiff.diffusion.release import load_training_checkpoint
@@ -48,8 +49,8 @@ def batched_validity(model, hp: dict, requests, seed: int) -> np.ndarray:
 
 @dataclass
 class LearningCurveSuite:
+    data: DatasetSpec  # the held-out requests come from its validation layouts
     run_dir: str = "outputs/train/v4"
-    data: dict = field(default_factory=lambda: {"out_dir": "data/procedural_paper", "val_fraction": 0.1, "seed": 0})
     requests: int = 100
     every: int = 1
     seed: int = 0
@@ -60,7 +61,7 @@ class LearningCurveSuite:
                         if STEP.search(p.name))[:: self.every]
         if not ckpts:
             raise FileNotFoundError(f"{run_dir}: no step checkpoints (epoch=*-step=*.ckpt) found")
-        requests = held_out_requests(ProceduralDataModule(**self.data, map_size=(60, 100), augment=False),
+        requests = held_out_requests(ProceduralDataModule(self.data, map_size=(60, 100), augment=False),
                                      self.requests, self.seed)
         line = np.mean([path_segment_validity(q.maps.inflated, q.maps.grid.resolution,
                                               np.linspace(q.start, q.goal, 32)).mean() for q in requests])

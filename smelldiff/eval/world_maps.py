@@ -8,7 +8,7 @@ from pathlib import Path
 from smelldiff.eval.world_figures import plot_planning_maps
 from smelldiff.world.occupancy import PlanningMaps
 from smelldiff.world.room import committed_worlds, load_room
-from smelldiff.world.sweep import serpentine_path
+from smelldiff.world.coverage import serpentine_path
 
 
 @dataclass

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from smelldiff.npz_files import read_npz, write_npz
+from smelldiff.versioned_files import read_npz, write_npz
 from smelldiff.world.grid import Grid
 from smelldiff.world.interpolation import sample_linear
 

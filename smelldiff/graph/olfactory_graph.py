@@ -17,7 +17,7 @@ from smelldiff.graph.encoders import TextEncoder
 from smelldiff.graph.grounding import AIR, Grounder
 from smelldiff.mapping.estimators import SourceEstimate
 from smelldiff.mapping.zones import Zone
-from smelldiff.npz_files import read_json_document
+from smelldiff.versioned_files import read_json_document
 from smelldiff.world.room import Room
 
 GRAPH_SCHEMA = "smelldiff.olfactory_graph"

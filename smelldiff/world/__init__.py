@@ -24,7 +24,7 @@ from smelldiff.world.room import (
     room_from_dict,
 )
 from smelldiff.world.segments import path_segment_validity, path_valid, segment_valid, segments_valid
-from smelldiff.world.sweep import serpentine_path
+from smelldiff.world.coverage import serpentine_path
 
 __all__ = [
     "Box", "Grid", "Opening", "PlanningMaps", "Room", "WorldFileError", "clearance_map",

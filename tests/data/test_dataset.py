@@ -1,15 +1,15 @@
 import json
 import subprocess
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 import pytest
 import torch
-import yaml
 
 from smelldiff.data.expert import ExpertConfig, make_layout, resample_route
-from smelldiff.data.generate import generate
+from smelldiff.data.generate import DatasetSpec, dataset_spec, generate
 from smelldiff.data.store import DatasetFileError, load_dataset
 from smelldiff.diffusion.datamodule import LayoutBatchSampler, ProceduralDataModule, split_layouts
 from smelldiff.diffusion.inputs import adapt_concentration
@@ -87,7 +87,7 @@ def test_resample_keeps_corners_and_validity():
 def test_datamodule_splits_by_layout_and_shapes(tiny):
     folder, manifest = tiny
     for size in [(60, 100), (64, 64)]:
-        dm = ProceduralDataModule(str(folder), map_size=size, val_fraction=0.34, batch_size=8, seed=0)
+        dm = ProceduralDataModule(str(folder), map_size=size, val_fraction=0.34, batch_size=8)
         dm.setup()
         assert not set(dm.train_layouts) & set(dm.val_layouts)
         batch = next(iter(dm.train_dataloader()))
@@ -157,9 +157,9 @@ def test_generate_command_composes_the_data_config(tmp_path):
                     "data.n_layouts=2", f"hydra.run.dir={tmp_path / 'run'}"], check=True, capture_output=True,
                    cwd=Path(__file__).resolve().parents[2])
     manifest = json.loads((out / "manifest.json").read_text())
-    expert = yaml.safe_load((Path(__file__).resolve().parents[2] / "conf/data/procedural_tiny.yaml").read_text())
-    direct = generate(tmp_path / "api", n_layouts=2, seed=expert["seed"], expert=expert["expert"],
-                      shard_size=expert["shard_size"], workers=1, progress=False)
+    spec = replace(dataset_spec("procedural_tiny"), out_dir=str(tmp_path / "api"), n_layouts=2, workers=1)
+    assert spec.out_dir.endswith("api") and dataset_spec("procedural_tiny").out_dir == "data/procedural_tiny"
+    direct = spec.generate(progress=False)
     assert manifest["counts"]["layouts"] == 2 and manifest["dataset_hash"] == direct["dataset_hash"]
 
 
@@ -216,10 +216,11 @@ def test_a_data_set_made_from_other_settings_is_regenerated(tiny, tmp_path):
     folder, manifest = tiny
     copy = tmp_path / "copy"
     shutil.copytree(folder, copy)
-    dm = ProceduralDataModule(str(copy), n_layouts=4, expert=TINY, shard_size=3, workers=1, val_fraction=0.34)
+    spec = DatasetSpec("tiny", str(copy), n_layouts=4, seed=0, shard_size=3, workers=1, expert=TINY, val_fraction=0.34)
+    dm = ProceduralDataModule(spec)
     dm.prepare_data()  # the manifest says 6 layouts: not this data set
     assert json.loads((copy / "manifest.json").read_text())["n_layouts"] == 4
-    same = ProceduralDataModule(str(folder), n_layouts=6, expert=TINY, shard_size=3, workers=1)
+    same = ProceduralDataModule(replace(spec, out_dir=str(folder), n_layouts=6))
     before = (folder / "manifest.json").stat().st_mtime_ns
     same.prepare_data()  # matching key: left alone
     assert (folder / "manifest.json").stat().st_mtime_ns == before

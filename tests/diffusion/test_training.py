@@ -17,7 +17,8 @@ CONF = ROOT / "conf"
 
 def train(tmp, *overrides, timeout=600):
     proc = subprocess.run([sys.executable, "train.py", "data=procedural_tiny", f"data.out_dir={tmp / 'data'}",
-                           f"hydra.run.dir={tmp / 'run'}", "trainer.enable_progress_bar=false", *overrides],
+                           f"hydra.run.dir={tmp / 'run'}", "trainer.enable_progress_bar=false", "loader.batch_size=16",
+                           *overrides],
                           cwd=ROOT, capture_output=True, text=True, timeout=timeout)
     assert proc.returncode == 0, proc.stderr[-3000:]
     return proc
@@ -64,7 +65,7 @@ def test_every_train_config_composes():
         for model in ("v1", "v3"):
             cfg = compose("train", overrides=[f"model={model}", "data=procedural_tiny", "trainer=ddp"],
                           return_hydra_config=True)
-            assert cfg.trainer.strategy == "ddp" and tuple(cfg.data.map_size) == tuple(cfg.model.map_size)
+            assert cfg.trainer.strategy == "ddp" and tuple(cfg.loader.map_size) == tuple(cfg.model.map_size)
         cfg = compose("train", overrides=["model=v1", "data=procedural_tiny", "logger=wandb"],
                       return_hydra_config=True)
         assert cfg.logger.offline is True

@@ -1,6 +1,6 @@
 # Our larger training set: 300,000 procedural A* trajectories over 1,000 layouts drawn from another seed
 # than procedural_paper, so the held-out requests (procedural_paper validation layouts) stay unseen.
-_target_: smelldiff.diffusion.datamodule.ProceduralDataModule
+_target_: smelldiff.data.generate.DatasetSpec
 name: procedural_large
 out_dir: ${paths.data_dir}/procedural_large
 n_layouts: 1000
@@ -19,10 +19,4 @@ expert:
   wind_speed: [0.2, 1.0]
   diffusivity: 0.0025
   max_attempts_factor: 4
-map_size: ${model.map_size}   # the model's map input (H, W)
-map_inputs: ${model.map_inputs}
-group_size: 1              # trajectories of one layout per batch group (the map is encoded once per group)
-val_fraction: 0.1          # of layouts, held out whole
-batch_size: 256
-augment: true              # random reflections in x and y
-num_workers: 0
+val_fraction: 0.1        # of layouts, held out whole (the validation split)

@@ -1,5 +1,5 @@
 # A tiny set for tests: 6 layouts x 20 trajectories.
-_target_: smelldiff.diffusion.datamodule.ProceduralDataModule
+_target_: smelldiff.data.generate.DatasetSpec
 name: procedural_tiny
 out_dir: ${paths.data_dir}/procedural_tiny
 n_layouts: 6
@@ -18,10 +18,4 @@ expert:
   wind_speed: [0.2, 1.0]
   diffusivity: 0.0025
   max_attempts_factor: 4
-map_size: ${model.map_size}   # the model's map input (H, W)
-map_inputs: ${model.map_inputs}
-group_size: 1              # trajectories of one layout per batch group (the map is encoded once per group)
-val_fraction: 0.34       # of layouts, held out whole
-batch_size: 16
-augment: true              # random reflections in x and y
-num_workers: 0
+val_fraction: 0.34        # of layouts, held out whole (the validation split)

@@ -7,6 +7,6 @@ seed: 0
 release_dir: checkpoints/v3
 trainer:
   max_epochs: 12
-data:
+loader:
   batch_size: 256
 threads: 1   # as the release was trained (results depend on the thread count at the last bit)

@@ -24,7 +24,7 @@ callbacks:
     every_n_train_steps: 250
     save_top_k: -1
     monitor: null
-data:
+loader:
   batch_size: 256
   group_size: 16
 threads: 1

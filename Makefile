@@ -4,7 +4,7 @@
 PYTHON ?= python3
 VENV := .venv
 PY := $(VENV)/bin/python
-REQS := requirements.txt requirements-dev.txt pyproject.toml
+REQS := requirements.txt requirements-dev.txt requirements-nodeps.txt pyproject.toml
 STAMP := $(VENV)/.installed-$(shell cat $(REQS) | sha256sum | cut -c1-16)
 
 .PHONY: demo test test-all bench paper lint venv clean encoders
@@ -14,6 +14,7 @@ venv: $(STAMP)
 $(STAMP): $(REQS)
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -r requirements.txt -r requirements-dev.txt
+	$(PY) -m pip install --no-deps -r requirements-nodeps.txt
 	$(PY) -m pip install --no-deps -e .
 	@rm -f $(VENV)/.installed-*
 	@touch $@

@@ -98,6 +98,17 @@ def test_multirun_on_the_local_parallel_launcher_and_slurm_config(tmp_path):
     assert cfg.hydra.launcher._target_.endswith("SlurmLauncher") and cfg.hydra.launcher.partition == "gpu"
 
 
+def test_ray_launcher_config_composes_over_the_plugins_own_node():
+    # conf/hydra/launcher/ray_cluster.yaml extends the plugin's `ray` config: it composes only with the plugin
+    from hydra import compose, initialize_config_dir
+
+    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+        cfg = compose("eval", overrides=["hydra/launcher=ray_cluster", "hydra.launcher.ray.init.address=head:6379"],
+                      return_hydra_config=True)
+        assert cfg.hydra.launcher._target_.endswith("RayLauncher") and cfg.hydra.launcher.ray.remote.num_cpus == 8
+        assert cfg.hydra.launcher.ray.init.address == "head:6379"
+
+
 def test_hostile_inputs_are_named_errors_with_exit_2(tmp_path, capsys):
     big = tmp_path / "big.yaml"
     big.write_text("name: big\nsize: [10000.0, 10000.0, 3.0]\nresolution: 0.1\n")

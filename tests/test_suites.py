@@ -59,7 +59,7 @@ def test_source_correction_suite_on_a_small_study(tmp_path):
     run_eval("source_correction", out, "suite.study.inlets=[0.5,1.0]", "suite.study.spacing=1.5",
              f"suite.study_dir={tmp_path / 'studies'}", "suite.variants=[{physics: mean_field}]", "suite.workers=2",
              "suite.progress=false", "suite.study.averaging={duration: 90.0, spin_up: 30.0, sample_every: 1.0}",
-             "suite.rooms=[study_cross_flow]", "suite.rooms_spacing=3.0")
+             "suite.rooms=[study_cross_flow]", "suite.rooms_spacing=3.0", "suite.library_offset=0.75")
     counts = table_rows(out / "displaced.csv")
     assert {r["observed peak"] for r in counts} == {"sweep_smoothed", "sweep_raw", "field_smoothed", "field_raw"}
     n = int(counts[0]["configurations"])
@@ -70,6 +70,8 @@ def test_source_correction_suite_on_a_small_study(tmp_path):
     assert 0 < n_eval < len(records) and table["matching everywhere"]["calls"] == f"{n_eval}/{n_eval}"
     for r in table.values():
         assert float(r["all mean"]) >= 0 and int(r["improved"]) + int(r["degraded"]) <= n_eval
+    assert table["map matching everywhere (dense library)"]["calls"] == f"{n_eval}/{n_eval}"
+    assert float(table["oracle gate + map matching"]["non-displaced degraded"]) == 0
     rooms = table_rows(out / "rooms.csv")
     assert len(rooms) == 4 and all(0.0 <= float(r["Fisher p (one-sided)"]) <= 1.0 for r in rooms)
     physics = table_rows(out / "physics.csv")

@@ -221,8 +221,12 @@ def fit_learned_gate(features: np.ndarray, truth: np.ndarray, seed: int = 0) -> 
     return {"model": model().fit(features, truth), "threshold": threshold, "train_f1": float(max(scores))}
 
 
-def method_rows(s: StudyArrays) -> tuple[list[dict], dict]:
-    """Table "Held-out source error after peak retrieval" on the evaluation split, and the details."""
+def method_rows(s: StudyArrays, maps: np.ndarray | None = None, library=None) -> tuple[list[dict], dict]:
+    """Table "Held-out source error after peak retrieval" on the evaluation split, and the details.
+
+    ``maps`` (N, ny, nx), one observed map per row of ``s``, adds the whole-map matching rows
+    (:mod:`smelldiff.correction.map_matching`); their library is the training split's maps plus
+    ``library`` (a :class:`~smelldiff.correction.map_matching.MapLibrary` of extra positions)."""
     ev, tr = ~s.train, s.train
     ell_p = ray_distance(s.peak, s.flow_peak, s.boxes)
     u_p = np.linalg.norm(s.flow_peak, axis=1)
@@ -235,20 +239,27 @@ def method_rows(s: StudyArrays) -> tuple[list[dict], dict]:
     matched, ties = forward_match(s.peak[ev], s.inlet[ev], s.peak[tr], s.source[tr], s.inlet[tr])
     transfer_k = choose_transfer_k(s)
     moved = displacement_transfer(s.peak[ev], s.inlet[ev], s.peak[tr], s.source[tr], s.inlet[tr], transfer_k["k"])
-    decisions = {"peak alone": np.zeros(ev.sum(), dtype=bool), "matching everywhere": np.ones(ev.sum(), dtype=bool),
-                 "ported gate": gate_decision(ell_p[ev], u_p[ev], ported),
-                 "calibrated gate": gate_decision(ell_p[ev], u_p[ev], calibrated),
-                 "learned gate (ours)": learned["model"].predict_proba(feats[ev])[:, 1] >= learned["threshold"],
-                 "oracle gate (true displacement)": s.displaced[ev]}
-    decisions["learned gate + displacement transfer (ours)"] = decisions["learned gate (ours)"]
-    decisions["oracle gate + displacement transfer"] = decisions["oracle gate (true displacement)"]
+    n = int(ev.sum())
+    learned_call = learned["model"].predict_proba(feats[ev])[:, 1] >= learned["threshold"]
+    oracle = s.displaced[ev]
+    methods = {"peak alone": (np.zeros(n, dtype=bool), matched),
+               "matching everywhere": (np.ones(n, dtype=bool), matched),
+               "ported gate": (gate_decision(ell_p[ev], u_p[ev], ported), matched),
+               "calibrated gate": (gate_decision(ell_p[ev], u_p[ev], calibrated), matched),
+               "learned gate (ours)": (learned_call, matched), "oracle gate (true displacement)": (oracle, matched),
+               "learned gate + displacement transfer (ours)": (learned_call, moved),
+               "oracle gate + displacement transfer": (oracle, moved)}
+    details = {"calibrated": calibrated, "ported": ported, "transfer": transfer_k,
+               "learned": {k: v for k, v in learned.items() if k != "model"}, "tied_queries": int(np.sum(ties > 1))}
+    if maps is not None:
+        methods |= _map_methods(s, maps, library, details)
     base = np.linalg.norm(s.peak[ev] - s.source[ev], axis=1)
     disp = s.displaced[ev]
-    rows, estimates = [], {}
-    for name, call in decisions.items():
-        est = np.where(call[:, None], moved if "transfer" in name else matched, s.peak[ev])
-        estimates[name] = est
+    rows, errors = [], {}
+    for name, (call, candidate) in methods.items():
+        est = np.where(call[:, None], candidate, s.peak[ev])
         err = np.linalg.norm(est - s.source[ev], axis=1)
+        errors[name] = err
         tp = int(np.sum(call & disp))
         rows.append({"method": name, "all mean": float(err.mean()), "P95": float(np.percentile(err, 95)),
                      "displaced": float(err[disp].mean()) if disp.any() else None,
@@ -258,10 +269,30 @@ def method_rows(s: StudyArrays) -> tuple[list[dict], dict]:
                      "recall": tp / disp.sum() if disp.sum() else None,
                      "improved": int(np.sum(err < base - CHANGE_M)), "degraded": int(np.sum(err > base + CHANGE_M)),
                      "non-displaced degraded": int(np.sum((err > base + CHANGE_M) & ~disp))})
-    details = {"calibrated": calibrated, "ported": ported, "transfer": transfer_k,
-               "learned": {k: v for k, v in learned.items() if k != "model"}, "tied_queries": int(np.sum(ties > 1)),
-               "errors": {name: np.linalg.norm(est - s.source[ev], axis=1) for name, est in estimates.items()}}
+    details["errors"] = errors
     return rows, details
+
+
+def _map_methods(s: StudyArrays, maps: np.ndarray, extra, details: dict) -> dict:
+    from smelldiff.correction.map_matching import MapLibrary, choose_matching, fit_map_gate, match_sources
+
+    ev, tr = ~s.train, s.train
+    library = MapLibrary(maps[tr], s.source[tr], s.inlet[tr])
+    if extra is not None:
+        library = library + extra
+    own = np.all(s.source[tr][:, None, :] == library.sources[None, :, :], axis=2)  # leave one position out
+    choice = choose_matching(maps[tr], s.inlet[tr], s.source[tr], library, own)
+    loo, _ = match_sources(maps[tr], s.inlet[tr], library, choice["transform"], choice["k"], own)
+    gate = fit_map_gate(loo, s.peak[tr], s.displaced[tr])
+    est, _ = match_sources(maps[ev], s.inlet[ev], library, choice["transform"], choice["k"])
+    est = np.where(np.isnan(est), s.peak[ev], est)
+    call = np.linalg.norm(est - s.peak[ev], axis=1) > gate["tau"]
+    details["map_matching"] = choice | {"library_maps": len(library.maps), "extra_maps": 0 if extra is None
+                                        else len(extra.maps)}
+    details["map_gate"] = gate
+    return {"map matching everywhere (dense library)": (np.ones(int(ev.sum()), dtype=bool), est),
+            "map gate + map matching (ours)": (call, est),
+            "oracle gate + map matching": (s.displaced[ev], est)}
 
 
 def displaced_counts(s: StudyArrays) -> list[dict]:

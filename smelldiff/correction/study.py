@@ -7,7 +7,8 @@ visited cells and the smoothed zone peak), and the mean flow within 0.4 m of the
 each peak. The flow is solved once per (room, inlet) and cached; configurations run in a process
 pool with a progress bar. Each record is written atomically to ``<out>/records/<id>.json``, so an
 interrupted study resumes where it stopped and gives identical records (every configuration
-draws from its own seed).
+draws from its own seed). With ``maps`` on, the sweep map (mean reading per visited cell) and the
+time-averaged plane are kept beside each record in ``<id>.npz``, for whole-map matching.
 
 ``physics``: ``filament`` (the GADEN-style model, ``obstacle_mode`` gaden or slide) or
 ``mean_field`` (the steady Eulerian solver; its sweep samples the field along the same path).
@@ -28,14 +29,18 @@ from scipy import ndimage
 
 RECORD_SCHEMA = "smelldiff.correction_record"
 RECORD_VERSION = 1
+MAPS_FORMAT = "smelldiff.correction_maps"
+MAPS_VERSION = 1
 FLOW_RADIUS = 0.4  # m: the paper's neighbourhood for the mean flow at a peak
 
 
 @dataclass
 class StudyConfig:
-    """What to simulate. Positions: a lattice of ``spacing`` m over the free space, at least
-    ``margin`` m from walls and obstacles, at height ``z``; every inlet setting sees the same
-    positions (the split is by position). Settings live in conf/study/ (:func:`study_config`)."""
+    """What to simulate. Positions: a lattice of ``spacing`` m over the free space shifted by
+    ``lattice_offset`` m in x and y, at least ``margin`` m from walls and obstacles, at height
+    ``z``; every inlet setting sees the same positions (the split is by position). ``maps``: keep
+    each configuration's maps (they do not change its record). Settings live in conf/study/
+    (:func:`study_config`)."""
 
     world: str
     inlets: list[float]
@@ -52,6 +57,8 @@ class StudyConfig:
     smoothing_sigma: float  # m, for the smoothed peaks
     flow: dict  # BuiltinFlow settings besides the inlet speed
     seed: int
+    lattice_offset: float  # m
+    maps: bool
 
     def __post_init__(self):
         if self.physics not in ("filament", "mean_field"):
@@ -61,8 +68,13 @@ class StudyConfig:
                              f"{self.spacing}, margin {self.margin}, inlets {self.inlets}")
 
     def key(self) -> str:
-        """Hash of everything that changes a record (the out folder must match it)."""
-        return hashlib.sha256(json.dumps(asdict(self), sort_keys=True).encode()).hexdigest()[:16]
+        """Hash of everything that changes a record (the out folder must match it); ``maps`` does
+        not, and a zero ``lattice_offset`` hashes as the unshifted lattice always has."""
+        d = asdict(self)
+        del d["maps"]
+        if d["lattice_offset"] == 0:
+            del d["lattice_offset"]
+        return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:16]
 
 
 def study_config(name: str = "reference_room", **overrides) -> StudyConfig:
@@ -78,8 +90,9 @@ def source_positions(config: StudyConfig) -> np.ndarray:
 
     room = load_room(config.world)
     size = np.asarray(room.size[:2], dtype=float)
-    xs = np.arange(config.spacing, size[0] - config.margin + 1e-9, config.spacing)
-    ys = np.arange(config.spacing, size[1] - config.margin + 1e-9, config.spacing)
+    first = config.spacing + config.lattice_offset
+    xs = np.arange(first, size[0] - config.margin + 1e-9, config.spacing)
+    ys = np.arange(first, size[1] - config.margin + 1e-9, config.spacing)
     pts = np.array([(x, y) for x in xs for y in ys if x >= config.margin and y >= config.margin])
     boxes = room.boxes(planar=True)  # (M, 2, 2)
     inside = np.zeros(len(pts), dtype=bool)
@@ -130,8 +143,8 @@ class _Worker:
 
     def __init__(self, config: StudyConfig):
         from smelldiff.dispersion.domain import DispersionDomain
-        from smelldiff.world.room import load_room
         from smelldiff.world.coverage import serpentine_path
+        from smelldiff.world.room import load_room
 
         self.config = config
         self.room = load_room(config.world)
@@ -140,7 +153,8 @@ class _Worker:
         self.path = serpentine_path(self.room, lane_spacing=config.lane_spacing)
         self.solvers: dict = {}
 
-    def run(self, inlet: float, source: np.ndarray) -> dict:
+    def run(self, inlet: float, source: np.ndarray) -> tuple[dict, dict]:
+        """The record of one configuration and its maps (float32 sweep mean, visited mask, plane)."""
         from smelldiff.dispersion.filaments import FilamentConfig
         from smelldiff.dispersion.scene import AveragingConfig, mean_field_plane, time_averaged_plane
         from smelldiff.mapping.zones import ZoneConfig, extract_zones
@@ -170,12 +184,14 @@ class _Worker:
                  "field_smoothed": _peak(smooth_field, grid, flow.fluid),
                  "sweep_raw": _peak(sweep.mean, grid, sweep.observed)}
         peaks["sweep_smoothed"] = [float(c) for c in zones[0].peak_position] if zones else peaks["sweep_raw"]
+        maps = {"sweep": sweep.mean.astype(np.float32), "observed": sweep.observed,
+                "field": plane.astype(np.float32)}
         return {"schema": RECORD_SCHEMA, "version": RECORD_VERSION, "study_key": cfg.key(), "id": cid,
                 "world": cfg.world, "inlet": float(inlet), "source": [float(c) for c in source],
                 "position_hash": position_hash(source), "physics": cfg.physics, "obstacle_mode": cfg.obstacle_mode,
                 "seed": seed, "peaks": peaks, "peak_ppm": float(plane.max()),
                 "flow": {"source": mean_flow_near(flow, source),
-                         **{k: mean_flow_near(flow, p) for k, p in peaks.items()}}}
+                         **{k: mean_flow_near(flow, p) for k, p in peaks.items()}}}, maps
 
 
 _WORKER: _Worker | None = None
@@ -188,7 +204,12 @@ def _init(config: StudyConfig) -> None:
 
 def _run_one(job: tuple[float, list[float], str]) -> str:
     inlet, source, out = job
-    record = _WORKER.run(inlet, np.asarray(source, dtype=float))
+    record, maps = _WORKER.run(inlet, np.asarray(source, dtype=float))
+    if _WORKER.config.maps:  # before the record: a record on disk implies its maps
+        from smelldiff.versioned_files import write_npz
+
+        header = {"format": MAPS_FORMAT, "version": MAPS_VERSION, "id": record["id"], "study_key": record["study_key"]}
+        write_npz(Path(out) / f"{record['id']}.npz", maps, header)
     path = Path(out) / f"{record['id']}.json"
     tmp = path.with_suffix(".tmp")
     tmp.write_text(json.dumps(record, indent=1))
@@ -214,8 +235,11 @@ def generate_study(config: StudyConfig, out_dir: str | Path, workers: int = 1, p
     for tmp in records_dir.glob("*.tmp"):
         tmp.unlink()  # a write that was cut off
     positions = source_positions(config)
+    def missing(cid: str) -> bool:
+        return not (records_dir / f"{cid}.json").exists() or (config.maps and not (records_dir / f"{cid}.npz").exists())
+
     jobs = [(float(v), [float(c) for c in s], str(records_dir)) for v in config.inlets for s in positions
-            if not (records_dir / f"{config_id(v, s)}.json").exists()]
+            if missing(config_id(v, s))]
     if jobs:
         from tqdm import tqdm
 
@@ -247,3 +271,25 @@ def load_records(out_dir: str | Path, config: StudyConfig | None = None) -> list
             raise ValueError(f"{path} comes from another study configuration")
         out.append(rec)
     return out
+
+
+class StudyMapsError(ValueError):
+    """A study's maps are missing or damaged."""
+
+
+def load_maps(out_dir: str | Path, ids: list[str], config: StudyConfig) -> dict[str, np.ndarray]:
+    """Stacked maps of the records ``ids``: ``sweep`` and ``field`` (N, ny, nx) float32 and
+    ``observed`` (N, ny, nx) bool (a missing or damaged file is an error naming it)."""
+    from smelldiff.versioned_files import read_npz
+
+    stacks: dict[str, list] = {"sweep": [], "observed": [], "field": []}
+    for cid in ids:
+        path = Path(out_dir) / "records" / f"{cid}.npz"
+        if not path.exists():
+            raise StudyMapsError(f"{path}: no maps for this record; rerun the study with maps: true")
+        header, arrays = read_npz(path, MAPS_FORMAT, MAPS_VERSION, tuple(stacks), StudyMapsError, "study maps")
+        if header.get("study_key") != config.key():
+            raise StudyMapsError(f"{path} comes from another study configuration")
+        for k in stacks:
+            stacks[k].append(arrays[k])
+    return {k: np.stack(v) for k, v in stacks.items()}

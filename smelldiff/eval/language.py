@@ -37,8 +37,8 @@ from smelldiff.graph.request_set import NONE, Request, requests
 from smelldiff.mapping.estimators import smoothed_peak
 from smelldiff.mapping.zones import ZoneConfig, extract_zones
 from smelldiff.sensing.sweep import SweepConfig, run_sweep
-from smelldiff.world.room import load_room
 from smelldiff.world.coverage import serpentine_path
+from smelldiff.world.room import load_room
 
 PAPER = [("integrated query test", "pipeline descriptions", "7/9"), ("probe development", "enriched descriptions",
          "8/9"), ("probe held-out", "bare names", "3/10"), ("probe held-out", "enriched descriptions", "3/10"),

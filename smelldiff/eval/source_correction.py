@@ -20,8 +20,9 @@ from smelldiff.correction.analysis import (
     source_referenced_fit,
     study_arrays,
 )
+from smelldiff.correction.map_matching import MapLibrary
 from smelldiff.correction.model import CorrectionModel, released_model_path
-from smelldiff.correction.study import StudyConfig, generate_study, study_config
+from smelldiff.correction.study import StudyConfig, generate_study, load_maps, study_config
 from smelldiff.eval.tables import markdown_table, write_csv, write_table
 from smelldiff.world.room import load_room
 
@@ -30,6 +31,8 @@ PAPER_TABLE = [("peak alone", 0.205, 0.377, 1.468, "0/204"), ("matching everywhe
                ("ported gate", 0.222, 0.826, 1.468, "11/204"), ("calibrated gate", 0.180, 0.353, 0.592, "14/204")]
 OBSERVED = ("sweep_smoothed", "sweep_raw", "field_smoothed", "field_raw")
 OURS = "learned gate + displacement transfer (ours)"
+MAP_OURS = "map gate + map matching (ours)"
+MAP_ROWS = ("map matching everywhere (dense library)", MAP_OURS)
 
 
 @dataclass
@@ -43,21 +46,35 @@ class SourceCorrectionSuite:
     workers: int = 2
     progress: bool = True
     release: bool = False  # also write the correction model into the package (smelldiff/checkpoints/correction/)
+    library_offset: float | None = 0.25  # m: the dense map library's lattice shift (None: no whole-map matching)
 
-    def _run_study(self, overrides: dict) -> tuple[StudyConfig, list[dict], float]:
+    def _run_study(self, overrides: dict) -> tuple[StudyConfig, list[dict], float, Path]:
         base = self.study or study_config()
         cfg = StudyConfig(**(asdict(base) | overrides))
         folder = Path(self.study_dir) / f"{cfg.world}_{cfg.key()}"
         t0 = time.perf_counter()
         records = generate_study(cfg, folder, self.workers, self.progress)
-        return cfg, records, time.perf_counter() - t0
+        return cfg, records, time.perf_counter() - t0, folder
+
+    def _map_inputs(self, main: tuple[StudyConfig, Path]) -> tuple[dict, dict] | None:
+        """Maps of the main study and the dense library (a study on the shifted lattice), by map kind."""
+        if self.library_offset is None:
+            return None
+        lib_cfg, lib_records, _, lib_folder = self._run_study({"lattice_offset": self.library_offset, "maps": True})
+        ids = [r["id"] for r in lib_records]
+        lib_maps = load_maps(lib_folder, ids, lib_cfg)
+        sources = np.array([r["source"][:2] for r in lib_records])
+        inlets = np.array([r["inlet"] for r in lib_records])
+        library = {kind: MapLibrary(lib_maps[kind], sources, inlets) for kind in ("sweep", "field")}
+        return {"config": main[0], "folder": main[1]}, library
 
     def run(self, out_dir: str | Path) -> dict:
         import matplotlib.pyplot as plt
 
         out_dir = Path(out_dir)
         out_dir.mkdir(parents=True, exist_ok=True)
-        cfg, records, seconds = self._run_study({})
+        cfg, records, seconds, folder = self._run_study({"maps": self.library_offset is not None})
+        map_inputs = self._map_inputs((cfg, folder))
         room = load_room(cfg.world)
         boxes, size = room.boxes(planar=True), np.asarray(room.size[:2])
         write_csv(out_dir / "records.csv", [flatten(r) for r in records])
@@ -69,7 +86,12 @@ class SourceCorrectionSuite:
                                "paper": PAPER_COUNTS.get(round(row["inlet (m/s)"], 3), "-")})
             fits.append({"observed peak": observed, **source_referenced_fit(s)})
             if int(s.displaced[s.train].sum()) >= 2 and int((~s.displaced[s.train]).sum()) >= 2:
-                rows, details = method_rows(s)
+                if map_inputs is None:
+                    rows, details = method_rows(s)
+                else:
+                    kind = observed.split("_")[0]  # sweep_* peaks match sweep maps, field_* the plane
+                    maps = load_maps(folder, s.ids, cfg)[kind]
+                    rows, details = method_rows(s, maps, map_inputs[1][kind])
                 tables[observed] = (rows, details, s)
         write_table(out_dir, counts, ["observed peak", "inlet (m/s)", "displaced", "configurations", "paper"],
                     f"Displaced configurations (peak-to-source > {DISPLACED_M} m) per inlet, {cfg.world}, "
@@ -117,7 +139,7 @@ class SourceCorrectionSuite:
             return []
         studies = []
         for world in self.rooms:
-            cfg, records, _ = self._run_study({"world": world, "spacing": self.rooms_spacing})
+            cfg, records, _, _ = self._run_study({"world": world, "spacing": self.rooms_spacing})
             write_csv(out_dir / f"records_{world}.csv", [flatten(r) for r in records])
             room = load_room(world)
             studies.append((world, records, room.boxes(planar=True), np.asarray(room.size[:2])))
@@ -137,7 +159,7 @@ class SourceCorrectionSuite:
     def physics_table(self, out_dir: Path, boxes, size, main_records: list[dict], main_cfg: StudyConfig) -> list[dict]:
         runs = [(physics_label(main_cfg), main_records)]
         for overrides in self.variants:
-            cfg, records, _ = self._run_study(overrides)
+            cfg, records, _, _ = self._run_study(overrides)
             runs.append((physics_label(cfg), records))
             slug = "".join(c if c.isalnum() else "_" for c in physics_label(cfg)).strip("_")
             write_csv(out_dir / f"records_{slug}.csv", [flatten(r) for r in records])
@@ -154,7 +176,9 @@ class SourceCorrectionSuite:
     def figures(plt, out_dir: Path, observed: str, details: dict, s) -> None:
         errs = details["errors"]
         fig, ax = plt.subplots(1, 3, figsize=(15, 4.2))
-        for name in ("peak alone", "matching everywhere", "calibrated gate", "learned gate (ours)", OURS):
+        for name in ("peak alone", "matching everywhere", "calibrated gate", "learned gate (ours)", OURS, *MAP_ROWS):
+            if name not in errs:
+                continue
             e = np.sort(errs[name])
             ax[0].step(e, np.arange(1, len(e) + 1) / len(e), where="post", label=name)
         ax[0].set(xlabel="source error (m)", ylabel="fraction of evaluation cases", title=f"error CDF ({observed})")
@@ -163,8 +187,10 @@ class SourceCorrectionSuite:
         disp = np.flatnonzero(s.displaced[ev])
         order = disp[np.lexsort((s.source[ev][disp, 1], s.source[ev][disp, 0]))]
         x = np.arange(len(order))
-        for k, name in enumerate(("peak alone", "calibrated gate", OURS)):
-            ax[1].bar(x + 0.27 * (k - 1), errs[name][order], width=0.27, label=name)
+        shown = [n for n in ("peak alone", "calibrated gate", OURS, MAP_OURS) if n in errs]
+        width = 0.8 / len(shown)
+        for k, name in enumerate(shown):
+            ax[1].bar(x + width * (k - (len(shown) - 1) / 2), errs[name][order], width=width, label=name)
         ax[1].set(xlabel="displaced evaluation case (by source x, y)", ylabel="error (m)",
                   title="every displaced case, before and after")
         ax[1].legend(fontsize=8)
@@ -206,20 +232,24 @@ class SourceCorrectionSuite:
 
 
 def targets(rows: list[dict]) -> str:
-    """Our best row against the issue's targets (precision >= 0.8 at recall >= 0.9, displaced error
-    cut >= 70 %, all-case cut >= 25 %, <= 3 % of non-displaced cases degraded by > 0.05 m)."""
+    """Each of our gated rows against the targets (precision >= 0.8 at recall >= 0.9, displaced
+    error cut >= 70 %, all-case cut >= 25 %, <= 3 % of non-displaced cases degraded by > 0.05 m)."""
     by = {r["method"]: r for r in rows}
-    base, ours = by["peak alone"], by[OURS]
+    base = by["peak alone"]
     n_eval = int(base["calls"].split("/")[1])
     non_disp = n_eval - int(by["oracle gate (true displacement)"]["calls"].split("/")[0])
-    disp_cut = 100 * (1 - ours["displaced"] / base["displaced"]) if base["displaced"] else float("nan")
-    all_cut = 100 * (1 - ours["all mean"] / base["all mean"])
-    degraded = 100 * ours["non-displaced degraded"] / max(non_disp, 1)
-    precision = float("nan") if ours["precision"] is None else ours["precision"]
-    return (f"Ours ({OURS}) against the targets: precision {precision:.2f} at recall {ours['recall']:.2f} "
-            f"(target >= 0.8 at >= 0.9); displaced-case error cut {disp_cut:.0f} % (target >= 70 %); all-case "
-            f"mean error cut {all_cut:.0f} % (target >= 25 %); non-displaced cases degraded by more than 0.05 m: "
-            f"{ours['non-displaced degraded']}/{non_disp} = {degraded:.1f} % (target <= 3 %).")
+    lines = []
+    for ours in (r for r in rows if r["method"].endswith("(ours)")):
+        disp_cut = 100 * (1 - ours["displaced"] / base["displaced"]) if base["displaced"] else float("nan")
+        all_cut = 100 * (1 - ours["all mean"] / base["all mean"])
+        degraded = 100 * ours["non-displaced degraded"] / max(non_disp, 1)
+        precision = float("nan") if ours["precision"] is None else ours["precision"]
+        recall = float("nan") if ours["recall"] is None else ours["recall"]
+        lines.append(f"- {ours['method']}: precision {precision:.2f} at recall {recall:.2f} (target >= 0.8 at "
+                     f">= 0.9); displaced-case error cut {disp_cut:.0f} % (target >= 70 %); all-case mean error cut "
+                     f"{all_cut:.0f} % (target >= 25 %); non-displaced cases degraded by more than 0.05 m: "
+                     f"{ours['non-displaced degraded']}/{non_disp} = {degraded:.1f} % (target <= 3 %).")
+    return "Our rows against the targets:\n\n" + "\n".join(lines)
 
 
 def physics_label(cfg: StudyConfig) -> str:

@@ -28,9 +28,9 @@ from smelldiff.mapping.estimators import kernel_dmv_peak, plume_posterior, smoot
 from smelldiff.mapping.zones import ZoneConfig, extract_zones
 from smelldiff.sensing.sweep import SweepConfig, fast_sweep, map_difference, run_sweep
 from smelldiff.sensing.sweep_map import SweepMap
+from smelldiff.world.coverage import serpentine_path
 from smelldiff.world.occupancy import PlanningMaps
 from smelldiff.world.room import load_room
-from smelldiff.world.coverage import serpentine_path
 
 PAPER = {  # Table "Source-estimation error" (m) and Section "Peak accuracy and field displacement"
     "plume posterior": {"methane": 6.18, "chlorine": 9.29, "carbon_monoxide": 1.36},

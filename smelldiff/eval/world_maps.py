@@ -6,9 +6,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from smelldiff.eval.world_figures import plot_planning_maps
+from smelldiff.world.coverage import serpentine_path
 from smelldiff.world.occupancy import PlanningMaps
 from smelldiff.world.room import committed_worlds, load_room
-from smelldiff.world.coverage import serpentine_path
 
 
 @dataclass

@@ -1,5 +1,6 @@
 """Shared geometry: rooms, grids, occupancy, clearance, ray casts, segment checks, paths."""
 
+from smelldiff.world.coverage import serpentine_path
 from smelldiff.world.grid import Grid
 from smelldiff.world.interpolation import sample_linear
 from smelldiff.world.layouts import procedural_room
@@ -24,7 +25,6 @@ from smelldiff.world.room import (
     room_from_dict,
 )
 from smelldiff.world.segments import path_segment_validity, path_valid, segment_valid, segments_valid
-from smelldiff.world.coverage import serpentine_path
 
 __all__ = [
     "Box", "Grid", "Opening", "PlanningMaps", "Room", "WorldFileError", "clearance_map",

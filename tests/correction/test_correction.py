@@ -11,10 +11,19 @@ from smelldiff.correction.analysis import (
     ray_distance,
     study_arrays,
 )
-from smelldiff.correction.study import generate_study, load_records, source_positions, study_config
+from smelldiff.correction.map_matching import MapLibrary, fit_map_gate, match_sources
+from smelldiff.correction.study import (
+    StudyMapsError,
+    generate_study,
+    load_maps,
+    load_records,
+    source_positions,
+    study_config,
+)
 from smelldiff.world.room import load_room
 
-SMALL = dict(inlets=[0.5, 1.0], spacing=2.0, averaging={"duration": 90.0, "spin_up": 30.0, "sample_every": 1.0},
+SMALL = dict(inlets=[0.5, 1.0], spacing=2.0, maps=True,
+             averaging={"duration": 90.0, "spin_up": 30.0, "sample_every": 1.0},
              sweep={"speed": 1.0, "sample_rate": 2.0, "spin_up": 20.0, "sensor": "pid"}, lane_spacing=1.0)
 
 
@@ -52,6 +61,39 @@ def test_resuming_an_interrupted_study_gives_identical_records(small_study, tmp_
     (part / "records" / f"{records[0]['id']}.json").write_text("{broken")
     with pytest.raises(ValueError, match="is damaged"):
         load_records(part)
+
+
+def test_maps_do_not_change_the_study_key_and_are_kept_beside_records(small_study, tmp_path):
+    cfg, folder, records = small_study
+    assert study_config(**(SMALL | {"maps": False})).key() == cfg.key()
+    assert study_config(**(SMALL | {"lattice_offset": 0.5})).key() != cfg.key()
+    maps = load_maps(folder, [r["id"] for r in records], cfg)
+    assert maps["sweep"].shape == maps["field"].shape == maps["observed"].shape and len(maps["sweep"]) == len(records)
+    assert np.all(maps["sweep"][~maps["observed"]] == 0) and maps["sweep"].max() > 0
+    shifted = source_positions(study_config(**(SMALL | {"lattice_offset": 0.5})))
+    assert not {tuple(p) for p in shifted} & {tuple(p) for p in source_positions(cfg)}
+    with pytest.raises(StudyMapsError, match="no maps"):
+        load_maps(tmp_path, [records[0]["id"]], cfg)
+
+
+def test_map_matching_finds_the_library_map_and_breaks_ties_by_order():
+    rng = np.random.default_rng(0)
+    maps = rng.random((4, 6, 5))
+    maps[3] = maps[0] * 7.0  # the same map at another scale: cosine similarity 1 as well
+    lib = MapLibrary(maps, np.array([[1.0, 1.0], [2.0, 2.0], [3.0, 3.0], [4.0, 4.0]]), np.array([1.0, 1.0, 0.5, 1.0]))
+    for transform in ("linear", "sqrt", "log"):
+        est, best = match_sources(maps[[0, 1]], np.array([1.0, 1.0]), lib, transform, 1)
+        np.testing.assert_allclose(est, [[1.0, 1.0], [2.0, 2.0]])
+        np.testing.assert_allclose(best, 1.0)
+    est, _ = match_sources(maps[[0]], np.array([1.0]), lib, "linear", 2)
+    np.testing.assert_allclose(est, [[2.5, 2.5]])  # both exact matches, whatever their order of equal scores
+    est, _ = match_sources(maps[[2]], np.array([1.0]), lib, "linear", 1)
+    assert not np.allclose(est, [[3.0, 3.0]])  # the library map at another inlet is never used
+    excluded = np.array([[True, False, False, True]])
+    est, _ = match_sources(maps[[0]], np.array([1.0]), lib, "linear", 1, excluded)
+    np.testing.assert_allclose(est, [[2.0, 2.0]])
+    gate = fit_map_gate(np.array([[0.0, 0.0], [2.0, 0.0]]), np.zeros((2, 2)), np.array([False, True]))
+    assert gate["train_f1"] == pytest.approx(1.0) and gate["tau"] == 0.25
 
 
 def test_split_keeps_every_position_on_one_side(small_study):
@@ -97,14 +139,17 @@ def test_ray_distance_is_exact_against_the_obstacle():
 
 
 def test_methods_table_on_the_small_study(small_study):
-    cfg, _, records = small_study
+    cfg, folder, records = small_study
     room = load_room(cfg.world)
     s = study_arrays(records, "field_smoothed", room.boxes(planar=True), room.size[:2])
     if s.displaced[s.train].sum() < 2 or (~s.displaced[s.train]).sum() < 2:
         raise AssertionError("the small study lost its displaced training cases")
-    rows, details = method_rows(s)
+    maps = load_maps(folder, s.ids, cfg)["field"]
+    rows, details = method_rows(s, maps)
     by = {r["method"]: r for r in rows}
     n_eval = int((~s.train).sum())
+    assert by["map matching everywhere (dense library)"]["calls"] == f"{n_eval}/{n_eval}"
+    assert details["map_matching"]["library_maps"] == int(s.train.sum()) and 0.25 <= details["map_gate"]["tau"] <= 3
     assert by["peak alone"]["calls"] == f"0/{n_eval}" and by["matching everywhere"]["calls"] == f"{n_eval}/{n_eval}"
     assert by["peak alone"]["improved"] == 0 and by["peak alone"]["degraded"] == 0
     base = np.linalg.norm(s.peak[~s.train] - s.source[~s.train], axis=1)

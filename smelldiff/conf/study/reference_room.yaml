@@ -17,3 +17,5 @@ lane_spacing: 0.5           # m, serpentine sweep
 smoothing_sigma: 0.25       # m, smoothed peaks
 flow: {}                    # {}: the built-in solver; or a conf/flow/ entry, e.g. {_target_: smelldiff.flow.backends.OpenFOAMFlow}
 seed: 0
+lattice_offset: 0.0         # m, shifts the lattice in x and y (0.25: the positions between the 0.5 m lattice's)
+maps: false                 # keep each configuration's sweep map and plane beside its record (whole-map matching)

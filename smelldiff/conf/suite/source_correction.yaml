@@ -14,6 +14,8 @@ variants:                 # the physics table: same positions and inlets
   - {flow: {_target_: smelldiff.flow.backends.OpenFOAMFlow}}   # the paper's kind of CFD (simpleFoam)
 rooms: [study_twin_blocks, study_cross_flow, study_offset_vents]   # paper: three more solved rooms
 rooms_spacing: 1.5        # m, a coarser lattice there
+library_offset: 0.25       # m: whole-map matching against the training maps plus a study on the lattice
+                          # shifted by this much (the positions between the main lattice's); null: off
 primary: sweep_smoothed   # observed peak of the main table: the sweep map's smoothed peak
 study_dir: ${paths.data_dir}/studies
 workers: 2

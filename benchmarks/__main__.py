@@ -3,7 +3,7 @@
 import importlib
 import sys
 
-BENCHMARKS = ["astar", "flow", "dispersion", "language", "dataset", "diffusion", "execution"]
+BENCHMARKS = ["astar", "flow", "dispersion", "language", "dataset", "diffusion", "execution", "source_correction"]
 
 
 def main(names: list[str]) -> None:

@@ -252,7 +252,7 @@ def method_rows(s: StudyArrays, maps: np.ndarray | None = None, library=None) ->
     details = {"calibrated": calibrated, "ported": ported, "transfer": transfer_k,
                "learned": {k: v for k, v in learned.items() if k != "model"}, "tied_queries": int(np.sum(ties > 1))}
     if maps is not None:
-        methods |= _map_methods(s, maps, library, details)
+        methods |= _map_methods(s, maps, library, details, feats, learned_call)
     base = np.linalg.norm(s.peak[ev] - s.source[ev], axis=1)
     disp = s.displaced[ev]
     rows, errors = [], {}
@@ -273,25 +273,39 @@ def method_rows(s: StudyArrays, maps: np.ndarray | None = None, library=None) ->
     return rows, details
 
 
-def _map_methods(s: StudyArrays, maps: np.ndarray, extra, details: dict) -> dict:
+def _map_methods(s: StudyArrays, maps: np.ndarray, extra, details: dict, feats: np.ndarray,
+                 learned_call: np.ndarray) -> dict:
     from smelldiff.correction.map_matching import MapLibrary, choose_matching, fit_map_gate, match_sources
 
     ev, tr = ~s.train, s.train
-    library = MapLibrary(maps[tr], s.source[tr], s.inlet[tr])
+    library = MapLibrary(maps[tr], s.source[tr], s.peak[tr], s.inlet[tr])
     if extra is not None:
         library = library + extra
     own = np.all(s.source[tr][:, None, :] == library.sources[None, :, :], axis=2)  # leave one position out
-    choice = choose_matching(maps[tr], s.inlet[tr], s.source[tr], library, own)
-    loo, _ = match_sources(maps[tr], s.inlet[tr], library, choice["transform"], choice["k"], own)
+    choice = choose_matching(maps[tr], s.inlet[tr], s.source[tr], s.peak[tr], library, own)
+    transfer = choice["mode"] == "transfer"
+    loo, _ = match_sources(maps[tr], s.inlet[tr], library, choice["transform"], choice["k"], own,
+                           s.peak[tr] if transfer else None)
     gate = fit_map_gate(loo, s.peak[tr], s.displaced[tr])
-    est, _ = match_sources(maps[ev], s.inlet[ev], library, choice["transform"], choice["k"])
+    est, _ = match_sources(maps[ev], s.inlet[ev], library, choice["transform"], choice["k"], None,
+                           s.peak[ev] if transfer else None)
+    loo = np.where(np.isnan(loo), s.peak[tr], loo)
     est = np.where(np.isnan(est), s.peak[ev], est)
-    call = np.linalg.norm(est - s.peak[ev], axis=1) > gate["tau"]
+    shift_tr, shift_ev = np.linalg.norm(loo - s.peak[tr], axis=1), np.linalg.norm(est - s.peak[ev], axis=1)
+    call = shift_ev > gate["tau"]
+    # the learned gate again, with the map evidence (how far matching moves the peak) as one more input;
+    # the training inputs are leave-one-position-out, as the evaluation ones are out of sample
+    evidence = fit_learned_gate(np.column_stack([feats[tr], shift_tr]), s.displaced[tr])
+    evidence_call = (evidence["model"].predict_proba(np.column_stack([feats[ev], shift_ev]))[:, 1]
+                     >= evidence["threshold"])
     details["map_matching"] = choice | {"library_maps": len(library.maps), "extra_maps": 0 if extra is None
                                         else len(extra.maps)}
     details["map_gate"] = gate
+    details["learned_gate_with_map_evidence"] = {k: v for k, v in evidence.items() if k != "model"}
     return {"map matching everywhere (dense library)": (np.ones(int(ev.sum()), dtype=bool), est),
             "map gate + map matching (ours)": (call, est),
+            "learned gate + map matching (ours)": (learned_call, est),
+            "learned gate with map evidence + map matching (ours)": (evidence_call, est),
             "oracle gate + map matching": (s.displaced[ev], est)}
 
 

@@ -65,7 +65,9 @@ def run_demo(out_dir: Path) -> Path:
     return out_dir
 
 
-DEMO_SCENE = {"methane": (7.0, 1.2, 0.5), "chlorine": (2.0, 4.8, 0.5), "carbon_monoxide": (3.6, 3.2, 0.5)}
+# Carbon monoxide leaks 1.3 m upstream of the obstacle, off the study's lattice: the wake displaces its
+# sweep peak and the released gate corrects it (the demo's corrected case).
+DEMO_SCENE = {"methane": (7.0, 1.2, 0.5), "chlorine": (2.0, 4.8, 0.5), "carbon_monoxide": (2.3, 3.1, 0.5)}
 DEMO_QUERY = "the swimming-pool smell"
 
 

@@ -56,17 +56,12 @@ class SourceCorrectionSuite:
         records = generate_study(cfg, folder, self.workers, self.progress)
         return cfg, records, time.perf_counter() - t0, folder
 
-    def _map_inputs(self, main: tuple[StudyConfig, Path]) -> tuple[dict, dict] | None:
-        """Maps of the main study and the dense library (a study on the shifted lattice), by map kind."""
+    def _map_library(self) -> tuple[list[dict], dict] | None:
+        """The dense library: records and maps of a study on the shifted lattice (None: off)."""
         if self.library_offset is None:
             return None
-        lib_cfg, lib_records, _, lib_folder = self._run_study({"lattice_offset": self.library_offset, "maps": True})
-        ids = [r["id"] for r in lib_records]
-        lib_maps = load_maps(lib_folder, ids, lib_cfg)
-        sources = np.array([r["source"][:2] for r in lib_records])
-        inlets = np.array([r["inlet"] for r in lib_records])
-        library = {kind: MapLibrary(lib_maps[kind], sources, inlets) for kind in ("sweep", "field")}
-        return {"config": main[0], "folder": main[1]}, library
+        cfg, records, _, folder = self._run_study({"lattice_offset": self.library_offset, "maps": True})
+        return records, load_maps(folder, [r["id"] for r in records], cfg)
 
     def run(self, out_dir: str | Path) -> dict:
         import matplotlib.pyplot as plt
@@ -74,7 +69,7 @@ class SourceCorrectionSuite:
         out_dir = Path(out_dir)
         out_dir.mkdir(parents=True, exist_ok=True)
         cfg, records, seconds, folder = self._run_study({"maps": self.library_offset is not None})
-        map_inputs = self._map_inputs((cfg, folder))
+        library = self._map_library()
         room = load_room(cfg.world)
         boxes, size = room.boxes(planar=True), np.asarray(room.size[:2])
         write_csv(out_dir / "records.csv", [flatten(r) for r in records])
@@ -86,12 +81,15 @@ class SourceCorrectionSuite:
                                "paper": PAPER_COUNTS.get(round(row["inlet (m/s)"], 3), "-")})
             fits.append({"observed peak": observed, **source_referenced_fit(s)})
             if int(s.displaced[s.train].sum()) >= 2 and int((~s.displaced[s.train]).sum()) >= 2:
-                if map_inputs is None:
+                if library is None:
                     rows, details = method_rows(s)
                 else:
                     kind = observed.split("_")[0]  # sweep_* peaks match sweep maps, field_* the plane
-                    maps = load_maps(folder, s.ids, cfg)[kind]
-                    rows, details = method_rows(s, maps, map_inputs[1][kind])
+                    lib_records, lib_maps = library
+                    extra = MapLibrary(lib_maps[kind], np.array([r["source"][:2] for r in lib_records]),
+                                       np.array([r["peaks"][observed] for r in lib_records]),
+                                       np.array([r["inlet"] for r in lib_records]))
+                    rows, details = method_rows(s, load_maps(folder, s.ids, cfg)[kind], extra)
                 tables[observed] = (rows, details, s)
         write_table(out_dir, counts, ["observed peak", "inlet (m/s)", "displaced", "configurations", "paper"],
                     f"Displaced configurations (peak-to-source > {DISPLACED_M} m) per inlet, {cfg.world}, "

@@ -80,7 +80,9 @@ def test_map_matching_finds_the_library_map_and_breaks_ties_by_order():
     rng = np.random.default_rng(0)
     maps = rng.random((4, 6, 5))
     maps[3] = maps[0] * 7.0  # the same map at another scale: cosine similarity 1 as well
-    lib = MapLibrary(maps, np.array([[1.0, 1.0], [2.0, 2.0], [3.0, 3.0], [4.0, 4.0]]), np.array([1.0, 1.0, 0.5, 1.0]))
+    sources = np.array([[1.0, 1.0], [2.0, 2.0], [3.0, 3.0], [4.0, 4.0]])
+    lib = MapLibrary(maps, sources, sources + [[0.5, 0.0], [0.0, 0.0], [0.0, 0.0], [0.5, 0.0]],
+                     np.array([1.0, 1.0, 0.5, 1.0]))
     for transform in ("linear", "sqrt", "log"):
         est, best = match_sources(maps[[0, 1]], np.array([1.0, 1.0]), lib, transform, 1)
         np.testing.assert_allclose(est, [[1.0, 1.0], [2.0, 2.0]])
@@ -92,6 +94,9 @@ def test_map_matching_finds_the_library_map_and_breaks_ties_by_order():
     excluded = np.array([[True, False, False, True]])
     est, _ = match_sources(maps[[0]], np.array([1.0]), lib, "linear", 1, excluded)
     np.testing.assert_allclose(est, [[2.0, 2.0]])
+    # displacement transfer: the query's own peak moved back by its best matches' displacement (0.5 m in x)
+    est, _ = match_sources(maps[[0]], np.array([1.0]), lib, "sqrt", 2, peaks=np.array([[7.0, 3.0]]))
+    np.testing.assert_allclose(est, [[6.5, 3.0]])
     gate = fit_map_gate(np.array([[0.0, 0.0], [2.0, 0.0]]), np.zeros((2, 2)), np.array([False, True]))
     assert gate["train_f1"] == pytest.approx(1.0) and gate["tau"] == 0.25
 

@@ -1,0 +1,74 @@
+"""Source correction end to end on the reference room, from nothing: the flow solves (empty cache),
+the study of every configuration on 2 worker processes, and the analysis with its tables and
+figures (the paper's protocol); then the dense map library (a second study on the shifted lattice)
+and the analysis with whole-map matching. Target: the paper's protocol <= 15 min on 2 cores."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import tempfile
+import time
+from dataclasses import asdict, replace
+from pathlib import Path
+
+from benchmarks.common import measure_table, write
+
+WORKERS = 2
+TARGET_S = 15 * 60
+
+
+def main() -> None:
+    from smelldiff.correction.study import StudyConfig, generate_study, source_positions, study_config
+    from smelldiff.eval.source_correction import SourceCorrectionSuite
+    from smelldiff.flow.backends import BuiltinFlow
+    from smelldiff.world.room import load_room
+
+    tmp = Path(tempfile.mkdtemp(prefix="smelldiff-correction-"))
+    old_cache = os.environ.get("SMELLDIFF_CACHE")
+    os.environ["SMELLDIFF_CACHE"] = str(tmp / "cache")  # the flow solves count, as on a fresh machine
+    try:
+        cfg = replace(study_config(), maps=True)
+        room = load_room(cfg.world)
+        t0 = time.perf_counter()
+        for v in cfg.inlets:
+            BuiltinFlow(speed=v).solve(room)
+        flow_s = time.perf_counter() - t0
+        folder = tmp / "studies" / f"{cfg.world}_{cfg.key()}"
+        t0 = time.perf_counter()
+        records = generate_study(cfg, folder, WORKERS, progress=False)
+        study_s = time.perf_counter() - t0
+        suite = SourceCorrectionSuite(study=cfg, study_dir=str(tmp / "studies"), workers=WORKERS, progress=False,
+                                      library_offset=None)
+        t0 = time.perf_counter()
+        suite.run(tmp / "out")
+        analysis_s = time.perf_counter() - t0
+        lib_cfg = StudyConfig(**(asdict(cfg) | {"lattice_offset": 0.25}))
+        t0 = time.perf_counter()
+        library = generate_study(lib_cfg, tmp / "studies" / f"{cfg.world}_{lib_cfg.key()}", WORKERS, progress=False)
+        library_s = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        replace(suite, library_offset=0.25).run(tmp / "out_maps")
+        map_analysis_s = time.perf_counter() - t0
+    finally:
+        if old_cache is None:
+            os.environ.pop("SMELLDIFF_CACHE", None)
+        else:
+            os.environ["SMELLDIFF_CACHE"] = old_cache
+        shutil.rmtree(tmp, ignore_errors=True)
+    protocol = flow_s + study_s + analysis_s
+    per_config = study_s * WORKERS / len(records)
+    rows = [{"stage": "flow solves (built-in, 3 inlets)", "s": flow_s},
+            {"stage": f"study ({len(records)} configurations, {WORKERS} workers)", "s": study_s},
+            {"stage": "analysis, tables, figures", "s": analysis_s},
+            {"stage": "paper protocol, end to end", "s": protocol},
+            {"stage": f"dense map library ({len(library)} configurations, {WORKERS} workers)", "s": library_s},
+            {"stage": "analysis with whole-map matching", "s": map_analysis_s},
+            {"stage": "with whole-map matching, end to end", "s": protocol + library_s + map_analysis_s}]
+    text = measure_table(
+        f"Source correction benchmark: {cfg.world}, {len(source_positions(cfg))} positions x {len(cfg.inlets)} "
+        f"inlets, from an empty study folder and flow cache", [
+            *((r["stage"], f"{r['s']:.1f} s", f"<= {TARGET_S} s" if r["stage"].startswith("paper") else "-")
+              for r in rows),
+            ("simulation per configuration (one core)", f"{per_config:.2f} s", "-")])
+    write("source_correction", rows, text)

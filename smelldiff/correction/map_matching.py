@@ -7,9 +7,9 @@ cells after a monotone transform (``sqrt`` tempers the plume core so the plume's
 count too); the similarity of two maps is the cosine of their vectors. A query's estimate is the
 mean source of the ``k`` most similar library maps at the same inlet setting, or the query's own
 peak moved back by their mean displacement. The estimate, the transform and ``k`` are chosen by
-leave-one-position-out error on the training split; the map gate fires when
-the matched source lies more than ``tau`` m from the observed peak, with ``tau`` the training-F1
-maximiser over the same leave-one-out estimates. Nothing looks at the evaluation split.
+leave-one-position-out error on the training split; the map gate fires when the matched source
+lies more than ``tau`` m from the observed peak, with ``tau`` the training-F1 maximiser over the
+same leave-one-out estimates. Nothing looks at the evaluation split.
 """
 
 from __future__ import annotations

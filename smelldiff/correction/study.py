@@ -20,6 +20,7 @@ import hashlib
 import json
 import os
 import zlib
+from collections.abc import Mapping
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -55,12 +56,15 @@ class StudyConfig:
     sweep: dict
     lane_spacing: float
     smoothing_sigma: float  # m, for the smoothed peaks
-    flow: dict  # BuiltinFlow settings besides the inlet speed
+    flow: dict | str  # BuiltinFlow settings besides the inlet speed, or a conf/flow/ entry's name
     seed: int
     lattice_offset: float  # m
     maps: bool
 
     def __post_init__(self):
+        if not isinstance(self.flow, (Mapping, str)):  # e.g. a {_target_: ...} node Hydra already instantiated
+            raise ValueError(f"study flow must name a conf/flow/ entry (e.g. 'openfoam') or hold BuiltinFlow "
+                             f"settings, got {type(self.flow).__name__}")
         if self.physics not in ("filament", "mean_field"):
             raise ValueError(f"study physics must be 'filament' or 'mean_field', got {self.physics!r}")
         if self.spacing <= 0 or self.margin < 0 or not self.inlets or min(self.inlets) <= 0:
@@ -126,15 +130,17 @@ def mean_flow_near(flow, point, radius: float = FLOW_RADIUS) -> list[float]:
     return [float(c) for c in flow.velocity[near].mean(axis=0)]
 
 
-def flow_backend(settings: dict, speed: float):
-    """The flow backend of a study at one inlet speed: ``settings`` is a conf/flow/ entry with its
-    ``_target_`` (e.g. OpenFOAMFlow), or BuiltinFlow keyword arguments (``{}``: its defaults)."""
+def flow_backend(settings: dict | str, speed: float):
+    """The flow backend of a study at one inlet speed: ``settings`` names a conf/flow/ entry (e.g.
+    ``openfoam``; an unknown name lists the known ones), or holds BuiltinFlow keyword arguments
+    (``{}``: its defaults)."""
     import hydra
 
+    from smelldiff.config_files import config_entry
     from smelldiff.flow.backends import BuiltinFlow
 
-    if "_target_" in settings:
-        return hydra.utils.instantiate({**settings, "speed": speed})
+    if isinstance(settings, str):
+        return hydra.utils.instantiate({**config_entry("flow", settings), "speed": speed})
     return BuiltinFlow(speed=speed, **settings)
 
 

@@ -187,7 +187,7 @@ class DiffusionHeldOutSuite:
                 record(f"best of {self.best_of}{sampler}", model, self.best_of_guidance, self.best_of, stats,
                        any_valid, ms)
         write_table(out_dir, rows, list(rows[0]), f"{len(requests)} requests from the validation layouts of "
-                    f"{Path(self.data['out_dir']).name}: raw proposals against the straight line and the expert; "
+                    f"{self.data.name}: raw proposals against the straight line and the expert; "
                     "repair workload and validity of the deployed route.", "tab:heldout")
         write_csv(out_dir / "per_case.csv", cases)
         write_csv(out_dir / "timings.csv", timings)

@@ -252,8 +252,7 @@ def targets(rows: list[dict]) -> str:
 
 def physics_label(cfg: StudyConfig) -> str:
     label = cfg.physics if cfg.physics == "mean_field" else f"{cfg.physics} ({cfg.obstacle_mode})"
-    target = cfg.flow.get("_target_", "BuiltinFlow").rsplit(".", 1)[-1]
-    return label + ("" if target == "BuiltinFlow" else f", {target.removesuffix('Flow')} flow")
+    return label + (f", {cfg.flow} flow" if isinstance(cfg.flow, str) and cfg.flow != "builtin" else "")
 
 
 def flatten(record: dict) -> dict:

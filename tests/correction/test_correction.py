@@ -34,6 +34,19 @@ def small_study(tmp_path_factory):
     return cfg, folder, generate_study(cfg, folder, workers=1, progress=False)
 
 
+def test_study_flow_names_a_flow_config_entry():
+    from smelldiff.correction.study import flow_backend
+    from smelldiff.flow.backends import BuiltinFlow, OpenFOAMFlow
+
+    backend = flow_backend("openfoam", 0.5)
+    assert isinstance(backend, OpenFOAMFlow) and backend.speed == 0.5
+    assert isinstance(flow_backend({}, 0.1), BuiltinFlow)
+    with pytest.raises(ValueError, match="unknown flow config 'openfom'"):
+        flow_backend("openfom", 0.5)
+    with pytest.raises(ValueError, match="study flow must name"):
+        study_config(flow=backend)
+
+
 def test_positions_keep_clear_of_obstacles_and_walls():
     cfg = study_config()
     pts = source_positions(cfg)

@@ -6,9 +6,12 @@
 # The release was trained in two legs: 10 epochs (one cosine cycle, 10,540 steps), then resumed
 # from that run's last.ckpt with trainer.max_epochs=20: the cosine schedule is recomputed for 20
 # epochs, so the second leg is a warm restart at half the peak rate decaying to zero at step
-# 21,080 (SGDR-style). Reproduce: python train.py experiment=v4 hydra.run.dir=outputs/train/v4, then
-# python train.py experiment=v4 hydra.run.dir=outputs/train/v4 trainer.max_epochs=20
-#   ckpt_path=outputs/train/v4/checkpoints/last.ckpt
+# 21,080 (SGDR-style), where the release was written. Reproduce: python train.py experiment=v4
+# hydra.run.dir=outputs/train/v4, then python train.py experiment=v4 hydra.run.dir=outputs/train/v4
+#   trainer.max_epochs=20 ckpt_path=outputs/train/v4/checkpoints/last.ckpt
+# (the second leg was itself interrupted and resumed from its step checkpoints; a resume mid-epoch
+# restarts that epoch's batch order). checkpoints/v4/last.ckpt is the run's state at step 21,080:
+# a third leg resumes from it with a larger trainer.max_epochs.
 defaults:
   - override /model: v4
   - override /data: procedural_large

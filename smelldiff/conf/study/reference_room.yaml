@@ -15,7 +15,7 @@ averaging: {duration: 180.0, spin_up: 60.0, sample_every: 1.0}    # s, time-aver
 sweep: {speed: 0.5, sample_rate: 2.0, spin_up: 60.0, sensor: pid}  # the e-nose sweep
 lane_spacing: 0.5           # m, serpentine sweep
 smoothing_sigma: 0.25       # m, smoothed peaks
-flow: {}                    # {}: the built-in solver; or a conf/flow/ entry, e.g. {_target_: smelldiff.flow.backends.OpenFOAMFlow}
+flow: {}                    # {}: the built-in solver (or its settings); or a conf/flow/ entry's name, e.g. openfoam
 seed: 0
 lattice_offset: 0.0         # m, shifts the lattice in x and y (0.25: the positions between the 0.5 m lattice's)
 maps: false                 # keep each configuration's sweep map and plane beside its record (whole-map matching)

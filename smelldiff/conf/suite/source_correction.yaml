@@ -11,7 +11,7 @@ study:
 variants:                 # the physics table: same positions and inlets
   - {obstacle_mode: slide}
   - {physics: mean_field}
-  - {flow: {_target_: smelldiff.flow.backends.OpenFOAMFlow}}   # the paper's kind of CFD (simpleFoam)
+  - {flow: openfoam}       # the paper's kind of CFD (simpleFoam, conf/flow/openfoam.yaml)
 rooms: [study_twin_blocks, study_cross_flow, study_offset_vents]   # paper: three more solved rooms
 rooms_spacing: 1.5        # m, a coarser lattice there
 library_offset: 0.25       # m: whole-map matching against the training maps plus a study on the lattice

@@ -3,6 +3,32 @@ paths:
   output_dir: outputs
   results_dir: results
 suite:
+  data:
+    _target_: smelldiff.data.generate.DatasetSpec
+    name: procedural_paper
+    out_dir: data/procedural_paper
+    n_layouts: 250
+    seed: 0
+    shard_size: 25
+    workers: 2
+    expert:
+      size:
+      - 10.0
+      - 6.0
+      - 3.0
+      resolution: 0.1
+      cluttered_fraction: 0.5
+      trajectories_per_layout: 300
+      waypoints: 32
+      min_distance: 3.0
+      gas_guided_fraction: 0.5
+      gas_weight: 2.0
+      wind_speed:
+      - 0.2
+      - 1.0
+      diffusivity: 0.0025
+      max_attempts_factor: 4
+    val_fraction: 0.1
   guidance:
     unguided:
       _target_: smelldiff.diffusion.guidance.Guidance
@@ -19,10 +45,6 @@ suite:
       segment_points: 4
       last_steps: 16
   _target_: smelldiff.eval.diffusion_heldout.DiffusionHeldOutSuite
-  data:
-    out_dir: data/procedural_paper
-    val_fraction: 0.1
-    seed: 0
   models:
   - v1
   - v3

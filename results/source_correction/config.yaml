@@ -30,19 +30,22 @@ suite:
     smoothing_sigma: 0.25
     flow: {}
     seed: 0
+    lattice_offset: 0.0
+    maps: false
   _target_: smelldiff.eval.source_correction.SourceCorrectionSuite
   variants:
-  - physics: mean_field
   - obstacle_mode: slide
+  - physics: mean_field
   rooms:
   - study_twin_blocks
   - study_cross_flow
   - study_offset_vents
   rooms_spacing: 1.5
+  library_offset: 0.25
   primary: sweep_smoothed
   study_dir: data/studies
-  workers: 1
-  progress: false
+  workers: 2
+  progress: true
   release: true
 seed: 0
 out_dir: results/source_correction

@@ -24,7 +24,7 @@ def test_short_training_beats_the_straight_line_on_training_layouts(tmp_path):
         [sys.executable, "train.py", "model=v4", "data=procedural_tiny", f"data.out_dir={tmp_path / 'data'}",
          f"hydra.run.dir={tmp_path / 'run'}", "trainer.enable_progress_bar=false", "trainer.max_epochs=200",
          "model.sample_every_n_epochs=0", "model.warmup_steps=50", "model.ema_decay=0.98", "model.lr=3e-3",
-         "loader.group_size=8", "loader.augment=false", "loader.batch_size=16", "model.network.channels=32",
+         "+loader.group_size=8", "+loader.augment=false", "+loader.batch_size=16", "model.network.channels=32",
          "model.network.features=16", "model.network.dilations=[1,2,4]", f"release_dir={release}", "threads=1"],
         cwd=ROOT, capture_output=True, text=True, timeout=900)
     assert proc.returncode == 0, proc.stderr[-3000:]

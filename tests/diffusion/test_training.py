@@ -17,7 +17,7 @@ CONF = ROOT / "conf"
 
 def train(tmp, *overrides, timeout=600):
     proc = subprocess.run([sys.executable, "train.py", "data=procedural_tiny", f"data.out_dir={tmp / 'data'}",
-                           f"hydra.run.dir={tmp / 'run'}", "trainer.enable_progress_bar=false", "loader.batch_size=16",
+                           f"hydra.run.dir={tmp / 'run'}", "trainer.enable_progress_bar=false", "+loader.batch_size=16",
                            *overrides],
                           cwd=ROOT, capture_output=True, text=True, timeout=timeout)
     assert proc.returncode == 0, proc.stderr[-3000:]

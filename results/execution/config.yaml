@@ -12,11 +12,6 @@ suite:
     astar:
       _target_: smelldiff.planning.astar.AStarPlanner
       name: A*
-      gas_weight: 0.0
-      clearance_weight: 0.5
-      clearance_distance: 0.6
-      shortcut: true
-      line_of_sight: continuous
       snap: true
     diffusion:
       guidance:
@@ -26,16 +21,12 @@ suite:
         segment_points: 4
         last_steps: 16
       _target_: smelldiff.planning.diffusion.DiffusionPlanner
-      name: diffusion
       model: v4
-      samples: 10
-      ddim_steps: null
-      eta: 0.0
-      selection: max_exposure
-      seed: 0
-      repair: true
+      name: diffusion
       snap: true
-      backend: auto
+  filament:
+    _target_: smelldiff.dispersion.filaments.FilamentConfig
+    obstacle_mode: slide
   _target_: smelldiff.eval.execution.ExecutionSuite
   world: arena
   sources:
@@ -59,8 +50,6 @@ suite:
     speed: 1.0
     sample_rate: 2.0
     spin_up: 60.0
-  filament:
-    obstacle_mode: slide
   lane_spacing: 0.5
   follower: {}
   runs: 10

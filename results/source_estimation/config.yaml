@@ -14,6 +14,9 @@ suite:
     tol: 1.0e-08
     max_newton: 30
     cache: true
+  filament:
+    _target_: smelldiff.dispersion.filaments.FilamentConfig
+    dt: 0.05
   _target_: smelldiff.eval.source_estimation.SourceEstimationSuite
   world: reference_room
   sources:
@@ -41,8 +44,6 @@ suite:
     spin_up: 60.0
     sensor: pid
     noise_std: 0.0
-  filament:
-    dt: 0.05
   zones:
     sigma: 0.25
     fraction: 0.3

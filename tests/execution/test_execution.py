@@ -69,7 +69,7 @@ def test_execution_suite_decomposition_holds_on_every_run(tmp_path):
     proc = subprocess.run([sys.executable, "eval.py", "suite=execution", f"out_dir={out}",
                            f"hydra.run.dir={tmp_path / 'hydra'}", "suite.runs=2", "suite.video=false",
                            "~suite.queries.methane", "suite.planners.diffusion.model=v3",
-                           "suite.planners.diffusion.samples=2"],
+                           "+suite.planners.diffusion.samples=2"],
                           cwd=root, capture_output=True, text=True, timeout=900)
     assert proc.returncode == 0, proc.stderr[-3000:]
     rows = list(csv.DictReader((out / "per_run.csv").open()))

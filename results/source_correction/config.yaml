@@ -36,6 +36,7 @@ suite:
   variants:
   - obstacle_mode: slide
   - physics: mean_field
+  - flow: openfoam
   rooms:
   - study_twin_blocks
   - study_cross_flow
@@ -45,7 +46,7 @@ suite:
   primary: sweep_smoothed
   study_dir: data/studies
   workers: 2
-  progress: true
+  progress: false
   release: true
 seed: 0
 out_dir: results/source_correction

@@ -9,7 +9,7 @@ import os
 import shutil
 import tempfile
 import time
-from dataclasses import asdict, replace
+from dataclasses import replace
 from pathlib import Path
 
 from benchmarks.common import measure_table, write
@@ -19,7 +19,7 @@ TARGET_S = 15 * 60
 
 
 def main() -> None:
-    from smelldiff.correction.study import StudyConfig, generate_study, source_positions, study_config
+    from smelldiff.correction.study import generate_study, source_positions, study_config, study_folder
     from smelldiff.eval.source_correction import SourceCorrectionSuite
     from smelldiff.flow.backends import BuiltinFlow
     from smelldiff.world.room import load_room
@@ -34,21 +34,22 @@ def main() -> None:
         for v in cfg.inlets:
             BuiltinFlow(speed=v).solve(room)
         flow_s = time.perf_counter() - t0
-        folder = tmp / "studies" / f"{cfg.world}_{cfg.key()}"
+        studies = tmp / "studies"
         t0 = time.perf_counter()
-        records = generate_study(cfg, folder, WORKERS, progress=False)
+        records = generate_study(cfg, study_folder(studies, cfg), WORKERS, progress=False)
         study_s = time.perf_counter() - t0
-        suite = SourceCorrectionSuite(study=cfg, study_dir=str(tmp / "studies"), workers=WORKERS, progress=False,
+        suite = SourceCorrectionSuite(study=cfg, study_dir=str(studies), workers=WORKERS, progress=False,
                                       library_offset=None)
         t0 = time.perf_counter()
         suite.run(tmp / "out")
         analysis_s = time.perf_counter() - t0
-        lib_cfg = StudyConfig(**(asdict(cfg) | {"lattice_offset": 0.25}))
+        offset = SourceCorrectionSuite.library_offset  # the suite's dense library
+        lib_cfg = replace(cfg, lattice_offset=offset)
         t0 = time.perf_counter()
-        library = generate_study(lib_cfg, tmp / "studies" / f"{cfg.world}_{lib_cfg.key()}", WORKERS, progress=False)
+        library = generate_study(lib_cfg, study_folder(studies, lib_cfg), WORKERS, progress=False)
         library_s = time.perf_counter() - t0
         t0 = time.perf_counter()
-        replace(suite, library_offset=0.25).run(tmp / "out_maps")
+        replace(suite, library_offset=offset).run(tmp / "out_maps")
         map_analysis_s = time.perf_counter() - t0
     finally:
         if old_cache is None:

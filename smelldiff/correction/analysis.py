@@ -282,13 +282,10 @@ def _map_methods(s: StudyArrays, maps: np.ndarray, extra, details: dict, feats: 
     if extra is not None:
         library = library + extra
     own = np.all(s.source[tr][:, None, :] == library.sources[None, :, :], axis=2)  # leave one position out
-    choice = choose_matching(maps[tr], s.inlet[tr], s.source[tr], s.peak[tr], library, own)
-    transfer = choice["mode"] == "transfer"
-    loo, _ = match_sources(maps[tr], s.inlet[tr], library, choice["transform"], choice["k"], own,
-                           s.peak[tr] if transfer else None)
+    choice, loo = choose_matching(maps[tr], s.inlet[tr], s.source[tr], s.peak[tr], library, own)
     gate = fit_map_gate(loo, s.peak[tr], s.displaced[tr])
     est, _ = match_sources(maps[ev], s.inlet[ev], library, choice["transform"], choice["k"], None,
-                           s.peak[ev] if transfer else None)
+                           s.peak[ev] if choice["mode"] == "transfer" else None)
     loo = np.where(np.isnan(loo), s.peak[tr], loo)
     est = np.where(np.isnan(est), s.peak[ev], est)
     shift_tr, shift_ev = np.linalg.norm(loo - s.peak[tr], axis=1), np.linalg.norm(est - s.peak[ev], axis=1)

@@ -58,51 +58,64 @@ def map_vectors(maps: np.ndarray, transform: str) -> np.ndarray:
     return np.divide(x, norm, out=np.zeros_like(x), where=norm > 0)
 
 
+def similarities(query: np.ndarray, inlets: np.ndarray, library: MapLibrary, transform: str,
+                 exclude: np.ndarray | None = None) -> np.ndarray:
+    """(N, L) cosine similarities of the queries' maps to the library's, rounded to 12 decimals so
+    equal maps tie whatever the rounding noise; -inf for a library map at another inlet setting or
+    excluded by ``exclude`` (N, L)."""
+    sims = np.round(map_vectors(query, transform) @ map_vectors(library.maps, transform).T, 12)
+    usable = library.inlets[None, :] == np.asarray(inlets)[:, None]
+    if exclude is not None:
+        usable &= ~exclude
+    return np.where(usable, sims, -np.inf)
+
+
+def top_k_estimates(sims: np.ndarray, library: MapLibrary, k: int,
+                    peaks: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Estimates from the ``k`` most similar usable library maps of each row of ``sims`` (ties in
+    library order): their mean source, or with ``peaks`` (N, 2) the peak moved back by their mean
+    displacement. (N, 2) estimates and (N,) best similarity; NaN where no map is usable."""
+    n_lib = sims.shape[1]
+    order = np.lexsort((np.broadcast_to(np.arange(n_lib), sims.shape), -sims), axis=-1)[:, :k]
+    take = np.minimum(k, np.isfinite(sims).sum(axis=1))
+    values = library.sources if peaks is None else library.peaks - library.sources
+    mean = np.full((len(sims), 2), np.nan)
+    full = take == k
+    mean[full] = values[order[full]].mean(axis=1)
+    for i in np.flatnonzero((take > 0) & ~full):  # fewer usable maps than k
+        mean[i] = values[order[i, :take[i]]].mean(axis=0)
+    best = np.where(take > 0, sims[np.arange(len(sims)), order[:, 0]], np.nan)
+    return (mean if peaks is None else peaks - mean), best
+
+
 def match_sources(query: np.ndarray, inlets: np.ndarray, library: MapLibrary, transform: str, k: int,
                   exclude: np.ndarray | None = None, peaks: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """The ``k`` most similar library maps at each query's inlet give the estimate: their mean
     source, or, with the queries' own ``peaks`` (N, 2), the peak moved back by their mean
     displacement (peak - source), which keeps the query's own resolution where the library is
     sparse. Returns (N, 2) estimates and (N,) best cosine similarity. ``exclude`` (N, L): library
-    entries a query may not use.
-    Similarities equal to 12 decimals tie and are ordered by library position. A query with no
-    usable library map keeps NaN."""
-    q, lib = map_vectors(query, transform), map_vectors(library.maps, transform)
-    sims = np.round(q @ lib.T, 12)  # (N, L); rounded so equal maps tie whatever the rounding noise
-    usable = library.inlets[None, :] == np.asarray(inlets)[:, None]
-    if exclude is not None:
-        usable &= ~exclude
-    sims = np.where(usable, sims, -np.inf)
-    est = np.full((len(q), 2), np.nan)
-    best = np.full(len(q), np.nan)
-    order = np.arange(sims.shape[1])
-    for i in range(len(q)):
-        n = int(usable[i].sum())
-        if not n:
-            continue
-        top = np.lexsort((order, -sims[i]))[: min(k, n)]
-        if peaks is None:
-            est[i] = library.sources[top].mean(axis=0)
-        else:
-            est[i] = peaks[i] - (library.peaks[top] - library.sources[top]).mean(axis=0)
-        best[i] = sims[i, top[0]]
-    return est, best
+    entries a query may not use. Similarities equal to 12 decimals tie and are ordered by library
+    position. A query with no usable library map keeps NaN."""
+    return top_k_estimates(similarities(query, inlets, library, transform, exclude), library, k, peaks)
 
 
 def choose_matching(query: np.ndarray, inlets: np.ndarray, sources: np.ndarray, peaks: np.ndarray,
-                    library: MapLibrary, exclude: np.ndarray) -> dict:
+                    library: MapLibrary, exclude: np.ndarray) -> tuple[dict, np.ndarray]:
     """Estimate (library ``source`` or displacement ``transfer``), transform and k with the lowest
     leave-one-position-out mean error over the training queries (``exclude`` keeps each query off
-    library maps of its own position)."""
-    errors = {}
+    library maps of its own position); the choice and its (N, 2) leave-one-out estimates."""
+    sims = {t: similarities(query, inlets, library, t, exclude) for t in TRANSFORMS}
+    errors, estimates = {}, {}
     for mode in MODES:
         for t in TRANSFORMS:
             for k in KS:
-                est, _ = match_sources(query, inlets, library, t, k, exclude, peaks if mode == "transfer" else None)
+                est, _ = top_k_estimates(sims[t], library, k, peaks if mode == "transfer" else None)
                 errors[(mode, t, k)] = float(np.nanmean(np.linalg.norm(est - sources, axis=1)))
-    mode, t, k = min(errors, key=lambda c: (errors[c], MODES.index(c[0]), TRANSFORMS.index(c[1]), c[2]))
-    return {"mode": mode, "transform": t, "k": k, "loo_error": errors[(mode, t, k)],
-            "loo_errors": {f"{m}/{tt}/k={kk}": e for (m, tt, kk), e in errors.items()}}
+                estimates[(mode, t, k)] = est
+    best = min(errors, key=lambda c: (errors[c], MODES.index(c[0]), TRANSFORMS.index(c[1]), c[2]))
+    mode, t, k = best
+    return ({"mode": mode, "transform": t, "k": k, "loo_error": errors[best],
+             "loo_errors": {f"{m}/{tt}/k={kk}": e for (m, tt, kk), e in errors.items()}}, estimates[best])
 
 
 def fit_map_gate(matched: np.ndarray, peaks: np.ndarray, displaced: np.ndarray) -> dict:

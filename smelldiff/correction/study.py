@@ -81,6 +81,11 @@ class StudyConfig:
         return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:16]
 
 
+def study_folder(study_dir: str | Path, config: StudyConfig) -> Path:
+    """Where a study of ``config`` lives under ``study_dir``: ``<world>_<key>``."""
+    return Path(study_dir) / f"{config.world}_{config.key()}"
+
+
 def study_config(name: str = "reference_room", **overrides) -> StudyConfig:
     """conf/study/<name>.yaml as a StudyConfig, with ``overrides`` applied."""
     from smelldiff.config_files import settings

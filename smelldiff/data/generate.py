@@ -22,7 +22,16 @@ from tqdm import tqdm
 from smelldiff.cache import config_key
 from smelldiff.config_files import config_entry
 from smelldiff.data.expert import ExpertConfig, make_layout
-from smelldiff.data.store import DATA_FORMAT, DATA_VERSION, content_hash, read_shard, sha256_file, write_shard
+from smelldiff.data.store import (
+    DATA_FORMAT,
+    DATA_VERSION,
+    DatasetFileError,
+    content_hash,
+    read_manifest,
+    read_shard,
+    sha256_file,
+    write_shard,
+)
 
 
 @dataclass(frozen=True)
@@ -48,6 +57,16 @@ class DatasetSpec:
         """Make (or resume) this data set; return the manifest."""
         return generate(self.out_dir, self.n_layouts, self.seed, self.expert, self.shard_size, self.workers,
                         progress)
+
+    def prepare(self, progress: bool = True) -> dict | None:
+        """Generate (or complete) the set unless ``out_dir`` already holds one made from this spec;
+        the new manifest, or None when the folder was left alone."""
+        try:
+            if read_manifest(Path(self.out_dir)).get("config_key") == self.key():
+                return None
+        except DatasetFileError:
+            pass  # missing, unreadable or of another format: make it
+        return self.generate(progress)
 
 
 def dataset_spec(name: str, data_dir: str | Path = "data") -> DatasetSpec:

@@ -13,7 +13,6 @@ every worker set-up and after a resume.
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import lightning as L
@@ -150,17 +149,8 @@ class ProceduralDataModule(L.LightningDataModule):
         self.manifest = None
 
     def prepare_data(self) -> None:
-        if self.spec is None:
-            return
-        manifest = self.out_dir / "manifest.json"
-        if manifest.exists():
-            try:
-                stored = json.loads(manifest.read_text()).get("config_key")
-            except (OSError, ValueError, AttributeError):
-                stored = None
-            if stored == self.spec.key():
-                return
-        self.spec.generate()
+        if self.spec is not None:
+            self.spec.prepare()
 
     def setup(self, stage: str | None = None) -> None:
         if self.manifest is not None:

@@ -7,7 +7,7 @@ physics table (filament model with GADEN's skip-move and with sliding walls, mea
 from __future__ import annotations
 
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -22,7 +22,7 @@ from smelldiff.correction.analysis import (
 )
 from smelldiff.correction.map_matching import MapLibrary
 from smelldiff.correction.model import CorrectionModel, released_model_path
-from smelldiff.correction.study import StudyConfig, generate_study, load_maps, study_config
+from smelldiff.correction.study import StudyConfig, generate_study, load_maps, study_config, study_folder
 from smelldiff.eval.tables import markdown_table, write_csv, write_table
 from smelldiff.world.room import load_room
 
@@ -49,9 +49,8 @@ class SourceCorrectionSuite:
     library_offset: float | None = 0.25  # m: the dense map library's lattice shift (None: no whole-map matching)
 
     def _run_study(self, overrides: dict) -> tuple[StudyConfig, list[dict], float, Path]:
-        base = self.study or study_config()
-        cfg = StudyConfig(**(asdict(base) | overrides))
-        folder = Path(self.study_dir) / f"{cfg.world}_{cfg.key()}"
+        cfg = replace(self.study or study_config(), **overrides)
+        folder = study_folder(self.study_dir, cfg)
         t0 = time.perf_counter()
         records = generate_study(cfg, folder, self.workers, self.progress)
         return cfg, records, time.perf_counter() - t0, folder
@@ -70,6 +69,9 @@ class SourceCorrectionSuite:
         out_dir.mkdir(parents=True, exist_ok=True)
         cfg, records, seconds, folder = self._run_study({"maps": self.library_offset is not None})
         library = self._map_library()
+        if library is not None:  # every observed-peak definition reads the same maps: load them once
+            main_maps = load_maps(folder, [r["id"] for r in records], cfg)
+            row_of = {r["id"]: i for i, r in enumerate(records)}
         room = load_room(cfg.world)
         boxes, size = room.boxes(planar=True), np.asarray(room.size[:2])
         write_csv(out_dir / "records.csv", [flatten(r) for r in records])
@@ -89,7 +91,7 @@ class SourceCorrectionSuite:
                     extra = MapLibrary(lib_maps[kind], np.array([r["source"][:2] for r in lib_records]),
                                        np.array([r["peaks"][observed] for r in lib_records]),
                                        np.array([r["inlet"] for r in lib_records]))
-                    rows, details = method_rows(s, load_maps(folder, s.ids, cfg)[kind], extra)
+                    rows, details = method_rows(s, main_maps[kind][[row_of[i] for i in s.ids]], extra)
                 tables[observed] = (rows, details, s)
         write_table(out_dir, counts, ["observed peak", "inlet (m/s)", "displaced", "configurations", "paper"],
                     f"Displaced configurations (peak-to-source > {DISPLACED_M} m) per inlet, {cfg.world}, "

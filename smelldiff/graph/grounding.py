@@ -26,10 +26,9 @@ from dataclasses import dataclass, field, replace
 from functools import lru_cache
 
 import numpy as np
-import yaml
 from rapidfuzz.distance import DamerauLevenshtein
 
-from smelldiff.config_files import conf_dir, settings
+from smelldiff.config_files import config_entry, settings
 from smelldiff.dispersion.gases import gas_catalogue
 from smelldiff.graph.encoders import TextEncoder
 
@@ -43,11 +42,7 @@ STOPWORDS = frozenset("a an the and or of in on at to from for with by is it its
 @lru_cache(maxsize=1)
 def language_config() -> dict:
     """conf/language/probes.yaml and queries.yaml merged."""
-    folder = conf_dir() / "language"
-    out = {}
-    for name in ("probes", "queries"):
-        out.update(yaml.safe_load((folder / f"{name}.yaml").read_text()))
-    return out
+    return {k: v for name in ("probes", "queries") for k, v in config_entry("language", name).items()}
 
 
 def candidate_texts(representation: str) -> dict[str, list[str]]:

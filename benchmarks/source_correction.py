@@ -19,8 +19,8 @@ TARGET_S = 15 * 60
 
 
 def main() -> None:
-    from smelldiff.correction.study import generate_study, source_positions, study_config, study_folder
-    from smelldiff.eval.source_correction import SourceCorrectionSuite
+    from smelldiff.correction.study import generate_study, source_positions, study_folder
+    from smelldiff.eval.runner import compose_suite
     from smelldiff.flow.backends import BuiltinFlow
     from smelldiff.world.room import load_room
 
@@ -28,7 +28,12 @@ def main() -> None:
     old_cache = os.environ.get("SMELLDIFF_CACHE")
     os.environ["SMELLDIFF_CACHE"] = str(tmp / "cache")  # the flow solves count, as on a fresh machine
     try:
-        cfg = replace(study_config(), maps=True)
+        # the reference room alone (no physics variants, no additional rooms), the library added later
+        suite = compose_suite("source_correction", [f"suite.study_dir={tmp / 'studies'}", f"suite.workers={WORKERS}",
+                                                    "suite.progress=false", "suite.variants=[]", "suite.rooms=[]"])
+        offset = suite.library_offset  # the suite's dense library
+        cfg = replace(suite.study, maps=True)
+        suite = replace(suite, study=cfg, library_offset=None)
         room = load_room(cfg.world)
         t0 = time.perf_counter()
         for v in cfg.inlets:
@@ -38,12 +43,9 @@ def main() -> None:
         t0 = time.perf_counter()
         records = generate_study(cfg, study_folder(studies, cfg), WORKERS, progress=False)
         study_s = time.perf_counter() - t0
-        suite = SourceCorrectionSuite(study=cfg, study_dir=str(studies), workers=WORKERS, progress=False,
-                                      library_offset=None)
         t0 = time.perf_counter()
         suite.run(tmp / "out")
         analysis_s = time.perf_counter() - t0
-        offset = SourceCorrectionSuite.library_offset  # the suite's dense library
         lib_cfg = replace(cfg, lattice_offset=offset)
         t0 = time.perf_counter()
         library = generate_study(lib_cfg, study_folder(studies, lib_cfg), WORKERS, progress=False)

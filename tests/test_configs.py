@@ -1,5 +1,6 @@
 """Every committed config composes, and what it names instantiates."""
 
+import dataclasses
 from pathlib import Path
 
 import hydra
@@ -7,6 +8,7 @@ import pytest
 from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 
+from smelldiff.eval.runner import compose_suite
 from smelldiff.world import load_room, room_from_dict
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
@@ -18,13 +20,25 @@ def group_options(group):
 
 @pytest.mark.parametrize("suite", group_options("suite"))
 def test_eval_config_composes_and_instantiates(suite, tmp_path):
-    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
-        required = {"learning_curve": [f"suite.run_dir={tmp_path}"]}  # suites with a mandatory (???) key
-        cfg = compose("eval", overrides=[f"suite={suite}", f"out_dir={tmp_path}", *required.get(suite, [])],
-                      return_hydra_config=True)
-    assert cfg.suite is not None
-    obj = hydra.utils.instantiate(OmegaConf.to_container(cfg.suite, resolve=True))
+    required = {"learning_curve": [f"suite.run_dir={tmp_path}"]}  # suites with a mandatory (???) key
+    obj = compose_suite(suite, [f"out_dir={tmp_path}", *required.get(suite, [])])
     assert callable(obj.run)
+    entry = OmegaConf.load(CONF / "suite" / f"{suite}.yaml")
+    assert type(obj).__module__ + "." + type(obj).__name__ == entry._target_
+
+
+@pytest.mark.parametrize("suite", group_options("suite"))
+def test_suite_settings_live_only_in_their_config(suite):
+    """A suite dataclass declares no defaults, so conf/suite/<name>.yaml is the one place of each setting."""
+    cls = hydra.utils.get_class(OmegaConf.load(CONF / "suite" / f"{suite}.yaml")._target_)
+    defaulted = [f.name for f in dataclasses.fields(cls)
+                 if f.default is not dataclasses.MISSING or f.default_factory is not dataclasses.MISSING]
+    assert not defaulted, f"{cls.__name__} restates defaults of conf/suite/{suite}.yaml: {defaulted}"
+
+
+def test_composed_suite_takes_overrides():
+    suite = compose_suite("source_correction", ["suite.rooms_spacing=1.0", "seed=3"])
+    assert suite.rooms_spacing == 1.0 and suite.study.seed == 3  # ${seed} reaches the composed study
 
 
 @pytest.mark.parametrize("world", group_options("world"))

@@ -9,14 +9,14 @@ from pathlib import Path
 import pytest
 
 from smelldiff.eval.report_html import write_html
-from smelldiff.eval.world_maps import WorldMapsSuite
+from smelldiff.eval.runner import compose_suite
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 
 
 @pytest.mark.skipif(CHROMIUM is None, reason="Debian's chromium is not installed (.ci/run installs it)")
 def test_report_page_renders_every_figure_in_headless_chromium(tmp_path):
-    maps = WorldMapsSuite(worlds=["reference_room"]).run(tmp_path / "worlds")
+    maps = compose_suite("world_maps", ["suite.worlds=[reference_room]"]).run(tmp_path / "worlds")
     lines = ["# report", "", "## Worlds", ""] + [f"- {n}: [{Path(p).name}](worlds/{Path(p).name})"
                                                  for n, p in maps.items()]
     index = tmp_path / "index.md"

@@ -4,11 +4,13 @@ A batch: ``x0`` (B, 32, 2) normalised waypoints, ``start`` and ``goal`` (B, 2), 
 = the model's map inputs (:mod:`smelldiff.diffusion.inputs`) at the model's resolution, one per
 distinct (layout, reflection) of the batch, and ``map_index`` (B,) naming each request's map row.
 
-Batches are drawn by :class:`LayoutBatchSampler`: ``group_size`` trajectories of one layout per
+Batches are drawn by :func:`layout_batches`: ``group_size`` trajectories of one layout per
 group, so a map encoder runs once per group rather than once per trajectory. Augmentation reflects
 layout and paths in x and/or y (valid: the grid is symmetric under those flips), one reflection
 per group, drawn in the sampler from a generator seeded by (seed, epoch): the same batches in
-every worker set-up and after a resume.
+every worker set-up and after a resume. The training loader (:class:`ResumableLoader`) records how
+many batches of its epoch it has handed out, so a run resumed from a mid-epoch checkpoint trains on
+the rest of that epoch's batches instead of starting the epoch again.
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ from pathlib import Path
 import lightning as L
 import numpy as np
 import torch
-from torch.utils.data import DataLoader, Dataset, Sampler
+from torch.utils.data import BatchSampler, DataLoader, Dataset, Sampler
 
 from smelldiff.data.generate import DatasetSpec
 from smelldiff.data.store import load_dataset
@@ -67,29 +69,32 @@ class TrajectoryDataset(Dataset):
                 "map_index": torch.tensor([row[(it["slot"], it["flip"])] for it in items], dtype=torch.long)}
 
 
-class LayoutBatchSampler(Sampler):
-    """Batches of ``batch_size`` (index, flip) keys made of groups of up to ``group_size``
-    trajectories of one layout. Each epoch: a layout's trajectories are shuffled and cut into
-    groups, the groups are shuffled, and consecutive groups fill a batch; every trajectory appears
-    once. ``shuffle=False`` keeps data-set order; ``reshuffle=False`` draws the same order every
-    epoch (validation: comparable losses over a subset that spans all layouts)."""
+class LayoutGroupSampler(Sampler):
+    """One epoch's (index, flip) keys in groups of up to ``group_size`` trajectories of one layout:
+    a layout's trajectories are shuffled and cut into groups, the groups are shuffled (each with one
+    reflection when ``augment``) and concatenated; every trajectory appears once. ``shuffle=False``
+    keeps data-set order; ``reshuffle=False`` draws the same order every epoch (validation:
+    comparable losses over a subset that spans all layouts). Batches are consecutive runs of keys
+    (:func:`layout_batches`), so a batch is made of whole groups when its size is a multiple of
+    ``group_size``."""
 
-    def __init__(self, slots: torch.Tensor, batch_size: int, group_size: int = 1, augment: bool = False,
-                 shuffle: bool = True, seed: int = 0, drop_last: bool = False, reshuffle: bool = True):
-        if batch_size < 1 or group_size < 1:
-            raise ValueError(f"batch_size and group_size must be >= 1, got {batch_size} and {group_size}")
+    def __init__(self, slots: torch.Tensor, group_size: int = 1, augment: bool = False, shuffle: bool = True,
+                 seed: int = 0, reshuffle: bool = True):
+        if group_size < 1:
+            raise ValueError(f"group_size must be >= 1, got {group_size}")
         self.slots = np.asarray(slots)
-        self.batch_size, self.group_size = int(batch_size), int(group_size)
-        self.augment, self.shuffle, self.seed, self.drop_last = augment, shuffle, int(seed), drop_last
+        self.group_size, self.augment, self.shuffle, self.seed = int(group_size), augment, shuffle, int(seed)
         self.reshuffle = reshuffle
         self.epoch = 0
+        self.skip = 0  # leading keys the next iteration leaves out (a resumed epoch), then reset
 
     def set_epoch(self, epoch: int) -> None:
-        """Called by Lightning at the start of each epoch."""
+        """Called by Lightning before each epoch (through ``batch_sampler.sampler``)."""
         if self.reshuffle:
             self.epoch = int(epoch)
 
-    def _keys(self) -> list[tuple[int, int]]:
+    def keys(self) -> list[tuple[int, int]]:
+        """This epoch's keys, in order."""
         if not self.shuffle:
             return [(int(i), 0) for i in range(len(self.slots))]
         rng = np.random.default_rng([self.seed, self.epoch])
@@ -102,15 +107,50 @@ class LayoutBatchSampler(Sampler):
         return [(int(i), int(flips[g])) for g in order for i in groups[g]]
 
     def __iter__(self):
-        keys = self._keys()
-        for k in range(0, len(keys), self.batch_size):
-            batch = keys[k:k + self.batch_size]
-            if len(batch) == self.batch_size or not self.drop_last:
-                yield batch
+        first, self.skip = self.skip, 0
+        return iter(self.keys()[first:])
 
     def __len__(self) -> int:
-        n = len(self.slots)
-        return n // self.batch_size if self.drop_last else -(-n // self.batch_size)
+        return len(self.slots)
+
+
+def layout_batches(slots: torch.Tensor, batch_size: int, group_size: int = 1, augment: bool = False,
+                   shuffle: bool = True, seed: int = 0, drop_last: bool = False,
+                   reshuffle: bool = True) -> BatchSampler:
+    """Batches of ``batch_size`` keys of a :class:`LayoutGroupSampler` (torch's BatchSampler: Lightning
+    sets the epoch of its ``sampler`` before each epoch)."""
+    if batch_size < 1:
+        raise ValueError(f"batch_size must be >= 1, got {batch_size}")
+    return BatchSampler(LayoutGroupSampler(slots, group_size, augment, shuffle, seed, reshuffle), int(batch_size),
+                        drop_last)
+
+
+class ResumableLoader(DataLoader):
+    """A DataLoader over :func:`layout_batches` whose state (Lightning's ``state_dict`` /
+    ``load_state_dict`` protocol, saved in every checkpoint) is the epoch and the number of its
+    batches handed out so far. Restored, the next iteration of that epoch leaves those batches out.
+    Lightning fetches nothing ahead from a loader of known length, so the count at a checkpoint is
+    exactly the batches trained on."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._served, self._resume = 0, None
+
+    def __iter__(self):
+        sampler, self._served = self.batch_sampler.sampler, 0
+        resume, self._resume = self._resume, None
+        if resume is not None and resume["epoch"] == sampler.epoch and 0 < resume["batches"] < len(self):
+            self._served = resume["batches"]
+            sampler.skip = self._served * self.batch_sampler.batch_size
+        for batch in super().__iter__():
+            self._served += 1
+            yield batch
+
+    def state_dict(self) -> dict:
+        return {"epoch": int(self.batch_sampler.sampler.epoch), "batches": int(self._served)}
+
+    def load_state_dict(self, state: dict) -> None:
+        self._resume = {"epoch": int(state["epoch"]), "batches": int(state["batches"])}
 
 
 def split_layouts(layout_ids: np.ndarray, val_fraction: float, seed: int) -> tuple[np.ndarray, np.ndarray]:
@@ -128,7 +168,7 @@ class ProceduralDataModule(L.LightningDataModule):
     existing set (then ``val_fraction`` is required and the split seed is the set's own).
     ``map_size`` (H, W) and ``map_inputs`` are the model's map input (v1: (60, 100), v3: (64, 64);
     v1 / v3 read the paper's three channels). ``group_size`` trajectories of one layout form a
-    group of a training batch (:class:`LayoutBatchSampler`)."""
+    group of a training batch (:func:`layout_batches`)."""
 
     def __init__(self, dataset: DatasetSpec | str | Path, map_size=(60, 100), batch_size: int = 256,
                  augment: bool = True, num_workers: int = 0, map_inputs=PAPER_INPUTS, group_size: int = 1,
@@ -147,6 +187,8 @@ class ProceduralDataModule(L.LightningDataModule):
         self.num_workers = num_workers
         self.seed = self.spec.seed if self.spec else None  # a folder's: read from its manifest in setup
         self.manifest = None
+        self._train_loader: ResumableLoader | None = None
+        self._train_state: dict | None = None  # a checkpoint's loader position, for the next train loader
 
     def prepare_data(self) -> None:
         if self.spec is not None:
@@ -185,13 +227,27 @@ class ProceduralDataModule(L.LightningDataModule):
                 "dataset_hash": self.manifest["dataset_hash"]}
 
     def train_dataloader(self):
-        sampler = LayoutBatchSampler(self.train_set.slot, self.batch_size, self.group_size, self.augment, True,
-                                     self.seed, drop_last=len(self.train_set) > self.batch_size)
-        return DataLoader(self.train_set, batch_sampler=sampler, collate_fn=self.train_set.collate,
-                          num_workers=self.num_workers)
+        sampler = layout_batches(self.train_set.slot, self.batch_size, self.group_size, self.augment, True,
+                                 self.seed, drop_last=len(self.train_set) > self.batch_size)
+        self._train_loader = ResumableLoader(self.train_set, batch_sampler=sampler, collate_fn=self.train_set.collate,
+                                             num_workers=self.num_workers)
+        if self._train_state is not None:
+            self._train_loader.load_state_dict(self._train_state)
+        return self._train_loader
+
+    # The training loader's position also travels as data-module state: Lightning restores the data
+    # module before the trainer first builds the training loader (configure_optimizers asks for the
+    # number of steps), while a loader's own state is applied only when the loader is built later.
+    def state_dict(self) -> dict:
+        return {"train_loader": self._train_loader.state_dict()} if self._train_loader is not None else {}
+
+    def load_state_dict(self, state: dict) -> None:
+        self._train_state = state.get("train_loader")
+        if self._train_loader is not None and self._train_state is not None:
+            self._train_loader.load_state_dict(self._train_state)
 
     def val_dataloader(self):
-        sampler = LayoutBatchSampler(self.val_set.slot, self.batch_size, self.group_size, seed=self.seed + 1,
-                                     reshuffle=False)
+        sampler = layout_batches(self.val_set.slot, self.batch_size, self.group_size, seed=self.seed + 1,
+                                 reshuffle=False)
         return DataLoader(self.val_set, batch_sampler=sampler, collate_fn=self.val_set.collate,
                           num_workers=self.num_workers)

@@ -3,7 +3,9 @@ x_t (as in diffuser; the inpainted waypoints are left out of the loss), AdamW wi
 and cosine decay, EMA weights updated after every optimizer step (used for validation, sampling
 and release), and a periodic raw
 sample validity rate on a fixed small validation batch. A non-finite loss stops training with a
-clear error before any checkpoint of that state is written.
+clear error before any checkpoint of that state is written. The training noise of each batch is
+drawn from a generator seeded by (seed, epoch, batch index), not from global state, so a run
+resumed from any checkpoint continues exactly as the uninterrupted run would have.
 """
 
 from __future__ import annotations
@@ -61,7 +63,9 @@ class DiffusionPlannerModule(L.LightningModule):
         return ((eps - noise) ** 2 * weight).sum() / weight.sum()
 
     def training_step(self, batch, batch_idx):
-        loss = self._loss(self.model, batch)
+        key = np.random.SeedSequence([self.hparams.seed, self.current_epoch, batch_idx]).generate_state(1)[0]
+        g = torch.Generator(device=batch["x0"].device).manual_seed(int(key))
+        loss = self._loss(self.model, batch, g)
         if not torch.isfinite(loss):
             raise NonFiniteLossError(
                 f"non-finite training loss ({loss.item()}) at epoch {self.current_epoch}, step {self.global_step}: "

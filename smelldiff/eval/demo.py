@@ -16,7 +16,7 @@ from smelldiff.dispersion.scene import AveragingConfig, time_averaged_plane
 from smelldiff.eval.dispersion_figures import plot_gas_planes
 from smelldiff.eval.flow_figures import plot_flows
 from smelldiff.eval.report_html import write_html
-from smelldiff.eval.world_maps import WorldMapsSuite
+from smelldiff.eval.runner import compose_suite
 from smelldiff.flow.backends import BuiltinFlow
 from smelldiff.world.room import load_room
 
@@ -39,7 +39,7 @@ def run_demo(out_dir: Path) -> Path:
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     with stage("worlds: occupancy, inflation, clearance, sweep paths"):
-        maps = WorldMapsSuite().run(out_dir / "worlds")
+        maps = compose_suite("world_maps").run(out_dir / "worlds")
     lines = ["# SmellDiffusion demo report", "", "## Worlds (occupancy, inflation, clearance, sweep)", ""]
     lines += [f"- {name}: [{Path(p).name}]({Path(p).relative_to(out_dir)})" for name, p in maps.items()]
     room = load_room("reference_room")

@@ -14,14 +14,13 @@ byte for byte.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from smelldiff.data.generate import DatasetSpec
 from smelldiff.diffusion.datamodule import ProceduralDataModule
-from smelldiff.diffusion.guidance import Guidance
 from smelldiff.eval.tables import markdown_table, write_csv, write_table
 from smelldiff.planning.diffusion import DiffusionPlanner
 from smelldiff.planning.metrics import PathEvaluator
@@ -117,14 +116,14 @@ def write_latency(out_dir: Path, rows: list[dict], timings: list[dict]) -> Path:
 @dataclass
 class DiffusionHeldOutSuite:
     data: DatasetSpec  # the held-out requests come from its validation layouts
-    models: list = field(default_factory=lambda: ["v1", "v3"])
-    guidance: dict = field(default_factory=lambda: {"unguided": Guidance(scale=0.0), "paper": Guidance()})
-    best_of: int = 10
-    best_of_guidance: str = "paper"
-    map_ablation: bool = True
-    ddim_steps: list = field(default_factory=list)  # extra rows: DDIM with these step counts (best_of_guidance)
-    requests: int = 100
-    seed: int = 0
+    models: list
+    guidance: dict
+    best_of: int
+    best_of_guidance: str
+    map_ablation: bool
+    ddim_steps: list  # extra rows: DDIM with these step counts (best_of_guidance)
+    requests: int
+    seed: int
 
     def __post_init__(self):
         if self.best_of_guidance not in self.guidance:

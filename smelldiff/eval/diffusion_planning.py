@@ -17,7 +17,7 @@ checker) and projected waypoints.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -63,19 +63,19 @@ class PlannerComparisonSuite:
     """Rows: the straight line (raw, the trivial baseline), A*, gas A*, and per model in ``models``
     one guided proposal (the first draw) and best-of-N, deployed. Timings go to ``timings.csv``."""
 
-    world: str = "planning_map"
-    pairs: int = 12
-    min_distance: float = 3.0
-    pair_seed: int = 0
-    source: list = field(default_factory=lambda: [2.0, 5.0, 0.5])
-    wind: list = field(default_factory=lambda: [0.5, -0.1])
-    diffusivity: float = 0.1
-    models: list = field(default_factory=lambda: ["v1"])
-    samples: int = 10
-    guidance: Guidance = field(default_factory=Guidance)
-    astar: AStarPlanner | None = None  # composed from conf/planner/astar.yaml by the suite config
-    gas_astar: AStarPlanner | None = None  # ... and conf/planner/gas_astar.yaml
-    seed: int = 0
+    world: str
+    pairs: int
+    min_distance: float
+    pair_seed: int
+    source: list
+    wind: list
+    diffusivity: float
+    models: list
+    samples: int
+    guidance: Guidance
+    astar: AStarPlanner  # composed from conf/planner/astar.yaml by the suite config
+    gas_astar: AStarPlanner  # ... and conf/planner/gas_astar.yaml
+    seed: int
 
     def run(self, out_dir):
         out_dir = Path(out_dir)
@@ -84,9 +84,6 @@ class PlannerComparisonSuite:
         ppm = common_field(maps, self.source, self.wind, self.diffusivity)
         c = np.clip(ppm / ppm.max(), 0, 1)
         evaluator = PathEvaluator(maps, c)
-        if self.astar is None or self.gas_astar is None:
-            raise ValueError("planner comparison needs astar and gas_astar planners "
-                             "(conf/suite/planner_comparison.yaml composes them from conf/planner/)")
         astar, gas = self.astar, self.gas_astar
         diffs = {m: DiffusionPlanner(model=m, samples=self.samples, guidance=self.guidance, seed=self.seed, threads=1)
                  for m in self.models}
@@ -184,12 +181,12 @@ class GuidanceAblationSuite:
     """``guidance``: name -> :class:`~smelldiff.diffusion.guidance.Guidance` (``conf/guidance/``);
     paired draws ``seed * 1000 + k``, k < ``seeds``, shared by every guidance."""
 
-    scenes: dict = field(default_factory=lambda: {"scattered": 11, "cluttered": 12})  # layout kind: seed
-    models: list = field(default_factory=lambda: ["v1", "v3"])
-    guidance: dict = field(default_factory=lambda: {"unguided": Guidance(scale=0.0), "paper": Guidance()})
-    seeds: int = 10
-    seed: int = 0
-    min_distance: float = 6.0
+    scenes: dict  # layout kind: seed
+    models: list
+    guidance: dict
+    seeds: int
+    seed: int
+    min_distance: float
 
     def run(self, out_dir):
         out_dir = Path(out_dir)

@@ -6,7 +6,7 @@ correlation of the two normalised planes over the free cells.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -22,11 +22,11 @@ from smelldiff.world.room import load_room
 
 @dataclass
 class DispersionAgreementSuite:
-    world: str = "reference_room"
-    speed: float = 0.5
-    gases: list[str] = field(default_factory=lambda: ["ethanol", "methane", "chlorine"])
-    sources: list[list[float]] = field(default_factory=lambda: [[2.0, 2.55, 0.5]])
-    seed: int = 0
+    world: str
+    speed: float
+    gases: list[str]
+    sources: list[list[float]]
+    seed: int
 
     def run(self, out_dir: str | Path) -> dict:
         out_dir = Path(out_dir)

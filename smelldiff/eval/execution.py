@@ -13,7 +13,7 @@ followed. The planners are compared on paired seeds (mean difference and 95 % t 
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -49,18 +49,18 @@ def paired_interval(a, b, level: float = 0.95) -> tuple[float, float, float]:
 
 @dataclass
 class ExecutionSuite:
-    world: str = "arena"
-    flow: object = None  # a flow backend (conf/flow/), composed by the suite config
-    sources: dict = field(default_factory=dict)  # gas -> [x, y, z] m
-    queries: dict = field(default_factory=dict)  # gas -> request text
-    planners: dict = field(default_factory=dict)  # label -> planner (conf/planner/)
-    sweep: dict = field(default_factory=dict)
-    filament: object = field(default_factory=dict)  # FilamentConfig (conf/dispersion/) or its fields
-    lane_spacing: float = 0.5
-    follower: dict = field(default_factory=dict)
-    runs: int = 10
-    video: bool = True
-    seed: int = 0
+    world: str
+    flow: object  # a flow backend (conf/flow/), composed by the suite config
+    sources: dict  # gas -> [x, y, z] m
+    queries: dict  # gas -> request text
+    planners: dict  # label -> planner (conf/planner/)
+    sweep: dict
+    filament: object  # FilamentConfig (conf/dispersion/) or its fields
+    lane_spacing: float
+    follower: dict
+    runs: int
+    video: bool
+    seed: int
 
     def run(self, out_dir):
         from smelldiff.graph.grounding import default_grounder

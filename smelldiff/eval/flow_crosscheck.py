@@ -7,7 +7,7 @@ and a side-by-side figure.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -26,10 +26,10 @@ def relative_l2(a: np.ndarray, b: np.ndarray, mask: np.ndarray) -> float:
 
 @dataclass
 class FlowCrossCheckSuite:
-    world: str = "reference_room"
-    speeds: list[float] = field(default_factory=lambda: [1.0])
-    builtin: dict = field(default_factory=dict)
-    openfoam: dict = field(default_factory=dict)
+    world: str
+    speeds: list[float]
+    builtin: dict
+    openfoam: dict
 
     def run(self, out_dir: str | Path) -> dict:
         out_dir = Path(out_dir)

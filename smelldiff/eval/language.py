@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import json
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
@@ -108,20 +108,20 @@ def calibrate_threshold(margins: np.ndarray, wants_accept: np.ndarray, right_gas
 
 @dataclass
 class LanguageSuite:
-    encoders: list[dict] = field(default_factory=lambda: [{"name": "minilm"}])
-    grounding: GroundingConfig | None = None  # conf/grounding/default.yaml (the grid varies it)
-    corrections: list[str] = field(default_factory=lambda: ["none", "nnn", "nnn_bank", "qbnorm"])
-    lexical_weights: list[float] = field(default_factory=lambda: [0.0, 0.3])
-    world: str = "reference_room"
-    speed: float = 1.0
-    sources: dict = field(default_factory=dict)
-    sweep: dict = field(default_factory=dict)
-    filament: FilamentConfig | dict = field(default_factory=dict)  # conf/dispersion/
-    integrated: bool = True
+    encoders: list[dict]
+    grounding: GroundingConfig  # conf/grounding/default.yaml (the grid varies it)
+    corrections: list[str]
+    lexical_weights: list[float]
+    world: str
+    speed: float
+    sources: dict
+    sweep: dict
+    filament: FilamentConfig | dict  # conf/dispersion/
+    integrated: bool
     # Encoders above this size cannot be the default: the proxy of the 50 ms-per-request budget that
     # benchmarks/language.py measures (a timing would make the selection depend on the machine's load).
-    max_parameters_m: float = 50.0
-    seed: int = 0
+    max_parameters_m: float
+    seed: int
 
     def _available(self):
         for enc_cfg in self.encoders:
@@ -135,7 +135,7 @@ class LanguageSuite:
                 yield enc_cfg["name"], None, str(e)
 
     def grid(self) -> list[dict]:
-        base = asdict(self.grounding or grounding_config())
+        base = asdict(self.grounding)
         out = []
         for rep, agg in REPRESENTATIONS:
             for corr in self.corrections:

@@ -50,10 +50,10 @@ def batched_validity(model, hp: dict, requests, seed: int) -> np.ndarray:
 @dataclass
 class LearningCurveSuite:
     data: DatasetSpec  # the held-out requests come from its validation layouts
-    run_dir: str = "outputs/train/v4"
-    requests: int = 100
-    every: int = 1
-    seed: int = 0
+    run_dir: str
+    requests: int
+    every: int
+    seed: int
 
     def run(self, out_dir):
         out_dir, run_dir = Path(out_dir), Path(self.run_dir)

@@ -1,7 +1,12 @@
-"""Run one evaluation suite from a composed eval config."""
+"""Run one evaluation suite from a composed eval config.
+
+A suite's settings have one home, ``conf/suite/<name>.yaml``: the suite dataclasses declare their
+fields without defaults, so code that builds a suite outside ``eval.py`` composes it with
+:func:`compose_suite` and sees the same values a command-line run does."""
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 
 import hydra
@@ -25,9 +30,28 @@ def run_suite(cfg: DictConfig) -> dict:
     out_dir.mkdir(parents=True, exist_ok=True)
     if overrides:
         (out_dir / "overrides.txt").write_text("\n".join(overrides) + "\n")
-    suite_cfg = OmegaConf.to_container(cfg.suite, resolve=True)
-    suite = hydra.utils.instantiate(suite_cfg, _convert_="all")
+    suite = instantiate_suite(cfg)
     result = suite.run(out_dir)
     (out_dir / "config.yaml").write_text(OmegaConf.to_yaml(cfg, resolve=True))
     print(f"suite results written to {out_dir}")
     return result
+
+
+def instantiate_suite(cfg: DictConfig):
+    """The suite object of a composed eval config (interpolations resolved first)."""
+    return hydra.utils.instantiate(OmegaConf.to_container(cfg.suite, resolve=True), _convert_="all")
+
+
+def compose_suite(name: str, overrides: Sequence[str] = ()):
+    """The suite ``conf/suite/<name>.yaml`` composed as ``python eval.py suite=<name> *overrides``
+    composes it (``overrides`` are Hydra override strings, e.g. ``"suite.worlds=[reference_room]"``)."""
+    from hydra import compose, initialize_config_dir
+    from hydra.core.global_hydra import GlobalHydra
+
+    from smelldiff.config_files import conf_dir
+
+    args = [f"suite={name}", *overrides]
+    if GlobalHydra.instance().is_initialized():  # inside a Hydra application: its search path is ours
+        return instantiate_suite(compose("eval", overrides=args))
+    with initialize_config_dir(config_dir=str(conf_dir()), version_base="1.3"):
+        return instantiate_suite(compose("eval", overrides=args))

@@ -7,7 +7,7 @@ physics table (filament model with GADEN's skip-move and with sliding walls, mea
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -22,7 +22,7 @@ from smelldiff.correction.analysis import (
 )
 from smelldiff.correction.map_matching import MapLibrary
 from smelldiff.correction.model import CorrectionModel, released_model_path
-from smelldiff.correction.study import StudyConfig, generate_study, load_maps, study_config, study_folder
+from smelldiff.correction.study import StudyConfig, generate_study, load_maps, study_folder
 from smelldiff.eval.tables import markdown_table, write_csv, write_table
 from smelldiff.world.room import load_room
 
@@ -37,19 +37,19 @@ MAP_ROWS = ("map matching everywhere (dense library)", MAP_OURS)
 
 @dataclass
 class SourceCorrectionSuite:
-    study: StudyConfig | None = None  # conf/study/ (default: reference_room)
-    variants: list[dict] = field(default_factory=list)  # physics variants (StudyConfig overrides)
-    rooms: list[str] = field(default_factory=list)  # additional rooms (one-sided Fisher test against the main one)
-    rooms_spacing: float = 1.5  # m, lattice of the additional rooms
-    primary: str = "sweep_smoothed"  # the observed peak of the main table (what the robot measures)
-    study_dir: str = "data/studies"
-    workers: int = 2
-    progress: bool = True
-    release: bool = False  # also write the correction model into the package (smelldiff/checkpoints/correction/)
-    library_offset: float | None = 0.25  # m: the dense map library's lattice shift (None: no whole-map matching)
+    study: StudyConfig  # conf/study/
+    variants: list[dict]  # physics variants (StudyConfig overrides)
+    rooms: list[str]  # additional rooms (one-sided Fisher test against the main one)
+    rooms_spacing: float  # m, lattice of the additional rooms
+    primary: str  # the observed peak of the main table (what the robot measures)
+    study_dir: str
+    workers: int
+    progress: bool
+    release: bool  # also write the correction model into the package (smelldiff/checkpoints/correction/)
+    library_offset: float | None  # m: the dense map library's lattice shift (None: no whole-map matching)
 
     def _run_study(self, overrides: dict) -> tuple[StudyConfig, list[dict], float, Path]:
-        cfg = replace(self.study or study_config(), **overrides)
+        cfg = replace(self.study, **overrides)
         folder = study_folder(self.study_dir, cfg)
         t0 = time.perf_counter()
         records = generate_study(cfg, folder, self.workers, self.progress)

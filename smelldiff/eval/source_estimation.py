@@ -12,7 +12,7 @@ time-resolved sweep and their difference is reported.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -23,7 +23,6 @@ from smelldiff.dispersion.mean_field import matched_diffusivity
 from smelldiff.dispersion.scene import AveragingConfig, time_averaged_plane
 from smelldiff.eval.sweep_figures import plot_sweep_maps
 from smelldiff.eval.tables import markdown_table, write_csv, write_table
-from smelldiff.flow.backends import BuiltinFlow
 from smelldiff.mapping.estimators import kernel_dmv_peak, plume_posterior, smoothed_peak, zone_centroid
 from smelldiff.mapping.zones import ZoneConfig, extract_zones
 from smelldiff.sensing.sweep import SweepConfig, fast_sweep, map_difference, run_sweep
@@ -49,16 +48,15 @@ class SourceEstimationSuite:
     """``flow``: a flow backend (``conf/flow/``: builtin, openfoam, uniform), composed by the
     suite config; ``flow@suite.flow=openfoam`` runs the study under OpenFOAM."""
 
-    world: str = "reference_room"
-    flow: object = field(default_factory=lambda: BuiltinFlow(speed=1.0))
-    sources: dict = field(default_factory=lambda: {"methane": [7.0, 1.2, 0.5], "chlorine": [2.0, 4.8, 0.5],
-                                                   "carbon_monoxide": [3.6, 3.2, 0.5]})
-    reference: dict = field(default_factory=lambda: {"gas": "ethanol", "source": [3.7, 2.7, 0.5]})
-    sweep: dict = field(default_factory=dict)
-    filament: FilamentConfig = field(default_factory=FilamentConfig)  # conf/dispersion/
-    zones: dict = field(default_factory=dict)
-    lane_spacing: float = 0.5
-    seed: int = 0
+    world: str
+    flow: object
+    sources: dict
+    reference: dict
+    sweep: dict
+    filament: FilamentConfig  # conf/dispersion/
+    zones: dict
+    lane_spacing: float
+    seed: int
 
     def _estimates(self, sweep: SweepMap, record, flow, maps, zcfg, fcfg, gas) -> tuple[list, dict, np.ndarray]:
         zones, smooth = extract_zones(sweep, zcfg)

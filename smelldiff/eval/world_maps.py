@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 from smelldiff.eval.world_figures import plot_planning_maps
@@ -18,9 +18,9 @@ class WorldMapsSuite:
     An empty ``worlds`` list means every committed world.
     """
 
-    worlds: list[str] = field(default_factory=list)
-    lane_spacing: float = 0.5
-    sweep_height: float = 0.5
+    worlds: list[str]
+    lane_spacing: float
+    sweep_height: float
 
     def run(self, out_dir: str | Path) -> dict[str, str]:
         """Write ``<out_dir>/<world>_maps.png`` per world; return {world: png path}."""

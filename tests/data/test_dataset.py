@@ -7,11 +7,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 import torch
+from lightning.fabric.utilities.data import _set_sampler_epoch as set_sampler_epoch
 
 from smelldiff.data.expert import ExpertConfig, make_layout, resample_route
 from smelldiff.data.generate import DatasetSpec, dataset_spec, generate
 from smelldiff.data.store import DatasetFileError, load_dataset
-from smelldiff.diffusion.datamodule import LayoutBatchSampler, ProceduralDataModule, split_layouts
+from smelldiff.diffusion.datamodule import ProceduralDataModule, layout_batches, split_layouts
 from smelldiff.diffusion.inputs import adapt_concentration
 from smelldiff.world import path_valid
 from smelldiff.world.frame import from_normalised, to_normalised
@@ -110,8 +111,9 @@ def test_reflection_augmentation_keeps_paths_valid(tiny):
             occ = batch["maps"][row, 2].numpy() > 0.5  # the (flipped) uninflated occupancy
             assert path_valid(occ, 0.1, from_normalised(x0.numpy(), dm.extent))
     for epoch in range(4):
-        dm.train_dataloader().batch_sampler.set_epoch(epoch)
-        flips |= {f for _, f in dm.train_dataloader().batch_sampler._keys()}
+        keys = dm.train_dataloader().batch_sampler.sampler
+        keys.set_epoch(epoch)
+        flips |= {f for _, f in keys.keys()}
     assert len(flips) > 1  # reflections are drawn
 
 
@@ -120,8 +122,9 @@ def test_layout_batches_cover_each_trajectory_once_and_repeat_per_epoch(tiny):
     dm = ProceduralDataModule(str(folder), map_size=(60, 100), val_fraction=0.34, batch_size=8, augment=True,
                               group_size=4)
     dm.setup()
-    sampler = dm.train_dataloader().batch_sampler
-    sampler.set_epoch(3)
+    loader = dm.train_dataloader()
+    set_sampler_epoch(loader, 3)  # what Lightning calls before each epoch
+    sampler = loader.batch_sampler
     first = list(sampler)
     indices = [i for batch in first for i, _ in batch]
     assert sorted(indices) == list(range(len(dm.train_set)))
@@ -130,11 +133,11 @@ def test_layout_batches_cover_each_trajectory_once_and_repeat_per_epoch(tiny):
         for k in range(0, len(batch), 4):
             group = batch[k:k + 4]
             assert len({int(slots[i]) for i, _ in group}) == 1 and len({f for _, f in group}) == 1
-    again = LayoutBatchSampler(dm.train_set.slot, 8, 4, True, True, dm.seed, drop_last=True)
-    again.set_epoch(3)
+    again = layout_batches(dm.train_set.slot, 8, 4, True, True, dm.seed, drop_last=True)
+    again.sampler.set_epoch(3)
     assert list(again) == first  # a resumed run draws the same batches
-    again.set_epoch(4)
-    assert list(again) != first
+    set_sampler_epoch(loader, 4)
+    assert list(sampler) != first  # ... and every epoch others
     batch = dm.train_set.collate([dm.train_set[key] for key in first[0]])
     assert batch["maps"].shape[0] == len({(int(slots[i]), f) for i, f in first[0]})  # one map per (layout, flip)
     assert batch["maps"].shape[0] < len(first[0])

@@ -48,6 +48,25 @@ def test_resume_continues_the_run(tmp_path):
     assert state["epoch"] == 3 and (resumed / "release" / "weights.safetensors").exists()
 
 
+def test_resume_from_mid_epoch_checkpoint_matches_the_uninterrupted_run(tmp_path):
+    """5 batches an epoch; resumed from the step-2 checkpoint, the run trains on the epoch's last
+    three batches with the same noise, so its final weights equal the uninterrupted run's bit for bit."""
+    step_ckpts = ["callbacks.checkpoint.every_n_epochs=null", "+callbacks.checkpoint.every_n_train_steps=2",
+                  "callbacks.checkpoint.save_top_k=-1", "callbacks.checkpoint.monitor=null"]
+    common = ["model=v3", "trainer.max_epochs=2", "model.sample_every_n_epochs=0", f"data.out_dir={tmp_path / 'data'}"]
+    train(tmp_path / "a", *common, *step_ckpts)
+    mid = tmp_path / "a" / "run" / "checkpoints" / "epoch=0-step=2.ckpt"
+    assert torch.load(mid, map_location="cpu", weights_only=False)["loops"]["fit_loop"]["state_dict"][
+        "combined_loader"] == [{"epoch": 0, "batches": 2}]
+    proc = train(tmp_path / "b", *common, f"ckpt_path='{mid}'")  # quoted: Lightning's file names hold '='
+    assert "not resumable" not in proc.stderr
+    final = [torch.load(tmp_path / run / "run" / "checkpoints" / "last.ckpt", map_location="cpu",
+                        weights_only=False) for run in ("a", "b")]
+    assert final[0]["global_step"] == final[1]["global_step"] == 10
+    for key, value in final[0]["state_dict"].items():
+        assert torch.equal(value, final[1]["state_dict"][key]), key
+
+
 def test_non_finite_loss_stops_with_a_clear_error():
     module = DiffusionPlannerModule(architecture="v3", map_size=(64, 64))
     x0 = torch.full((2, 32, 2), float("nan"))

@@ -72,3 +72,39 @@ def test_every_config_group_is_composed_or_read():
         used = (f"/{group}@" in blob or f"- {group}:" in blob or f'"{group}"' in blob
                 or f"/ \"{group}\"" in blob or f"override /{group}" in blob)
         assert used, f"conf/{group}/ is composed by no config and read by no code"
+
+
+def _nodes_with_targets(node, where):
+    if isinstance(node, dict):
+        if str(node.get("_target_", "")).startswith("smelldiff."):
+            yield where, node
+        for key, value in node.items():
+            yield from _nodes_with_targets(value, f"{where}.{key}")
+    elif isinstance(node, list):
+        for i, value in enumerate(node):
+            yield from _nodes_with_targets(value, f"{where}[{i}]")
+
+
+def _plain(value):
+    return [_plain(v) for v in value] if isinstance(value, tuple | list) else value
+
+
+def test_no_config_entry_restates_a_default_of_its_target():
+    """An entry sets only what differs from the code it instantiates (the code holds the defaults)."""
+    import inspect
+
+    import yaml
+
+    entries = [(p.relative_to(CONF).as_posix(), yaml.safe_load(p.read_text())) for p in sorted(CONF.rglob("*.yaml"))]
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):  # ... and after composition
+        for suite in group_options("suite"):
+            cfg = compose("eval", overrides=[f"suite={suite}"])
+            entries.append((f"eval suite={suite}", OmegaConf.to_container(cfg.suite)))
+    restated = []
+    for name, entry in entries:
+        for where, node in _nodes_with_targets(entry, name):
+            params = inspect.signature(hydra.utils.get_class(node["_target_"])).parameters
+            restated += [f"{where}.{k}" for k, v in node.items()
+                         if k in params and params[k].default is not inspect.Parameter.empty
+                         and _plain(params[k].default) == _plain(v)]
+    assert not restated, f"config values equal to the code's defaults: {restated}"

@@ -17,7 +17,6 @@ import lightning as L
 import numpy as np
 import torch
 
-from smelldiff.diffusion.inputs import PAPER_INPUTS
 from smelldiff.diffusion.models import MODELS
 from smelldiff.diffusion.sampling import inpaint, sample_loop
 from smelldiff.diffusion.schedule import DDPMSchedule
@@ -30,18 +29,17 @@ class NonFiniteLossError(RuntimeError):
 
 
 class DiffusionPlannerModule(L.LightningModule):
-    """Parameters mirror ``conf/model/*.yaml`` (architecture) and ``conf/diffusion/*.yaml``."""
+    """Every setting comes from ``conf/model/<name>.yaml`` (architecture, network, optimisation)
+    and ``conf/diffusion/*.yaml`` (the noise schedule, interpolated there); none has a default here."""
 
-    def __init__(self, architecture: str = "v1", network: dict | None = None, n_steps: int = 64,
-                 beta_start: float = 1e-4, beta_end: float = 0.02, lr: float = 3e-4, weight_decay: float = 1e-4,
-                 warmup_steps: int = 200, ema_decay: float = 0.995, inpaint_training: bool = True,
-                 sample_every_n_epochs: int = 1, val_sample_size: int = 64, seed: int = 0,
-                 map_size: tuple = (60, 100), map_inputs: tuple = PAPER_INPUTS):
+    def __init__(self, architecture: str, network: dict, n_steps: int, beta_start: float, beta_end: float,
+                 lr: float, weight_decay: float, warmup_steps: int, ema_decay: float, inpaint_training: bool,
+                 sample_every_n_epochs: int, val_sample_size: int, seed: int, map_size: tuple, map_inputs: tuple):
         super().__init__()
         self.save_hyperparameters()
         if architecture not in MODELS:
             raise ValueError(f"architecture {architecture!r} is unknown; choose one of {sorted(MODELS)}")
-        self.model = MODELS[architecture](**(network or {}))
+        self.model = MODELS[architecture](**network)
         self.ema = copy.deepcopy(self.model).requires_grad_(False)
         self.schedule = DDPMSchedule(n_steps, beta_start, beta_end)
         self.horizon = self.model.horizon

@@ -31,11 +31,11 @@ class BuiltinFlow:
     """Built-in steady solver (see ``smelldiff.flow.room_flow`` for the closure)."""
 
     speed: float = 1.0  # m/s at every inlet
-    turbulence: dict = field(default_factory=dict)  # TurbulenceClosure fields
-    refine: int = 1
-    tol: float = 1e-8
-    max_newton: int = 30
-    cache: bool = True
+    turbulence: dict = field(default_factory=dict)  # TurbulenceClosure fields (intensity, mixing_length, nu_t)
+    refine: int = 1  # solver cells per room cell along each axis
+    tol: float = 1e-8  # dimensionless Newton residual
+    max_newton: int = 30  # Newton steps per continuation stage
+    cache: bool = True  # reuse a cached solve of the same room and settings
 
     def solve(self, room: Room) -> FlowField:
         closure = TurbulenceClosure(**self.turbulence)
@@ -55,15 +55,12 @@ class BuiltinFlow:
 class OpenFOAMFlow:
     """OpenFOAM simpleFoam (k-epsilon) reference backend."""
 
-    speed: float = 1.0
-    turbulence_intensity: float = 0.05
-    mixing_length: float = 0.1
-    max_iterations: int = 3000
-    residual: float = 1e-5
-    cache: bool = True
+    speed: float = 1.0  # m/s at every inlet
+    settings: dict = field(default_factory=dict)  # OpenFOAMSettings fields (turbulence, iterations, residual)
+    cache: bool = True  # reuse a cached solve of the same room and settings
 
     def solve(self, room: Room) -> FlowField:
-        s = OpenFOAMSettings(self.turbulence_intensity, self.mixing_length, self.max_iterations, self.residual)
+        s = OpenFOAMSettings(**self.settings)
         settings = {"backend": "openfoam", "speed": self.speed, **asdict(s), "version": CACHE_VERSION}
 
         def compute() -> FlowField:

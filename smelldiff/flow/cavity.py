@@ -39,7 +39,7 @@ MAX_RE = 1e4
 MAX_N = 512
 
 
-def cavity_centreline(re: float, n: int = 128, tol: float = 1e-9) -> dict:
+def cavity_centreline(re: float, n: int = 128, tol: float = 1e-9, max_newton: int = 30) -> dict:
     """Solve the cavity at Reynolds number ``re`` and sample u on x = 0.5 at Ghia's heights.
 
     Returns
@@ -53,7 +53,7 @@ def cavity_centreline(re: float, n: int = 128, tol: float = 1e-9) -> dict:
                          "cavity flow; Ghia et al. tabulate up to 10,000)")
     if not 8 <= n <= MAX_N:
         raise ValueError(f"grid size n must be between 8 and {MAX_N}, got {n}")
-    solution = SteadyNavierStokes(cavity_domain(n)).solve(nu=1.0 / re, tol=tol)
+    solution = SteadyNavierStokes(cavity_domain(n)).solve(nu=1.0 / re, tol=tol, max_newton=max_newton)
     h = 1.0 / n
     column = solution.u[:, n // 2 + 1]  # u faces on x = 0.5, padded rows 0..n+1
     y_nodes = np.concatenate([[0.0], (np.arange(n) + 0.5) * h, [1.0]])

@@ -313,9 +313,10 @@ class SteadyNavierStokes:
         bc = np.abs(r[other]).max(initial=0.0) / u_ref
         return float(max(mom, cont, bc))
 
-    def solve(self, nu: float, tol: float = 1e-8, max_newton: int = 30, re_start: float = 100.0,
+    def solve(self, nu: float, tol: float, max_newton: int, re_start: float = 100.0,
               continuation_factor: float = 2.0) -> SteadySolution:
-        """Newton's method from the Stokes solution, with viscosity continuation when the domain
+        """Newton's method from the Stokes solution (to dimensionless residual ``tol``, at most
+        ``max_newton`` steps per stage), with viscosity continuation when the domain
         Reynolds number U L / nu exceeds ``re_start``. If a stage's Newton basin is missed, the
         solve is repeated once with stages ``RETRY_CONTINUATION`` apart and twice the Newton steps
         (halving the viscosity per stage is too coarse for some geometries).

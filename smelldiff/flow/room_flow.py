@@ -111,9 +111,11 @@ def average_to_room(solution: SteadySolution, domain: FlowDomain, refine: int) -
     return cells.reshape(ny, refine, nx, refine, 2).mean(axis=(1, 3))
 
 
-def solve_room_flow(room: Room, speed: float, closure: TurbulenceClosure = TurbulenceClosure(),
-                    refine: int = 1, tol: float = 1e-8, max_newton: int = 30) -> tuple[np.ndarray, SteadySolution]:
-    """Steady flow in ``room`` with every inlet blowing at ``speed`` m/s.
+def solve_room_flow(room: Room, speed: float, closure: TurbulenceClosure, refine: int, tol: float,
+                    max_newton: int) -> tuple[np.ndarray, SteadySolution]:
+    """Steady flow in ``room`` with every inlet blowing at ``speed`` m/s, on a solver grid ``refine``
+    times finer than the room's, Newton to residual ``tol`` (at most ``max_newton`` steps a stage).
+    :class:`smelldiff.flow.backends.BuiltinFlow` holds the defaults.
 
     Returns
     -------

@@ -8,6 +8,7 @@ loads, so no code path downloads anything.
 
 from __future__ import annotations
 
+import inspect
 import os
 from abc import ABC, abstractmethod
 from pathlib import Path
@@ -194,10 +195,10 @@ def build_encoder(name: str, **kwargs) -> TextEncoder:
     if name not in encoder_names():
         raise EncoderError(f"unknown encoder {name!r}; choose one of {encoder_names()}")
     cfg = config_entry("encoder", name, EncoderError)
-    unknown = set(kwargs) - set(cfg) - {"allow_random_weights", "device"}
+    known = set(inspect.signature(hydra.utils.get_class(cfg["_target_"])).parameters)
+    unknown = set(kwargs) - known
     if unknown:
-        raise EncoderError(f"encoder {name!r} has no settings {sorted(unknown)}; it takes "
-                           f"{sorted(set(cfg) - {'_target_'})}")
+        raise EncoderError(f"encoder {name!r} has no settings {sorted(unknown)}; it takes {sorted(known)}")
     try:
         return hydra.utils.instantiate(cfg | kwargs)
     except hydra.errors.InstantiationException as err:

@@ -5,11 +5,12 @@ import subprocess
 import sys
 from pathlib import Path
 
+import hydra
 import pytest
 import torch
 from hydra import compose, initialize_config_dir
 
-from smelldiff.diffusion.lightning_module import DiffusionPlannerModule, NonFiniteLossError
+from smelldiff.diffusion.lightning_module import NonFiniteLossError
 
 ROOT = Path(__file__).resolve().parents[2]
 CONF = ROOT / "conf"
@@ -68,7 +69,9 @@ def test_resume_from_mid_epoch_checkpoint_matches_the_uninterrupted_run(tmp_path
 
 
 def test_non_finite_loss_stops_with_a_clear_error():
-    module = DiffusionPlannerModule(architecture="v3", map_size=(64, 64))
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        cfg = compose("train", overrides=["model=v3", "data=procedural_tiny"])
+    module = hydra.utils.instantiate(cfg.model)
     x0 = torch.full((2, 32, 2), float("nan"))
     batch = {"x0": x0, "start": x0[:, 0], "goal": x0[:, -1], "maps": torch.zeros(2, 3, 64, 64)}
     with pytest.raises(NonFiniteLossError, match="non-finite training loss"):

@@ -2,10 +2,13 @@ import numpy as np
 import pytest
 
 from smelldiff.cli import main
+from smelldiff.flow.backends import BuiltinFlow
 from smelldiff.flow.cavity import GHIA_U, GHIA_Y, cavity_centreline, cavity_domain
 from smelldiff.flow.navier_stokes import FlowSolverError, SteadyNavierStokes
 from smelldiff.flow.room_flow import FlowSetupError, TurbulenceClosure, room_domain, solve_room_flow
 from smelldiff.world import load_room, room_from_dict
+
+SOLVER = (BuiltinFlow.refine, BuiltinFlow.tol, BuiltinFlow.max_newton)  # the built-in backend's defaults
 
 
 def test_cavity_re100_matches_ghia():
@@ -27,7 +30,7 @@ def test_validate_cavity_cli(capsys):
 
 def test_non_convergence_reports_history():
     with pytest.raises(FlowSolverError, match="residual history") as err:
-        SteadyNavierStokes(cavity_domain(16)).solve(nu=0.01, max_newton=1)
+        SteadyNavierStokes(cavity_domain(16)).solve(nu=0.01, tol=1e-8, max_newton=1)
     assert len(err.value.history) >= 2
 
 
@@ -41,7 +44,7 @@ def room(**over):
 
 def test_room_flow_conserves_mass_and_respects_walls():
     r = room()
-    velocity, solution = solve_room_flow(r, 0.5, TurbulenceClosure(nu_t=0.01))
+    velocity, solution = solve_room_flow(r, 0.5, TurbulenceClosure(nu_t=0.01), *SOLVER)
     assert solution.history[-1] < 1e-8
     h = r.resolution
     # volume flux through every x-face column (faces with a fluid cell on a side) equals the inflow
@@ -74,7 +77,7 @@ def test_bad_flow_setups_fail_before_solving(over, speed, match):
 
 def test_reference_room_wake_behind_obstacle():
     r = load_room("reference_room")
-    velocity, _ = solve_room_flow(r, 1.0)
+    velocity, _ = solve_room_flow(r, 1.0, TurbulenceClosure(), *SOLVER)
     # reverse flow on the centre line behind the obstacle, forward jet in front
     assert velocity[29:31, 55:80, 0].min() < -0.2
     assert velocity[29:31, 10:30, 0].min() > 0.5

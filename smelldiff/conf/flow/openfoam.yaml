@@ -1,8 +1,5 @@
 # OpenFOAM reference: simpleFoam, k-epsilon, 2-D one-cell-thick blockMesh case.
+# Settings and their defaults: smelldiff.flow.backends.OpenFOAMFlow (speed, m/s; settings: the
+# smelldiff.flow.openfoam.OpenFOAMSettings fields turbulence_intensity, mixing_length (m),
+# max_iterations, residual, nu (m^2/s); cache), e.g. +flow.settings.max_iterations=5000.
 _target_: smelldiff.flow.backends.OpenFOAMFlow
-speed: 1.0
-turbulence_intensity: 0.05
-mixing_length: 0.1      # m
-max_iterations: 3000
-residual: 1.0e-5
-cache: true

@@ -1,3 +1,3 @@
-# Uniform wind for the planning and execution arenas (paper: no obstacle wakes there).
+# Uniform wind for the planning and execution arenas (paper: no obstacle wakes there); its
+# velocity (m/s) defaults to smelldiff.flow.backends.UniformFlow's (0.5, 0).
 _target_: smelldiff.flow.backends.UniformFlow
-velocity: [0.5, 0.0]    # m/s

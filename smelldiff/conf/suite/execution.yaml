@@ -19,7 +19,7 @@ queries:
   methane: a natural gas leak
 planners:
   astar: {name: "A*", snap: true}
-  diffusion: {name: "diffusion", model: v4, snap: true}
+  diffusion: {snap: true}
 sweep: {speed: 1.0, sample_rate: 2.0, spin_up: 60.0}
 filament: {obstacle_mode: slide}   # filaments slide along walls rather than piling up in uniform wind
 lane_spacing: 0.5

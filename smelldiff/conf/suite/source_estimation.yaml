@@ -8,7 +8,7 @@ defaults:
   - _self_
 _target_: smelldiff.eval.source_estimation.SourceEstimationSuite
 world: reference_room
-flow: {speed: 1.0}          # m/s inlet
+# flow: conf/flow/builtin.yaml at its default inlet, 1 m/s (+suite.flow.speed=0.5 for another)
 sources:
   methane: [7.0, 1.2, 0.5]
   chlorine: [2.0, 4.8, 0.5]

@@ -39,8 +39,8 @@ def clearance_channel(occupancy: np.ndarray, resolution: float) -> np.ndarray:
     return (np.minimum(d, CLEARANCE_CLIP) / CLEARANCE_CLIP).astype(np.float32)
 
 
-def map_tensor(concentration, auxiliary, occupancy, size: tuple[int, int] | None,
-               inputs: tuple[str, ...] = PAPER_INPUTS, resolution: float = 0.1) -> torch.Tensor:
+def map_tensor(concentration, auxiliary, occupancy, size: tuple[int, int] | None, inputs: tuple[str, ...],
+               resolution: float) -> torch.Tensor:
     """The ``inputs`` channels as (L, K, H, W) float32 ((K, H, W) for one layout), resampled
     bilinearly to ``size`` (H, W) when given; ``resolution`` (m per cell) of the rasters is needed
     for ``clearance``."""

@@ -231,8 +231,9 @@ class ProceduralDataModule(L.LightningDataModule):
                                  self.seed, drop_last=len(self.train_set) > self.batch_size)
         self._train_loader = ResumableLoader(self.train_set, batch_sampler=sampler, collate_fn=self.train_set.collate,
                                              num_workers=self.num_workers)
-        if self._train_state is not None:
+        if self._train_state is not None:  # once: a later loader starts its epoch from the beginning
             self._train_loader.load_state_dict(self._train_state)
+            self._train_state = None
         return self._train_loader
 
     # The training loader's position also travels as data-module state: Lightning restores the data
@@ -245,6 +246,7 @@ class ProceduralDataModule(L.LightningDataModule):
         self._train_state = state.get("train_loader")
         if self._train_loader is not None and self._train_state is not None:
             self._train_loader.load_state_dict(self._train_state)
+            self._train_state = None
 
     def val_dataloader(self):
         sampler = layout_batches(self.val_set.slot, self.batch_size, self.group_size, seed=self.seed + 1,

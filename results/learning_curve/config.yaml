@@ -32,7 +32,7 @@ suite:
   _target_: smelldiff.eval.learning_curve.LearningCurveSuite
   run_dir: outputs/train/v4
   requests: 100
-  every: 2
+  every: 1
   seed: 0
 seed: 0
 out_dir: results/learning_curve

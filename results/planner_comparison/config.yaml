@@ -12,21 +12,10 @@ suite:
   astar:
     _target_: smelldiff.planning.astar.AStarPlanner
     name: A*
-    gas_weight: 0.0
-    clearance_weight: 0.5
-    clearance_distance: 0.6
-    shortcut: true
-    line_of_sight: continuous
-    snap: false
   gas_astar:
     _target_: smelldiff.planning.astar.AStarPlanner
     name: gas A*
     gas_weight: 2.0
-    clearance_weight: 0.5
-    clearance_distance: 0.6
-    shortcut: true
-    line_of_sight: continuous
-    snap: false
   _target_: smelldiff.eval.diffusion_planning.PlannerComparisonSuite
   world: planning_map
   pairs: 12

@@ -108,3 +108,10 @@ def test_no_config_entry_restates_a_default_of_its_target():
                          if k in params and params[k].default is not inspect.Parameter.empty
                          and _plain(params[k].default) == _plain(v)]
     assert not restated, f"config values equal to the code's defaults: {restated}"
+
+
+def test_compose_suite_inside_a_running_hydra_uses_its_search_path():
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        suite = compose_suite("world_maps", ["suite.lane_spacing=0.25"])
+    assert suite.lane_spacing == 0.25
+    assert suite.sweep_height == OmegaConf.load(CONF / "suite" / "world_maps.yaml").sweep_height

@@ -46,7 +46,7 @@ suite:
   primary: sweep_smoothed
   study_dir: data/studies
   workers: 2
-  progress: false
-  release: true
+  progress: true
+  release: false
 seed: 0
 out_dir: results/source_correction

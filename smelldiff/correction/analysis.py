@@ -221,10 +221,12 @@ def fit_learned_gate(features: np.ndarray, truth: np.ndarray, seed: int = 0) -> 
     return {"model": model().fit(features, truth), "threshold": threshold, "train_f1": float(max(scores))}
 
 
-def method_rows(s: StudyArrays, maps: np.ndarray | None = None, library=None) -> tuple[list[dict], dict]:
+def method_rows(s: StudyArrays, maps: np.ndarray | None = None, library=None,
+                observed: np.ndarray | None = None) -> tuple[list[dict], dict]:
     """Table "Held-out source error after peak retrieval" on the evaluation split, and the details.
 
-    ``maps`` (N, ny, nx), one observed map per row of ``s``, adds the whole-map matching rows
+    ``maps`` (N, ny, nx), one observed map per row of ``s`` (``observed`` (N, ny, nx) bool: its cells
+    that hold a reading; None: all), adds the whole-map matching rows
     (:mod:`smelldiff.correction.map_matching`); their library is the training split's maps plus
     ``library`` (a :class:`~smelldiff.correction.map_matching.MapLibrary` of extra positions)."""
     ev, tr = ~s.train, s.train
@@ -252,7 +254,7 @@ def method_rows(s: StudyArrays, maps: np.ndarray | None = None, library=None) ->
     details = {"calibrated": calibrated, "ported": ported, "transfer": transfer_k,
                "learned": {k: v for k, v in learned.items() if k != "model"}, "tied_queries": int(np.sum(ties > 1))}
     if maps is not None:
-        methods |= _map_methods(s, maps, library, details, feats, learned_call)
+        methods |= _map_methods(s, maps, observed, library, details, feats, learned_call)
     base = np.linalg.norm(s.peak[ev] - s.source[ev], axis=1)
     disp = s.displaced[ev]
     rows, errors = [], {}
@@ -273,19 +275,27 @@ def method_rows(s: StudyArrays, maps: np.ndarray | None = None, library=None) ->
     return rows, details
 
 
-def _map_methods(s: StudyArrays, maps: np.ndarray, extra, details: dict, feats: np.ndarray,
-                 learned_call: np.ndarray) -> dict:
-    from smelldiff.correction.map_matching import MapLibrary, choose_matching, fit_map_gate, match_sources
+def _map_methods(s: StudyArrays, maps: np.ndarray, observed: np.ndarray | None, extra, details: dict,
+                 feats: np.ndarray, learned_call: np.ndarray) -> dict:
+    from smelldiff.correction.map_matching import (
+        MapLibrary,
+        choose_smoothed_matching,
+        fit_map_gate,
+        match_sources,
+        smooth_maps,
+    )
 
     ev, tr = ~s.train, s.train
-    library = MapLibrary(maps[tr], s.source[tr], s.peak[tr], s.inlet[tr])
+    seen = np.ones(maps.shape, dtype=bool) if observed is None else observed
+    library = MapLibrary(maps[tr], s.source[tr], s.peak[tr], s.inlet[tr], seen[tr])
     if extra is not None:
         library = library + extra
     own = np.all(s.source[tr][:, None, :] == library.sources[None, :, :], axis=2)  # leave one position out
-    choice, loo = choose_matching(maps[tr], s.inlet[tr], s.source[tr], s.peak[tr], library, own)
+    choice, loo, smoothed = choose_smoothed_matching(maps[tr], seen[tr], s.inlet[tr], s.source[tr], s.peak[tr],
+                                                     library, own)
     gate = fit_map_gate(loo, s.peak[tr], s.displaced[tr])
-    est, _ = match_sources(maps[ev], s.inlet[ev], library, choice["transform"], choice["k"], None,
-                           s.peak[ev] if choice["mode"] == "transfer" else None)
+    est, _ = match_sources(smooth_maps(maps[ev], seen[ev], choice["smoothing_cells"]), s.inlet[ev], smoothed,
+                           choice["transform"], choice["k"], None, s.peak[ev] if choice["mode"] == "transfer" else None)
     loo = np.where(np.isnan(loo), s.peak[tr], loo)
     est = np.where(np.isnan(est), s.peak[ev], est)
     shift_tr, shift_ev = np.linalg.norm(loo - s.peak[tr], axis=1), np.linalg.norm(est - s.peak[ev], axis=1)

@@ -6,43 +6,67 @@ sweep's mean reading per visited cell, or the time-averaged plane) becomes a uni
 cells after a monotone transform (``sqrt`` tempers the plume core so the plume's extent and edges
 count too); the similarity of two maps is the cosine of their vectors. A query's estimate is the
 mean source of the ``k`` most similar library maps at the same inlet setting, or the query's own
-peak moved back by their mean displacement. The estimate, the transform and ``k`` are chosen by
-leave-one-position-out error on the training split; the map gate fires when the matched source
+peak moved back by their mean displacement. A sweep map holds readings only where the robot went;
+both sides are first smoothed by a normalised Gaussian over the visited cells (width 0: none),
+which tempers the plume's turbulent patchiness. The estimate, the smoothing width, the transform
+and ``k`` are chosen by leave-one-position-out error on the training split; the map gate fires when the matched source
 lies more than ``tau`` m from the observed peak, with ``tau`` the training-F1 maximiser over the
 same leave-one-out estimates. Nothing looks at the evaluation split.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 TRANSFORMS = ("linear", "sqrt", "log")
 MODES = ("source", "transfer")
 KS = (1, 2, 3, 5, 8)
+SMOOTHING_CELLS = (0.0, 1.0, 2.0, 3.0)  # Gaussian widths (grid cells) of the map smoothing tried
 TAU_GRID = np.round(np.arange(0.25, 3.0 + 1e-9, 0.05), 4)  # m
 
 
 @dataclass
 class MapLibrary:
     """Simulated maps with known sources: ``maps`` (L, ny, nx), ``sources`` and ``peaks`` (L, 2) m
-    (each map's observed peak), ``inlets`` (L,) m/s."""
+    (each map's observed peak), ``inlets`` (L,) m/s, ``observed`` (L, ny, nx) bool: the cells that
+    hold a reading (None: all)."""
 
     maps: np.ndarray
     sources: np.ndarray
     peaks: np.ndarray
     inlets: np.ndarray
+    observed: np.ndarray | None = None
 
     def __post_init__(self):
-        if not (len(self.maps) == len(self.sources) == len(self.peaks) == len(self.inlets)):
+        if self.observed is None:
+            self.observed = np.ones(np.shape(self.maps), dtype=bool)
+        if not (len(self.maps) == len(self.sources) == len(self.peaks) == len(self.inlets) == len(self.observed)):
             raise ValueError(f"map library sizes disagree: {len(self.maps)} maps, {len(self.sources)} sources, "
-                             f"{len(self.peaks)} peaks, {len(self.inlets)} inlets")
+                             f"{len(self.peaks)} peaks, {len(self.inlets)} inlets, {len(self.observed)} masks")
 
     def __add__(self, other: MapLibrary) -> MapLibrary:
-        return MapLibrary(*(np.concatenate([a, b]) for a, b in ((self.maps, other.maps), (self.sources, other.sources),
-                                                                 (self.peaks, other.peaks),
-                                                                 (self.inlets, other.inlets))))
+        return MapLibrary(*(np.concatenate([getattr(self, f), getattr(other, f)])
+                            for f in ("maps", "sources", "peaks", "inlets", "observed")))
+
+    def smoothed(self, sigma: float) -> MapLibrary:
+        """The library with its maps smoothed by :func:`smooth_maps`."""
+        return replace(self, maps=smooth_maps(self.maps, self.observed, sigma))
+
+
+def smooth_maps(maps: np.ndarray, observed: np.ndarray | None, sigma: float) -> np.ndarray:
+    """(N, ny, nx) maps smoothed over their ``observed`` cells (None: all) by a normalised Gaussian
+    of width ``sigma`` grid cells: sum(w * reading) / sum(w) over observed cells, 0 where the
+    observed weight is below 1e-3 (far from any reading). ``sigma`` 0 returns the maps unchanged."""
+    if sigma == 0:
+        return maps
+    from scipy.ndimage import gaussian_filter
+
+    seen = np.ones(np.shape(maps), dtype=bool) if observed is None else np.asarray(observed, dtype=bool)
+    num = gaussian_filter(np.where(seen, maps, 0.0).astype(np.float64), (0, sigma, sigma))
+    den = gaussian_filter(seen.astype(np.float64), (0, sigma, sigma))
+    return np.divide(num, den, out=np.zeros_like(num), where=den > 1e-3)
 
 
 def map_vectors(maps: np.ndarray, transform: str) -> np.ndarray:
@@ -97,6 +121,22 @@ def match_sources(query: np.ndarray, inlets: np.ndarray, library: MapLibrary, tr
     entries a query may not use. Similarities equal to 12 decimals tie and are ordered by library
     position. A query with no usable library map keeps NaN."""
     return top_k_estimates(similarities(query, inlets, library, transform, exclude), library, k, peaks)
+
+
+def choose_smoothed_matching(query: np.ndarray, observed: np.ndarray | None, inlets: np.ndarray,
+                             sources: np.ndarray, peaks: np.ndarray, library: MapLibrary,
+                             exclude: np.ndarray) -> tuple[dict, np.ndarray, MapLibrary]:
+    """:func:`choose_matching` at every width of ``SMOOTHING_CELLS``, queries (with their
+    ``observed`` masks) and library smoothed alike; the lowest leave-one-out error wins (ties: the
+    narrower width). The choice (with ``smoothing_cells``), its (N, 2) leave-one-out estimates and
+    the library smoothed at the chosen width."""
+    best = None
+    for sigma in SMOOTHING_CELLS:
+        smoothed = library.smoothed(sigma)
+        choice, loo = choose_matching(smooth_maps(query, observed, sigma), inlets, sources, peaks, smoothed, exclude)
+        if best is None or choice["loo_error"] < best[0]["loo_error"]:
+            best = ({"smoothing_cells": sigma} | choice, loo, smoothed)
+    return best
 
 
 def choose_matching(query: np.ndarray, inlets: np.ndarray, sources: np.ndarray, peaks: np.ndarray,

@@ -88,10 +88,14 @@ class SourceCorrectionSuite:
                 else:
                     kind = observed.split("_")[0]  # sweep_* peaks match sweep maps, field_* the plane
                     lib_records, lib_maps = library
+                    sweep = kind == "sweep"  # a sweep map has readings only where the robot went
                     extra = MapLibrary(lib_maps[kind], np.array([r["source"][:2] for r in lib_records]),
                                        np.array([r["peaks"][observed] for r in lib_records]),
-                                       np.array([r["inlet"] for r in lib_records]))
-                    rows, details = method_rows(s, main_maps[kind][[row_of[i] for i in s.ids]], extra)
+                                       np.array([r["inlet"] for r in lib_records]),
+                                       lib_maps["observed"] if sweep else None)
+                    rows_of_s = [row_of[i] for i in s.ids]
+                    rows, details = method_rows(s, main_maps[kind][rows_of_s], extra,
+                                                main_maps["observed"][rows_of_s] if sweep else None)
                 tables[observed] = (rows, details, s)
         write_table(out_dir, counts, ["observed peak", "inlet (m/s)", "displaced", "configurations", "paper"],
                     f"Displaced configurations (peak-to-source > {DISPLACED_M} m) per inlet, {cfg.world}, "
@@ -219,7 +223,7 @@ class SourceCorrectionSuite:
                 "inlet. Observed peak of the main rows: " + self.primary + ".\n",
                 "## Displaced configurations\n", markdown_table(counts, list(counts[0])),
                 "\n## Source-referenced fit\n", markdown_table(fits, list(fits[0]))]
-        for observed, (rows, _, _) in tables.items():
+        for observed, (rows, details, _) in tables.items():
             paper = {r[0]: r for r in PAPER_TABLE}
             merged = [{"method": r["method"], "ours all mean": r["all mean"], "paper all mean": paper.get(r["method"],
                        (None,) * 5)[1], "ours P95": r["P95"], "paper P95": paper.get(r["method"], (None,) * 5)[2],
@@ -228,6 +232,12 @@ class SourceCorrectionSuite:
                        "precision": r["precision"], "recall": r["recall"]} for r in rows]
             text += [f"\n## Held-out source error after peak retrieval (observed peak: {observed})\n",
                      markdown_table(merged, list(merged[0])), "\n" + targets(rows) + "\n"]
+            if "map_matching" in details:
+                m = details["map_matching"]
+                text.append(f"Whole-map matching chosen by leave-one-position-out error on the training split: "
+                            f"{m['mode']} estimate, {m['transform']} transform, k = {m['k']}, smoothing "
+                            f"{m['smoothing_cells']:g} cells (error {m['loo_error']:.3f} m); library of "
+                            f"{m['library_maps']} maps, {m['extra_maps']} of them from the shifted lattice.\n")
         (out_dir / "paper_vs_ours.md").write_text("\n".join(text))
 
 

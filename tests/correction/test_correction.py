@@ -11,7 +11,15 @@ from smelldiff.correction.analysis import (
     ray_distance,
     study_arrays,
 )
-from smelldiff.correction.map_matching import MapLibrary, fit_map_gate, match_sources
+from smelldiff.correction.map_matching import (
+    SMOOTHING_CELLS,
+    MapLibrary,
+    choose_matching,
+    choose_smoothed_matching,
+    fit_map_gate,
+    match_sources,
+    smooth_maps,
+)
 from smelldiff.correction.study import (
     StudyMapsError,
     generate_study,
@@ -112,6 +120,36 @@ def test_map_matching_finds_the_library_map_and_breaks_ties_by_order():
     np.testing.assert_allclose(est, [[6.5, 3.0]])
     gate = fit_map_gate(np.array([[0.0, 0.0], [2.0, 0.0]]), np.zeros((2, 2)), np.array([False, True]))
     assert gate["train_f1"] == pytest.approx(1.0) and gate["tau"] == 0.25
+
+
+def test_map_smoothing_averages_readings_over_visited_cells_only():
+    maps = np.zeros((1, 9, 9))
+    seen = np.zeros((1, 9, 9), dtype=bool)
+    seen[0, :, 4] = True  # one visited lane reading 2.0; the rest unvisited
+    maps[0, :, 4] = 2.0
+    out = smooth_maps(maps, seen, 1.0)
+    np.testing.assert_allclose(out[0, :, 2:7], 2.0)  # near the lane: the lane's reading, not diluted by zeros
+    assert out[0, 0, 0] == 0.0  # four cells from any reading: no estimate
+    assert smooth_maps(maps, seen, 0.0) is maps
+
+
+def test_smoothing_width_is_chosen_by_leave_one_out_error():
+    rng = np.random.default_rng(1)
+    sources = np.array([[float(i), 0.0] for i in range(12)])
+    clean = np.zeros((12, 8, 12))
+    clean[np.arange(12), 4, np.arange(12)] = 1.0
+    noisy = clean + 0.6 * rng.random(clean.shape)  # a speckle that smoothing averages out
+    lib = MapLibrary(noisy, sources, sources, np.ones(12))
+    own = np.eye(12, dtype=bool)
+    choice, loo, smoothed = choose_smoothed_matching(noisy, None, np.ones(12), sources, sources, lib, own)
+    assert choice["smoothing_cells"] in SMOOTHING_CELLS and loo.shape == (12, 2)
+    np.testing.assert_allclose(smoothed.maps, smooth_maps(noisy, None, choice["smoothing_cells"]))
+    errors = {}
+    for sigma in SMOOTHING_CELLS:
+        q = smooth_maps(noisy, None, sigma)
+        errors[sigma] = choose_matching(q, np.ones(12), sources, sources, lib.smoothed(sigma), own)[0]["loo_error"]
+    assert choice["loo_error"] == min(errors.values())
+    assert choice["smoothing_cells"] == min(s for s, e in errors.items() if e == min(errors.values()))
 
 
 def test_split_keeps_every_position_on_one_side(small_study):

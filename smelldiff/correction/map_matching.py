@@ -9,9 +9,9 @@ mean source of the ``k`` most similar library maps at the same inlet setting, or
 peak moved back by their mean displacement. A sweep map holds readings only where the robot went;
 both sides are first smoothed by a normalised Gaussian over the visited cells (width 0: none),
 which tempers the plume's turbulent patchiness. The estimate, the smoothing width, the transform
-and ``k`` are chosen by leave-one-position-out error on the training split; the map gate fires when the matched source
-lies more than ``tau`` m from the observed peak, with ``tau`` the training-F1 maximiser over the
-same leave-one-out estimates. Nothing looks at the evaluation split.
+and ``k`` are chosen by leave-one-position-out error on the training split; the map gate fires
+when the matched source lies more than ``tau`` m from the observed peak, with ``tau`` the
+training-F1 maximiser over the same leave-one-out estimates. Nothing looks at the evaluation split.
 """
 
 from __future__ import annotations

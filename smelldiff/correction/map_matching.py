@@ -55,15 +55,15 @@ class MapLibrary:
         return replace(self, maps=smooth_maps(self.maps, self.observed, sigma))
 
 
-def smooth_maps(maps: np.ndarray, observed: np.ndarray | None, sigma: float) -> np.ndarray:
-    """(N, ny, nx) maps smoothed over their ``observed`` cells (None: all) by a normalised Gaussian
+def smooth_maps(maps: np.ndarray, observed: np.ndarray, sigma: float) -> np.ndarray:
+    """(N, ny, nx) maps smoothed over their ``observed`` (N, ny, nx) bool cells by a normalised Gaussian
     of width ``sigma`` grid cells: sum(w * reading) / sum(w) over observed cells, 0 where the
     observed weight is below 1e-3 (far from any reading). ``sigma`` 0 returns the maps unchanged."""
     if sigma == 0:
         return maps
     from scipy.ndimage import gaussian_filter
 
-    seen = np.ones(np.shape(maps), dtype=bool) if observed is None else np.asarray(observed, dtype=bool)
+    seen = np.asarray(observed, dtype=bool)
     num = gaussian_filter(np.where(seen, maps, 0.0).astype(np.float64), (0, sigma, sigma))
     den = gaussian_filter(seen.astype(np.float64), (0, sigma, sigma))
     return np.divide(num, den, out=np.zeros_like(num), where=den > 1e-3)
@@ -123,7 +123,7 @@ def match_sources(query: np.ndarray, inlets: np.ndarray, library: MapLibrary, tr
     return top_k_estimates(similarities(query, inlets, library, transform, exclude), library, k, peaks)
 
 
-def choose_smoothed_matching(query: np.ndarray, observed: np.ndarray | None, inlets: np.ndarray,
+def choose_smoothed_matching(query: np.ndarray, observed: np.ndarray, inlets: np.ndarray,
                              sources: np.ndarray, peaks: np.ndarray, library: MapLibrary,
                              exclude: np.ndarray) -> tuple[dict, np.ndarray, MapLibrary]:
     """:func:`choose_matching` at every width of ``SMOOTHING_CELLS``, queries (with their

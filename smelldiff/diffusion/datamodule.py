@@ -231,9 +231,7 @@ class ProceduralDataModule(L.LightningDataModule):
                                  self.seed, drop_last=len(self.train_set) > self.batch_size)
         self._train_loader = ResumableLoader(self.train_set, batch_sampler=sampler, collate_fn=self.train_set.collate,
                                              num_workers=self.num_workers)
-        if self._train_state is not None:  # once: a later loader starts its epoch from the beginning
-            self._train_loader.load_state_dict(self._train_state)
-            self._train_state = None
+        self._apply_train_state()
         return self._train_loader
 
     # The training loader's position also travels as data-module state: Lightning restores the data
@@ -244,6 +242,11 @@ class ProceduralDataModule(L.LightningDataModule):
 
     def load_state_dict(self, state: dict) -> None:
         self._train_state = state.get("train_loader")
+        self._apply_train_state()
+
+    def _apply_train_state(self) -> None:
+        """Hand a checkpoint's loader position to the training loader, once: a later loader starts
+        its epoch from the beginning."""
         if self._train_loader is not None and self._train_state is not None:
             self._train_loader.load_state_dict(self._train_state)
             self._train_state = None

@@ -45,13 +45,13 @@ def instantiate_suite(cfg: DictConfig):
 def compose_suite(name: str, overrides: Sequence[str] = ()):
     """The suite ``conf/suite/<name>.yaml`` composed as ``python eval.py suite=<name> *overrides``
     composes it (``overrides`` are Hydra override strings, e.g. ``"suite.worlds=[reference_room]"``)."""
+    from contextlib import nullcontext
+
     from hydra import compose, initialize_config_dir
     from hydra.core.global_hydra import GlobalHydra
 
     from smelldiff.config_files import conf_dir
 
-    args = [f"suite={name}", *overrides]
-    if GlobalHydra.instance().is_initialized():  # inside a Hydra application: its search path is ours
-        return instantiate_suite(compose("eval", overrides=args))
-    with initialize_config_dir(config_dir=str(conf_dir()), version_base="1.3"):
-        return instantiate_suite(compose("eval", overrides=args))
+    running = GlobalHydra.instance().is_initialized()  # inside a Hydra application: its search path is ours
+    with nullcontext() if running else initialize_config_dir(config_dir=str(conf_dir()), version_base="1.3"):
+        return instantiate_suite(compose("eval", overrides=[f"suite={name}", *overrides]))

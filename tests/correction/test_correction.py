@@ -141,12 +141,13 @@ def test_smoothing_width_is_chosen_by_leave_one_out_error():
     noisy = clean + 0.6 * rng.random(clean.shape)  # a speckle that smoothing averages out
     lib = MapLibrary(noisy, sources, sources, np.ones(12))
     own = np.eye(12, dtype=bool)
-    choice, loo, smoothed = choose_smoothed_matching(noisy, None, np.ones(12), sources, sources, lib, own)
+    seen = np.ones(noisy.shape, dtype=bool)
+    choice, loo, smoothed = choose_smoothed_matching(noisy, seen, np.ones(12), sources, sources, lib, own)
     assert choice["smoothing_cells"] in SMOOTHING_CELLS and loo.shape == (12, 2)
-    np.testing.assert_allclose(smoothed.maps, smooth_maps(noisy, None, choice["smoothing_cells"]))
+    np.testing.assert_allclose(smoothed.maps, smooth_maps(noisy, seen, choice["smoothing_cells"]))
     errors = {}
     for sigma in SMOOTHING_CELLS:
-        q = smooth_maps(noisy, None, sigma)
+        q = smooth_maps(noisy, seen, sigma)
         errors[sigma] = choose_matching(q, np.ones(12), sources, sources, lib.smoothed(sigma), own)[0]["loo_error"]
     assert choice["loo_error"] == min(errors.values())
     assert choice["smoothing_cells"] == min(s for s, e in errors.items() if e == min(errors.values()))

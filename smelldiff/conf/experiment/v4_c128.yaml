@@ -4,8 +4,9 @@
 # where v4's validation loss sits level with its training loss? One cosine cycle of 25 epochs
 # (26,350 steps, about 5.5 h on one thread):
 #   python train.py experiment=v4_c128 hydra.run.dir=outputs/train/v4_c128
-# resumed with ckpt_path=outputs/train/v4_c128/checkpoints/last.ckpt (a mid-epoch resume continues
-# the epoch exactly).
+# resumed with ckpt_path=outputs/train/v4_c128/checkpoints/last.ckpt, or on another machine with
+# ckpt_path=runs/v4_c128/last.ckpt (the committed state; runs/README.md). A mid-epoch resume
+# continues the epoch exactly.
 defaults:
   - v4
 model:

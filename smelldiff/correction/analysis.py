@@ -222,13 +222,15 @@ def fit_learned_gate(features: np.ndarray, truth: np.ndarray, seed: int = 0) -> 
 
 
 def method_rows(s: StudyArrays, maps: np.ndarray | None = None, library=None,
-                observed: np.ndarray | None = None) -> tuple[list[dict], dict]:
+                observed: np.ndarray | None = None, templates: np.ndarray | None = None) -> tuple[list[dict], dict]:
     """Table "Held-out source error after peak retrieval" on the evaluation split, and the details.
 
     ``maps`` (N, ny, nx), one observed map per row of ``s`` (``observed`` (N, ny, nx) bool: its cells
     that hold a reading; None: all), adds the whole-map matching rows
     (:mod:`smelldiff.correction.map_matching`); their library is the training split's maps plus
-    ``library`` (a :class:`~smelldiff.correction.map_matching.MapLibrary` of extra positions)."""
+    ``library`` (a :class:`~smelldiff.correction.map_matching.MapLibrary` of extra positions), and
+    ``templates`` (N, ny, nx) are the rows' time-averaged planes, the shift-refined estimate's
+    templates (None: the maps). The maps' cell size is the room's over their shape."""
     ev, tr = ~s.train, s.train
     ell_p = ray_distance(s.peak, s.flow_peak, s.boxes)
     u_p = np.linalg.norm(s.flow_peak, axis=1)
@@ -254,7 +256,8 @@ def method_rows(s: StudyArrays, maps: np.ndarray | None = None, library=None,
     details = {"calibrated": calibrated, "ported": ported, "transfer": transfer_k,
                "learned": {k: v for k, v in learned.items() if k != "model"}, "tied_queries": int(np.sum(ties > 1))}
     if maps is not None:
-        methods |= _map_methods(s, maps, observed, library, details, feats, learned_call)
+        methods |= _map_methods(s, maps, observed, library, details, feats, learned_call,
+                                maps if templates is None else templates)
     base = np.linalg.norm(s.peak[ev] - s.source[ev], axis=1)
     disp = s.displaced[ev]
     rows, errors = [], {}
@@ -276,26 +279,22 @@ def method_rows(s: StudyArrays, maps: np.ndarray | None = None, library=None,
 
 
 def _map_methods(s: StudyArrays, maps: np.ndarray, observed: np.ndarray | None, extra, details: dict,
-                 feats: np.ndarray, learned_call: np.ndarray) -> dict:
-    from smelldiff.correction.map_matching import (
-        MapLibrary,
-        choose_smoothed_matching,
-        fit_map_gate,
-        match_sources,
-        smooth_maps,
-    )
+                 feats: np.ndarray, learned_call: np.ndarray, templates: np.ndarray) -> dict:
+    from smelldiff.correction.map_matching import MapLibrary, choose_smoothed_matching, estimate_sources, fit_map_gate
 
     ev, tr = ~s.train, s.train
     seen = np.ones(maps.shape, dtype=bool) if observed is None else observed
-    library = MapLibrary(maps[tr], s.source[tr], s.peak[tr], s.inlet[tr], seen[tr])
+    cells = np.asarray(s.size, dtype=float) / np.array(maps.shape[:0:-1])  # (x, y) m per cell
+    if not np.isclose(cells[0], cells[1]):
+        raise ValueError(f"maps of {maps.shape[1:]} cells over a {s.size} m room have non-square cells")
+    library = MapLibrary(maps[tr], s.source[tr], s.peak[tr], s.inlet[tr], seen[tr], templates[tr])
     if extra is not None:
         library = library + extra
     own = np.all(s.source[tr][:, None, :] == library.sources[None, :, :], axis=2)  # leave one position out
-    choice, loo, smoothed = choose_smoothed_matching(maps[tr], seen[tr], s.inlet[tr], s.source[tr], s.peak[tr],
-                                                     library, own)
+    choice, loo, chosen_library = choose_smoothed_matching(maps[tr], seen[tr], s.inlet[tr], s.source[tr],
+                                                           s.peak[tr], library, own, float(cells[0]))
     gate = fit_map_gate(loo, s.peak[tr], s.displaced[tr])
-    est, _ = match_sources(smooth_maps(maps[ev], seen[ev], choice["smoothing_cells"]), s.inlet[ev], smoothed,
-                           choice["transform"], choice["k"], None, s.peak[ev] if choice["mode"] == "transfer" else None)
+    est = estimate_sources(choice, maps[ev], seen[ev], s.inlet[ev], chosen_library, s.peak[ev])
     loo = np.where(np.isnan(loo), s.peak[tr], loo)
     est = np.where(np.isnan(est), s.peak[ev], est)
     shift_tr, shift_ev = np.linalg.norm(loo - s.peak[tr], axis=1), np.linalg.norm(est - s.peak[ev], axis=1)

@@ -8,8 +8,17 @@ count too); the similarity of two maps is the cosine of their vectors. A query's
 mean source of the ``k`` most similar library maps at the same inlet setting, or the query's own
 peak moved back by their mean displacement. A sweep map holds readings only where the robot went;
 both sides are first smoothed by a normalised Gaussian over the visited cells (width 0: none),
-which tempers the plume's turbulent patchiness. The estimate, the smoothing width, the transform
-and ``k`` are chosen by leave-one-position-out error on the training split; the map gate fires
+which tempers the plume's turbulent patchiness.
+
+A library on a lattice cannot place a source between its positions. The shift-refined estimate
+(mode ``shift``) lifts that floor: a source moved a few cells moves its plume about as much, so
+each of the query's most similar library *templates* (the library's time-averaged planes, free of
+the sweep's turbulence and seen everywhere) is also tried moved by up to ``radius`` cells in x
+and y, scored by the cosine over the query's own observed cells, and the estimate is the mean
+source of the ``combine`` best (template, shift) hypotheses.
+
+The estimate, the smoothing width, the transform, ``k`` (or ``radius`` and ``combine``) are
+chosen by leave-one-position-out error on the training split; the map gate fires
 when the matched source lies more than ``tau`` m from the observed peak, with ``tau`` the
 training-F1 maximiser over the same leave-one-out estimates. Nothing looks at the evaluation split.
 """
@@ -21,8 +30,12 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 TRANSFORMS = ("linear", "sqrt", "log")
-MODES = ("source", "transfer")
+MODES = ("source", "transfer", "shift")
 KS = (1, 2, 3, 5, 8)
+SHIFT_TRANSFORMS = ("linear", "sqrt")
+SHIFT_RADII = (2, 3, 4)  # grid cells a template is moved in x and y
+SHIFT_COMBINE = (1, 3, 8, 16)  # best (template, shift) hypotheses averaged
+SHIFT_CANDIDATES = 8  # most similar templates per query that are tried moved
 SMOOTHING_CELLS = (0.0, 1.0, 2.0, 3.0)  # Gaussian widths (grid cells) of the map smoothing tried
 TAU_GRID = np.round(np.arange(0.25, 3.0 + 1e-9, 0.05), 4)  # m
 
@@ -31,24 +44,32 @@ TAU_GRID = np.round(np.arange(0.25, 3.0 + 1e-9, 0.05), 4)  # m
 class MapLibrary:
     """Simulated maps with known sources: ``maps`` (L, ny, nx), ``sources`` and ``peaks`` (L, 2) m
     (each map's observed peak), ``inlets`` (L,) m/s, ``observed`` (L, ny, nx) bool: the cells that
-    hold a reading (None: all)."""
+    hold a reading (None: all), ``templates`` (L, ny, nx): each source's expected map over every
+    cell, the time-averaged plane, for the shift-refined estimate (None: the maps)."""
 
     maps: np.ndarray
     sources: np.ndarray
     peaks: np.ndarray
     inlets: np.ndarray
     observed: np.ndarray | None = None
+    templates: np.ndarray | None = None
 
     def __post_init__(self):
         if self.observed is None:
             self.observed = np.ones(np.shape(self.maps), dtype=bool)
-        if not (len(self.maps) == len(self.sources) == len(self.peaks) == len(self.inlets) == len(self.observed)):
-            raise ValueError(f"map library sizes disagree: {len(self.maps)} maps, {len(self.sources)} sources, "
-                             f"{len(self.peaks)} peaks, {len(self.inlets)} inlets, {len(self.observed)} masks")
+        if self.templates is None:
+            self.templates = self.maps
+        sizes = [len(getattr(self, f)) for f in self.FIELDS]
+        if len(set(sizes)) != 1:
+            raise ValueError("map library sizes disagree: " + ", ".join(f"{n} {f}" for n, f in zip(sizes, self.FIELDS)))
+        if np.shape(self.templates)[1:] != np.shape(self.maps)[1:]:
+            raise ValueError(f"map library templates are {np.shape(self.templates)[1:]} cells, its maps "
+                             f"{np.shape(self.maps)[1:]}")
+
+    FIELDS = ("maps", "sources", "peaks", "inlets", "observed", "templates")
 
     def __add__(self, other: MapLibrary) -> MapLibrary:
-        return MapLibrary(*(np.concatenate([getattr(self, f), getattr(other, f)])
-                            for f in ("maps", "sources", "peaks", "inlets", "observed")))
+        return MapLibrary(*(np.concatenate([getattr(self, f), getattr(other, f)]) for f in self.FIELDS))
 
     def smoothed(self, sigma: float) -> MapLibrary:
         """The library with its maps smoothed by :func:`smooth_maps`."""
@@ -123,20 +144,132 @@ def match_sources(query: np.ndarray, inlets: np.ndarray, library: MapLibrary, tr
     return top_k_estimates(similarities(query, inlets, library, transform, exclude), library, k, peaks)
 
 
+def shift_hypotheses(query: np.ndarray, observed: np.ndarray, inlets: np.ndarray, library: MapLibrary,
+                     cell: float, transform: str, exclude: np.ndarray | None = None,
+                     radius: int = max(SHIFT_RADII), candidates: int = SHIFT_CANDIDATES
+                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The (template, shift) hypotheses of the shift-refined estimate.
+
+    For each of the N queries (``query`` (N, ny, nx), read on its ``observed`` (N, ny, nx) cells),
+    the ``candidates`` library templates at its inlet (not ``exclude``-d) most similar over those
+    cells, each moved by every (dx, dy) of up to ``radius`` cells (``cell`` m each): the template of
+    a source moved by (dx, dy) reads T(y - dy, x - dx), 0 beyond the grid. Returns (N, H) cosine
+    scores (rounded to 12 decimals; -inf where fewer templates are usable), (N, H, 2) hypothesised
+    sources (m) and (H,) each hypothesis's shift in cells (the larger of |dx|, |dy|),
+    H = candidates * (2 radius + 1)^2."""
+    if transform not in SHIFT_TRANSFORMS:
+        raise ValueError(f"shift-refined transform must be one of {SHIFT_TRANSFORMS}, got {transform!r}")
+    r = int(radius)
+    d = np.arange(-r, r + 1)
+    dy, dx = (a.ravel() for a in np.meshgrid(d, d, indexing="ij"))
+    lib = np.maximum(np.asarray(library.templates, dtype=np.float64), 0.0)
+    if transform == "sqrt":
+        lib = np.sqrt(lib)
+    n_lib, ny, nx = lib.shape
+    flat, flat_sq = lib.reshape(n_lib, -1), (lib ** 2).reshape(n_lib, -1)
+    padded = np.pad(lib, ((0, 0), (r, r), (r, r)))
+    usable = library.inlets[None, :] == np.asarray(inlets)[:, None]
+    if exclude is not None:
+        usable &= ~exclude
+    n_h = candidates * len(dx)
+    scores = np.full((len(query), n_h), -np.inf)
+    positions = np.zeros((len(query), n_h, 2))
+    for i in range(len(query)):
+        seen = np.asarray(observed[i], dtype=np.float64)
+        q = np.maximum(np.asarray(query[i], dtype=np.float64), 0.0) * seen
+        q = np.sqrt(q) if transform == "sqrt" else q
+        qn = np.linalg.norm(q)
+        if qn == 0 or not usable[i].any():
+            continue
+        q /= qn
+        # cosine over the observed cells: <q, T> / |T restricted to them|
+        sims = np.round(flat @ q.ravel() / np.sqrt(np.maximum(flat_sq @ seen.ravel(), 1e-300)), 12)
+        sims = np.where(usable[i], sims, -np.inf)
+        order = np.lexsort((np.arange(n_lib), -sims))[:min(candidates, int(usable[i].sum()))]
+        rows = np.flatnonzero(seen.any(axis=1))  # only rows holding a reading count (a sweep's lanes)
+        chosen = padded[order]
+        q_rows, seen_rows = q[rows], seen[rows]
+        num = np.empty((len(order), len(dx)))
+        den = np.empty((len(order), len(dx)))
+        for j, (a, b) in enumerate(zip(dy, dx)):  # the template moved by (b, a) cells reads T(y - a, x - b)
+            window = chosen[:, rows + r - a, r - b:r - b + nx]
+            num[:, j] = np.einsum("cyx,yx->c", window, q_rows)
+            den[:, j] = np.einsum("cyx,yx->c", window * window, seen_rows)
+        s = np.round(num / np.sqrt(np.maximum(den, 1e-300)), 12)
+        scores[i, :s.size] = s.ravel()
+        positions[i, :s.size] = (library.sources[order][:, None, :]
+                                 + cell * np.column_stack([dx, dy])[None]).reshape(-1, 2)
+    return scores, positions, np.tile(np.maximum(np.abs(dx), np.abs(dy)), candidates)
+
+
+def shift_estimates(scores: np.ndarray, positions: np.ndarray, reach: np.ndarray, radius: int,
+                    combine: int) -> np.ndarray:
+    """(N, 2) mean source of the ``combine`` best hypotheses of :func:`shift_hypotheses` that move
+    their template by at most ``radius`` cells (ties in hypothesis order); NaN without any."""
+    s = np.where(reach[None, :] <= radius, scores, -np.inf)
+    order = np.lexsort((np.broadcast_to(np.arange(s.shape[1]), s.shape), -s), axis=-1)[:, :combine]
+    best = np.take_along_axis(s, order, axis=1)
+    picked = np.take_along_axis(positions, order[..., None], axis=1)
+    ok = np.isfinite(best)
+    count = ok.sum(axis=1)
+    total = np.where(ok[..., None], picked, 0.0).sum(axis=1)
+    return np.divide(total, count[:, None], out=np.full((len(s), 2), np.nan), where=count[:, None] > 0)
+
+
+def choose_shift_matching(query: np.ndarray, observed: np.ndarray, inlets: np.ndarray, sources: np.ndarray,
+                          library: MapLibrary, cell: float, exclude: np.ndarray) -> tuple[dict, np.ndarray]:
+    """Transform, ``radius`` and ``combine`` of the shift-refined estimate with the lowest
+    leave-one-position-out mean error (ties: the earlier in ``SHIFT_TRANSFORMS``, the smaller radius,
+    the fewer hypotheses); the choice and its (N, 2) leave-one-out estimates."""
+    errors, estimates = {}, {}
+    for t in SHIFT_TRANSFORMS:
+        hyp = shift_hypotheses(query, observed, inlets, library, cell, t, exclude)
+        for radius in SHIFT_RADII:
+            for combine in SHIFT_COMBINE:
+                est = shift_estimates(*hyp, radius, combine)
+                errors[(t, radius, combine)] = float(np.nanmean(np.linalg.norm(est - sources, axis=1)))
+                estimates[(t, radius, combine)] = est
+    best = min(errors, key=lambda c: (errors[c], SHIFT_TRANSFORMS.index(c[0]), c[1], c[2]))
+    t, radius, combine = best
+    return ({"mode": "shift", "transform": t, "radius_cells": radius, "combine": combine, "loo_error": errors[best],
+             "loo_errors": {f"shift/{tt}/r={rr}/c={cc}": e for (tt, rr, cc), e in errors.items()}},
+            estimates[best])
+
+
 def choose_smoothed_matching(query: np.ndarray, observed: np.ndarray, inlets: np.ndarray,
                              sources: np.ndarray, peaks: np.ndarray, library: MapLibrary,
-                             exclude: np.ndarray) -> tuple[dict, np.ndarray, MapLibrary]:
+                             exclude: np.ndarray, cell: float | None = None) -> tuple[dict, np.ndarray, MapLibrary]:
     """:func:`choose_matching` at every width of ``SMOOTHING_CELLS``, queries (with their
-    ``observed`` masks) and library smoothed alike; the lowest leave-one-out error wins (ties: the
-    narrower width). The choice (with ``smoothing_cells``), its (N, 2) leave-one-out estimates and
-    the library smoothed at the chosen width."""
+    ``observed`` masks) and library smoothed alike, and with ``cell`` (the maps' grid spacing, m)
+    the shift-refined estimate on the unsmoothed readings (:func:`choose_shift_matching`); the
+    lowest leave-one-out error wins (ties: the narrower width, then the plain matching). The choice
+    (with ``smoothing_cells``), its (N, 2) leave-one-out estimates and the library as the choice
+    reads it (smoothed at the chosen width); :func:`estimate_sources` applies it."""
     best = None
     for sigma in SMOOTHING_CELLS:
         smoothed = library.smoothed(sigma)
         choice, loo = choose_matching(smooth_maps(query, observed, sigma), inlets, sources, peaks, smoothed, exclude)
         if best is None or choice["loo_error"] < best[0]["loo_error"]:
             best = ({"smoothing_cells": sigma} | choice, loo, smoothed)
+    if cell is not None:
+        choice, loo = choose_shift_matching(query, observed, inlets, sources, library, cell, exclude)
+        if choice["loo_error"] < best[0]["loo_error"]:
+            best = ({"smoothing_cells": 0.0, "cell": float(cell)} | choice, loo, library)
     return best
+
+
+def estimate_sources(choice: dict, query: np.ndarray, observed: np.ndarray, inlets: np.ndarray,
+                     library: MapLibrary, peaks: np.ndarray) -> np.ndarray:
+    """(N, 2) source estimates of new queries (with their ``observed`` masks and observed ``peaks``)
+    under a choice of :func:`choose_smoothed_matching` and the library it returned; NaN where no
+    library map is usable."""
+    if choice["mode"] == "shift":
+        hyp = shift_hypotheses(query, observed, inlets, library, choice["cell"], choice["transform"],
+                               radius=choice["radius_cells"])
+        return shift_estimates(*hyp, choice["radius_cells"], choice["combine"])
+    est, _ = match_sources(smooth_maps(query, observed, choice["smoothing_cells"]), inlets, library,
+                           choice["transform"], choice["k"], None, peaks if choice["mode"] == "transfer" else None)
+    return est
 
 
 def choose_matching(query: np.ndarray, inlets: np.ndarray, sources: np.ndarray, peaks: np.ndarray,
@@ -146,7 +279,7 @@ def choose_matching(query: np.ndarray, inlets: np.ndarray, sources: np.ndarray, 
     library maps of its own position); the choice and its (N, 2) leave-one-out estimates."""
     sims = {t: similarities(query, inlets, library, t, exclude) for t in TRANSFORMS}
     errors, estimates = {}, {}
-    for mode in MODES:
+    for mode in ("source", "transfer"):
         for t in TRANSFORMS:
             for k in KS:
                 est, _ = top_k_estimates(sims[t], library, k, peaks if mode == "transfer" else None)

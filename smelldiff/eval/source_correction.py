@@ -92,10 +92,11 @@ class SourceCorrectionSuite:
                     extra = MapLibrary(lib_maps[kind], np.array([r["source"][:2] for r in lib_records]),
                                        np.array([r["peaks"][observed] for r in lib_records]),
                                        np.array([r["inlet"] for r in lib_records]),
-                                       lib_maps["observed"] if sweep else None)
+                                       lib_maps["observed"] if sweep else None, lib_maps["field"])
                     rows_of_s = [row_of[i] for i in s.ids]
                     rows, details = method_rows(s, main_maps[kind][rows_of_s], extra,
-                                                main_maps["observed"][rows_of_s] if sweep else None)
+                                                main_maps["observed"][rows_of_s] if sweep else None,
+                                                main_maps["field"][rows_of_s])
                 tables[observed] = (rows, details, s)
         write_table(out_dir, counts, ["observed peak", "inlet (m/s)", "displaced", "configurations", "paper"],
                     f"Displaced configurations (peak-to-source > {DISPLACED_M} m) per inlet, {cfg.world}, "
@@ -234,10 +235,12 @@ class SourceCorrectionSuite:
                      markdown_table(merged, list(merged[0])), "\n" + targets(rows) + "\n"]
             if "map_matching" in details:
                 m = details["map_matching"]
+                how = (f"templates moved by up to {m['radius_cells']} cells, mean of the best {m['combine']} "
+                       f"hypotheses" if m["mode"] == "shift" else f"k = {m['k']}, smoothing {m['smoothing_cells']:g} cells")
                 text.append(f"Whole-map matching chosen by leave-one-position-out error on the training split: "
-                            f"{m['mode']} estimate, {m['transform']} transform, k = {m['k']}, smoothing "
-                            f"{m['smoothing_cells']:g} cells (error {m['loo_error']:.3f} m); library of "
-                            f"{m['library_maps']} maps, {m['extra_maps']} of them from the shifted lattice.\n")
+                            f"{m['mode']} estimate, {m['transform']} transform, {how} (error {m['loo_error']:.3f} m); "
+                            f"library of {m['library_maps']} maps, {m['extra_maps']} of them from the shifted "
+                            f"lattice.\n")
         (out_dir / "paper_vs_ours.md").write_text("\n".join(text))
 
 

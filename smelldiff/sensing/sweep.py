@@ -2,8 +2,11 @@
 
 The robot moves at ``speed`` m/s along the path and samples at ``sample_rate`` Hz; every gas's
 filament simulation advances in lock-step, so the sensor sees the intermittent, time-varying
-plume, and MOX channels add their response lag. Samples accumulate into one SweepMap per gas.
-The fast path samples time-averaged fields at the same points instead.
+plume, and MOX channels add their response lag. Samples accumulate into one SweepMap per gas
+(the mean reading per visited cell). With ``passes`` > 1 the robot runs the path back and forth
+that many times, so each cell's mean averages readings minutes apart: more evidence per case, at
+``passes`` times the sweep's duration. The fast path samples time-averaged fields at the same
+points instead.
 """
 
 from __future__ import annotations
@@ -39,6 +42,19 @@ class SweepConfig:
     sensor: str = "pid"  # pid | mox
     noise_std: float = 0.0  # ppm (PID)
     mox_model: str = "TGS2620"
+    passes: int = 1  # traversals of the path, alternately forward and back
+
+    def __post_init__(self):
+        if int(self.passes) != self.passes or self.passes < 1:
+            raise ValueError(f"sweep passes must be a whole number >= 1, got {self.passes}")
+
+
+def repeated_path(path: np.ndarray, passes: int) -> np.ndarray:
+    """(P, D) waypoints of ``path`` run ``passes`` times, alternately forward and back (no
+    waypoint doubled at a turn)."""
+    path = np.asarray(path)
+    legs = [path] + [(path[::-1] if k % 2 else path)[1:] for k in range(1, int(passes))]
+    return np.concatenate(legs)
 
 
 def check_sweep_path(path: np.ndarray, maps: PlanningMaps) -> None:
@@ -77,7 +93,7 @@ def run_sweep(domain: DispersionDomain, sources: dict[str, np.ndarray], path: np
     """
     maps = PlanningMaps(domain.room)
     check_sweep_path(path, maps)
-    times, positions = sample_positions(path, config.speed, config.sample_rate)
+    times, positions = sample_positions(repeated_path(path, config.passes), config.speed, config.sample_rate)
     steps_per_sample = 1.0 / (config.sample_rate * filament.dt)
     if abs(steps_per_sample - round(steps_per_sample)) > 1e-6:
         raise ValueError(f"1 / sample_rate ({1 / config.sample_rate} s) must be a multiple of dt ({filament.dt} s)")
@@ -115,7 +131,7 @@ def fast_sweep(fields: dict[str, GridField], path: np.ndarray, maps: PlanningMap
                config: SweepConfig = SweepConfig()) -> dict[str, SweepMap]:
     """Fast path: sample time-averaged planes at the sweep's sample points (no plume dynamics)."""
     check_sweep_path(path, maps)
-    _, positions = sample_positions(path, config.speed, config.sample_rate)
+    _, positions = sample_positions(repeated_path(path, config.passes), config.speed, config.sample_rate)
     out = {}
     for gas, f in fields.items():
         values = sample_linear(f.values, f.grid, positions[:, :2])

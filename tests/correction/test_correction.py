@@ -15,9 +15,13 @@ from smelldiff.correction.map_matching import (
     SMOOTHING_CELLS,
     MapLibrary,
     choose_matching,
+    choose_shift_matching,
     choose_smoothed_matching,
+    estimate_sources,
     fit_map_gate,
     match_sources,
+    shift_estimates,
+    shift_hypotheses,
     smooth_maps,
 )
 from smelldiff.correction.study import (
@@ -151,6 +155,71 @@ def test_smoothing_width_is_chosen_by_leave_one_out_error():
         errors[sigma] = choose_matching(q, np.ones(12), sources, sources, lib.smoothed(sigma), own)[0]["loo_error"]
     assert choice["loo_error"] == min(errors.values())
     assert choice["smoothing_cells"] == min(s for s, e in errors.items() if e == min(errors.values()))
+
+
+def _plumes(sources: np.ndarray, cell: float = 0.1, shape=(30, 40)) -> np.ndarray:
+    """Elongated plumes (downwind along +x) of sources (N, 2) m on a grid of ``cell`` m."""
+    y, x = (np.indices(shape) + 0.5) * cell
+    dx = x[None] - sources[:, 0, None, None]
+    dy = y[None] - sources[:, 1, None, None]
+    return np.exp(-dy ** 2 / (2 * (0.15 + 0.1 * np.maximum(dx, 0)) ** 2)) * np.exp(-np.maximum(-dx, 0) ** 2 / 0.01) \
+        * np.exp(-np.maximum(dx, 0) / 2.0)
+
+
+def test_shift_refinement_places_a_source_between_library_positions():
+    lattice = np.array([[x, y] for x in (0.5, 1.0, 1.5, 2.0) for y in (0.5, 1.0, 1.5, 2.0, 2.5)])
+    lib = MapLibrary(_plumes(lattice), lattice, lattice, np.ones(len(lattice)))
+    truth = np.array([[1.2, 1.3], [0.8, 2.2]])  # 2 and 3 cells from the nearest library position
+    query = _plumes(truth)
+    seen = np.zeros(query.shape, dtype=bool)
+    seen[:, 2::5] = True  # lanes every 0.5 m, as a sweep sees the room
+    plain, _ = match_sources(np.where(seen, query, 0.0), np.ones(2), lib, "linear", 1)
+    assert np.linalg.norm(plain - truth, axis=1).min() >= 0.2 - 1e-9  # a lattice position at best
+    for transform in ("linear", "sqrt"):
+        hyp = shift_hypotheses(query, seen, np.ones(2), lib, 0.1, transform, radius=4, candidates=4)
+        est = shift_estimates(*hyp, 4, 1)
+        np.testing.assert_allclose(est, truth, atol=1e-9)  # the moved template is the query's own plume
+        assert hyp[0].shape == (2, 4 * 81) and np.isclose(hyp[0].max(axis=1), 1.0).all()
+        # a radius below the offset cannot reach it
+        assert np.linalg.norm(shift_estimates(*hyp, 1, 1) - truth, axis=1).max() > 0.05
+    # readings off the observed cells do not count
+    noisy = np.where(seen, query, 5.0)
+    np.testing.assert_allclose(shift_estimates(*shift_hypotheses(noisy, seen, np.ones(2), lib, 0.1, "sqrt"), 4, 1),
+                               truth, atol=1e-9)
+    # another inlet's templates and excluded ones are never used
+    other = MapLibrary(lib.maps, lib.sources, lib.peaks, np.full(len(lattice), 0.5))
+    unusable = shift_hypotheses(query, seen, np.ones(2), other, 0.1, "sqrt")
+    assert np.isinf(unusable[0]).all() and np.isnan(shift_estimates(*unusable, 4, 3)).all()
+    only_far = np.linalg.norm(lattice - truth[0], axis=1) > 0.8  # exclude the first query's neighbourhood
+    excluded = np.vstack([~only_far, np.zeros(len(lattice), dtype=bool)])
+    est = shift_estimates(*shift_hypotheses(query, seen, np.ones(2), lib, 0.1, "sqrt", excluded, 4, 4), 4, 1)
+    assert np.linalg.norm(est[0] - truth[0]) > 0.3 and np.allclose(est[1], truth[1])
+    with pytest.raises(ValueError, match="transform"):
+        shift_hypotheses(query, seen, np.ones(2), lib, 0.1, "log")
+
+
+def test_shift_refined_matching_is_chosen_when_it_beats_the_lattice():
+    rng = np.random.default_rng(2)
+    lattice = np.array([[x, y] for x in np.arange(0.5, 3.01, 0.5) for y in np.arange(0.5, 2.51, 0.5)])
+    sources = lattice + rng.uniform(-0.2, 0.2, lattice.shape).round(1)  # off the lattice, on whole cells
+    clean = _plumes(sources)
+    maps = clean * rng.uniform(0.6, 1.4, clean.shape)  # the sweep's patchiness; the templates stay clean
+    seen = np.zeros(maps.shape, dtype=bool)
+    seen[:, 2::5] = True
+    peaks = np.round(sources * 2) / 2  # observed peaks on the 0.5 m lanes
+    lib = MapLibrary(maps, sources, peaks, np.ones(len(sources)), seen, clean)
+    own = np.eye(len(sources), dtype=bool)
+    choice, loo, chosen = choose_smoothed_matching(maps, seen, np.ones(len(sources)), sources, peaks, lib, own, 0.1)
+    plain, _ = choose_smoothed_matching(maps, seen, np.ones(len(sources)), sources, peaks, lib, own)[:2]
+    shift, shift_loo = choose_shift_matching(maps, seen, np.ones(len(sources)), sources, lib, 0.1, own)
+    assert choice["mode"] == "shift" and choice["loo_error"] == shift["loo_error"] < plain["loo_error"]
+    np.testing.assert_array_equal(loo, shift_loo)
+    assert chosen is lib and choice["cell"] == 0.1
+    # applying the choice to new queries (their own positions still in the library) finds them
+    est = estimate_sources(choice, maps[:5], seen[:5], np.ones(5), chosen, peaks[:5])
+    assert np.linalg.norm(est - sources[:5], axis=1).mean() < 0.05
+    again = estimate_sources(choice, maps[:5], seen[:5], np.ones(5), chosen, peaks[:5])
+    np.testing.assert_array_equal(est, again)
 
 
 def test_split_keeps_every_position_on_one_side(small_study):

@@ -5,7 +5,14 @@ from smelldiff.dispersion.domain import DispersionDomain
 from smelldiff.dispersion.filaments import FilamentConfig
 from smelldiff.flow.backends import UniformFlow
 from smelldiff.sensing.sensors import Anemometer, MOXSensor, PIDSensor, SensorError, make_sensor
-from smelldiff.sensing.sweep import SweepConfig, SweepPathError, check_sweep_path, run_sweep, sample_positions
+from smelldiff.sensing.sweep import (
+    SweepConfig,
+    SweepPathError,
+    check_sweep_path,
+    repeated_path,
+    run_sweep,
+    sample_positions,
+)
 from smelldiff.sensing.sweep_map import SweepFileError, SweepMap, load_sweep_map
 from smelldiff.world import Grid, PlanningMaps, load_room
 
@@ -81,3 +88,25 @@ def test_time_resolved_sweep_sees_the_plume():
     np.testing.assert_array_equal(again["ethanol"].mean, m.mean)
     with pytest.raises(ValueError, match="multiple of dt"):
         run_sweep(domain, {"ethanol": source}, path, SweepConfig(sample_rate=3.0), FilamentConfig())
+
+
+def test_a_sweep_of_two_passes_runs_the_path_back_and_averages_both():
+    path = np.array([[0.0, 0.0, 0.5], [2.0, 0.0, 0.5], [2.0, 1.0, 0.5]])
+    np.testing.assert_array_equal(repeated_path(path, 1), path)
+    np.testing.assert_array_equal(repeated_path(path, 3), path[[0, 1, 2, 1, 0, 1, 2]])
+    with pytest.raises(ValueError, match="passes"):
+        SweepConfig(passes=0)
+    room = load_room("planning_map")
+    domain = DispersionDomain.build(room, UniformFlow((0.5, 0.0)).solve(room))
+    lane = np.array([[3.0, 0.6, 0.5], [3.0, 5.4, 0.5]])
+    source = np.array([[1.0, 5.0, 0.5]])
+    one, rec1 = run_sweep(domain, {"ethanol": source}, lane, SweepConfig(spin_up=20.0), FilamentConfig(), seed=2)
+    two, rec2 = run_sweep(domain, {"ethanol": source}, lane, SweepConfig(spin_up=20.0, passes=2), FilamentConfig(),
+                          seed=2)
+    assert len(rec2["times"]) == 2 * len(rec1["times"]) - 1  # back along the lane, the turn sampled once
+    m = two["ethanol"]
+    assert m.count.sum() == len(rec2["times"]) and m.count.sum() > one["ethanol"].count.sum()
+    np.testing.assert_array_equal(rec2["positions"][:len(rec1["times"])], rec1["positions"])  # the first pass
+    assert not (one["ethanol"].observed & ~m.observed).any()  # every cell of the first pass is still seen
+    columns = [np.flatnonzero(x.observed.any(axis=0)).tolist() for x in (m, one["ethanol"])]
+    assert columns[0] == columns[1]  # on the lane alone, the way back sampling between the first pass's points

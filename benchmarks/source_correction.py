@@ -1,7 +1,9 @@
 """Source correction end to end on the reference room, from nothing: the flow solves (empty cache),
 the study of every configuration on 2 worker processes, and the analysis with its tables and
 figures (the paper's protocol); then the dense map library (a second study on the shifted lattice)
-and the analysis with whole-map matching. Target: the paper's protocol <= 15 min on 2 cores."""
+and the analysis with whole-map matching; then the study with the sweep run back and forth
+(``suite.sweep_passes``) and the analysis with every table. Target: the paper's protocol <= 15 min
+on 2 cores."""
 
 from __future__ import annotations
 
@@ -33,7 +35,8 @@ def main() -> None:
                                                     "suite.progress=false", "suite.variants=[]", "suite.rooms=[]"])
         offset = suite.library_offset  # the suite's dense library
         cfg = replace(suite.study, maps=True)
-        suite = replace(suite, study=cfg, library_offset=None)
+        passes = suite.sweep_passes  # the suite's repeated-sweep study
+        suite = replace(suite, study=cfg, library_offset=None, sweep_passes=None)
         room = load_room(cfg.world)
         t0 = time.perf_counter()
         for v in cfg.inlets:
@@ -53,6 +56,13 @@ def main() -> None:
         t0 = time.perf_counter()
         replace(suite, library_offset=offset).run(tmp / "out_maps")
         map_analysis_s = time.perf_counter() - t0
+        more_cfg = replace(cfg, sweep={**cfg.sweep, "passes": passes})
+        t0 = time.perf_counter()
+        generate_study(more_cfg, study_folder(studies, more_cfg), WORKERS, progress=False)
+        more_s = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        replace(suite, library_offset=offset, sweep_passes=passes).run(tmp / "out_passes")
+        more_analysis_s = time.perf_counter() - t0
     finally:
         if old_cache is None:
             os.environ.pop("SMELLDIFF_CACHE", None)
@@ -67,7 +77,11 @@ def main() -> None:
             {"stage": "paper protocol, end to end", "s": protocol},
             {"stage": f"dense map library ({len(library)} configurations, {WORKERS} workers)", "s": library_s},
             {"stage": "analysis with whole-map matching", "s": map_analysis_s},
-            {"stage": "with whole-map matching, end to end", "s": protocol + library_s + map_analysis_s}]
+            {"stage": "with whole-map matching, end to end", "s": protocol + library_s + map_analysis_s},
+            {"stage": f"study with the sweep run {passes} times ({len(records)} configurations, {WORKERS} workers)",
+             "s": more_s},
+            {"stage": "analysis with whole-map matching and the repeated-sweep tables", "s": more_analysis_s},
+            {"stage": "everything, end to end", "s": protocol + library_s + more_s + more_analysis_s}]
     text = measure_table(
         f"Source correction benchmark: {cfg.world}, {len(source_positions(cfg))} positions x {len(cfg.inlets)} "
         f"inlets, from an empty study folder and flow cache", [

@@ -47,6 +47,7 @@ class SourceCorrectionSuite:
     progress: bool
     release: bool  # also write the correction model into the package (smelldiff/checkpoints/correction/)
     library_offset: float | None  # m: the dense map library's lattice shift (None: no whole-map matching)
+    sweep_passes: int | None  # the added tables' sweeps run the path this many times (None: no such tables)
 
     def _run_study(self, overrides: dict) -> tuple[StudyConfig, list[dict], float, Path]:
         cfg = replace(self.study, **overrides)
@@ -69,35 +70,27 @@ class SourceCorrectionSuite:
         out_dir.mkdir(parents=True, exist_ok=True)
         cfg, records, seconds, folder = self._run_study({"maps": self.library_offset is not None})
         library = self._map_library()
-        if library is not None:  # every observed-peak definition reads the same maps: load them once
-            main_maps = load_maps(folder, [r["id"] for r in records], cfg)
-            row_of = {r["id"]: i for i, r in enumerate(records)}
         room = load_room(cfg.world)
         boxes, size = room.boxes(planar=True), np.asarray(room.size[:2])
         write_csv(out_dir / "records.csv", [flatten(r) for r in records])
         counts, fits, tables, summary = [], [], {}, {}
-        for observed in OBSERVED:
-            s = study_arrays(records, observed, boxes, size)
-            for row in displaced_counts(s):
-                counts.append({"observed peak": observed, **row,
-                               "paper": PAPER_COUNTS.get(round(row["inlet (m/s)"], 3), "-")})
-            fits.append({"observed peak": observed, **source_referenced_fit(s)})
-            if int(s.displaced[s.train].sum()) >= 2 and int((~s.displaced[s.train]).sum()) >= 2:
-                if library is None:
-                    rows, details = method_rows(s)
-                else:
-                    kind = observed.split("_")[0]  # sweep_* peaks match sweep maps, field_* the plane
-                    lib_records, lib_maps = library
-                    sweep = kind == "sweep"  # a sweep map has readings only where the robot went
-                    extra = MapLibrary(lib_maps[kind], np.array([r["source"][:2] for r in lib_records]),
-                                       np.array([r["peaks"][observed] for r in lib_records]),
-                                       np.array([r["inlet"] for r in lib_records]),
-                                       lib_maps["observed"] if sweep else None, lib_maps["field"])
-                    rows_of_s = [row_of[i] for i in s.ids]
-                    rows, details = method_rows(s, main_maps[kind][rows_of_s], extra,
-                                                main_maps["observed"][rows_of_s] if sweep else None,
-                                                main_maps["field"][rows_of_s])
-                tables[observed] = (rows, details, s)
+        studies = [(cfg, records, folder, OBSERVED, "")]
+        if self.sweep_passes is not None:  # more evidence per case: the sweep run back and forth
+            more_cfg, more_records, _, more_folder = self._run_study(
+                {"sweep": {**cfg.sweep, "passes": self.sweep_passes}, "maps": self.library_offset is not None})
+            write_csv(out_dir / f"records_sweep_{self.sweep_passes}_passes.csv", [flatten(r) for r in more_records])
+            studies.append((more_cfg, more_records, more_folder, ("sweep_smoothed", "sweep_raw"),
+                            f"_{self.sweep_passes}_passes"))
+        for study_cfg, study_records, where, observed_peaks, suffix in studies:
+            maps = None if library is None else load_maps(where, [r["id"] for r in study_records], study_cfg)
+            for observed in observed_peaks:
+                s = study_arrays(study_records, observed, boxes, size)
+                for row in displaced_counts(s):
+                    counts.append({"observed peak": observed + suffix, **row,
+                                   "paper": PAPER_COUNTS.get(round(row["inlet (m/s)"], 3), "-")})
+                fits.append({"observed peak": observed + suffix, **source_referenced_fit(s)})
+                if int(s.displaced[s.train].sum()) >= 2 and int((~s.displaced[s.train]).sum()) >= 2:
+                    tables[observed + suffix] = (*self._method_rows(s, observed, study_records, maps, library), s)
         write_table(out_dir, counts, ["observed peak", "inlet (m/s)", "displaced", "configurations", "paper"],
                     f"Displaced configurations (peak-to-source > {DISPLACED_M} m) per inlet, {cfg.world}, "
                     f"{len(records)} configurations.", "tab:displaced", name="displaced")
@@ -128,6 +121,25 @@ class SourceCorrectionSuite:
                                            f"{seconds:.1f} s in this run (records already on disk are reused).\n")
         self.write_comparison(out_dir, counts, fits, tables)
         return {"summary": summary, "counts": counts}
+
+    @staticmethod
+    def _method_rows(s, observed: str, records: list[dict], maps: dict | None,
+                     library: tuple[list[dict], dict] | None) -> tuple[list[dict], dict]:
+        """The correction table of one observed-peak definition; with the dense ``library``, whole-map
+        matching reads ``maps`` (the study's, rows as ``records``): sweep peaks the sweep maps, field
+        peaks the plane, both against the library's time-averaged planes as templates."""
+        if library is None:
+            return method_rows(s)
+        kind = observed.split("_")[0]
+        sweep = kind == "sweep"  # a sweep map has readings only where the robot went
+        lib_records, lib_maps = library
+        extra = MapLibrary(lib_maps[kind], np.array([r["source"][:2] for r in lib_records]),
+                           np.array([r["peaks"][observed] for r in lib_records]),
+                           np.array([r["inlet"] for r in lib_records]),
+                           lib_maps["observed"] if sweep else None, lib_maps["field"])
+        row_of = {r["id"]: i for i, r in enumerate(records)}
+        rows = [row_of[i] for i in s.ids]
+        return method_rows(s, maps[kind][rows], extra, maps["observed"][rows] if sweep else None, maps["field"][rows])
 
     def correction_model(self, cfg: StudyConfig, room, table) -> CorrectionModel:
         """The calibrated gate and the training library of the primary observed peak."""

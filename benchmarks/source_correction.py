@@ -35,8 +35,8 @@ def main() -> None:
                                                     "suite.progress=false", "suite.variants=[]", "suite.rooms=[]"])
         offset = suite.library_offset  # the suite's dense library
         cfg = replace(suite.study, maps=True)
-        passes = suite.sweep_passes  # the suite's repeated-sweep study
-        suite = replace(suite, study=cfg, library_offset=None, sweep_passes=None)
+        passes = suite.sweep_passes  # the suite's repeated-sweep studies
+        suite = replace(suite, study=cfg, library_offset=None, sweep_passes=[])
         room = load_room(cfg.world)
         t0 = time.perf_counter()
         for v in cfg.inlets:
@@ -56,9 +56,10 @@ def main() -> None:
         t0 = time.perf_counter()
         replace(suite, library_offset=offset).run(tmp / "out_maps")
         map_analysis_s = time.perf_counter() - t0
-        more_cfg = replace(cfg, sweep={**cfg.sweep, "passes": passes})
         t0 = time.perf_counter()
-        generate_study(more_cfg, study_folder(studies, more_cfg), WORKERS, progress=False)
+        for n in passes:
+            more_cfg = replace(cfg, sweep={**cfg.sweep, "passes": n})
+            generate_study(more_cfg, study_folder(studies, more_cfg), WORKERS, progress=False)
         more_s = time.perf_counter() - t0
         t0 = time.perf_counter()
         replace(suite, library_offset=offset, sweep_passes=passes).run(tmp / "out_passes")
@@ -78,8 +79,8 @@ def main() -> None:
             {"stage": f"dense map library ({len(library)} configurations, {WORKERS} workers)", "s": library_s},
             {"stage": "analysis with whole-map matching", "s": map_analysis_s},
             {"stage": "with whole-map matching, end to end", "s": protocol + library_s + map_analysis_s},
-            {"stage": f"study with the sweep run {passes} times ({len(records)} configurations, {WORKERS} workers)",
-             "s": more_s},
+            {"stage": f"studies with the sweep run {' and '.join(map(str, passes))} times ({len(records)} "
+                      f"configurations each, {WORKERS} workers)", "s": more_s},
             {"stage": "analysis with whole-map matching and the repeated-sweep tables", "s": more_analysis_s},
             {"stage": "everything, end to end", "s": protocol + library_s + more_s + more_analysis_s}]
     text = measure_table(

@@ -60,7 +60,7 @@ def test_source_correction_suite_on_a_small_study(tmp_path):
              f"suite.study_dir={tmp_path / 'studies'}", "suite.variants=[{physics: mean_field}]", "suite.workers=2",
              "suite.progress=false", "suite.study.averaging={duration: 90.0, spin_up: 30.0, sample_every: 1.0}",
              "suite.rooms=[study_cross_flow]", "suite.rooms_spacing=3.0", "suite.library_offset=0.75",
-             "suite.sweep_passes=2")
+             "suite.sweep_passes=[2]")
     counts = table_rows(out / "displaced.csv")
     assert {r["observed peak"] for r in counts} == {"sweep_smoothed", "sweep_raw", "field_smoothed", "field_raw",
                                                     "sweep_smoothed_2_passes", "sweep_raw_2_passes"}

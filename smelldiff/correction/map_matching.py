@@ -26,6 +26,7 @@ training-F1 maximiser over the same leave-one-out estimates. Nothing looks at th
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from typing import ClassVar
 
 import numpy as np
 
@@ -53,6 +54,7 @@ class MapLibrary:
     inlets: np.ndarray
     observed: np.ndarray | None = None
     templates: np.ndarray | None = None
+    FIELDS: ClassVar[tuple[str, ...]] = ("maps", "sources", "peaks", "inlets", "observed", "templates")
 
     def __post_init__(self):
         if self.observed is None:
@@ -65,8 +67,6 @@ class MapLibrary:
         if np.shape(self.templates)[1:] != np.shape(self.maps)[1:]:
             raise ValueError(f"map library templates are {np.shape(self.templates)[1:]} cells, its maps "
                              f"{np.shape(self.maps)[1:]}")
-
-    FIELDS = ("maps", "sources", "peaks", "inlets", "observed", "templates")
 
     def __add__(self, other: MapLibrary) -> MapLibrary:
         return MapLibrary(*(np.concatenate([getattr(self, f), getattr(other, f)]) for f in self.FIELDS))

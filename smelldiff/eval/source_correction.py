@@ -47,7 +47,7 @@ class SourceCorrectionSuite:
     progress: bool
     release: bool  # also write the correction model into the package (smelldiff/checkpoints/correction/)
     library_offset: float | None  # m: the dense map library's lattice shift (None: no whole-map matching)
-    sweep_passes: int | None  # the added tables' sweeps run the path this many times (None: no such tables)
+    sweep_passes: list[int]  # added tables whose sweeps run the path this many times (each a second main study)
 
     def _run_study(self, overrides: dict) -> tuple[StudyConfig, list[dict], float, Path]:
         cfg = replace(self.study, **overrides)
@@ -75,12 +75,11 @@ class SourceCorrectionSuite:
         write_csv(out_dir / "records.csv", [flatten(r) for r in records])
         counts, fits, tables, summary = [], [], {}, {}
         studies = [(cfg, records, folder, OBSERVED, "")]
-        if self.sweep_passes is not None:  # more evidence per case: the sweep run back and forth
+        for passes in self.sweep_passes:  # more evidence per case: the sweep run back and forth
             more_cfg, more_records, _, more_folder = self._run_study(
-                {"sweep": {**cfg.sweep, "passes": self.sweep_passes}, "maps": self.library_offset is not None})
-            write_csv(out_dir / f"records_sweep_{self.sweep_passes}_passes.csv", [flatten(r) for r in more_records])
-            studies.append((more_cfg, more_records, more_folder, ("sweep_smoothed", "sweep_raw"),
-                            f"_{self.sweep_passes}_passes"))
+                {"sweep": {**cfg.sweep, "passes": passes}, "maps": self.library_offset is not None})
+            write_csv(out_dir / f"records_sweep_{passes}_passes.csv", [flatten(r) for r in more_records])
+            studies.append((more_cfg, more_records, more_folder, ("sweep_smoothed", "sweep_raw"), f"_{passes}_passes"))
         for study_cfg, study_records, where, observed_peaks, suffix in studies:
             maps = None if library is None else load_maps(where, [r["id"] for r in study_records], study_cfg)
             for observed in observed_peaks:

@@ -16,8 +16,8 @@ rooms: [study_twin_blocks, study_cross_flow, study_offset_vents]   # paper: thre
 rooms_spacing: 1.5        # m, a coarser lattice there
 library_offset: 0.25       # m: whole-map matching against the training maps plus a study on the lattice
                           # shifted by this much (the positions between the main lattice's); null: off
-sweep_passes: 2           # more evidence per case: tables whose sweeps run the path back and forth this
-                          # many times (a second main study, same positions and seeds); null: off
+sweep_passes: [2, 3]      # more evidence per case: tables whose sweeps run the path back and forth this
+                          # many times (one more main study each, same positions and seeds); []: none
 primary: sweep_smoothed   # observed peak of the main table: the sweep map's smoothed peak
 study_dir: ${paths.data_dir}/studies
 workers: 2

@@ -43,10 +43,13 @@ suite:
   - study_offset_vents
   rooms_spacing: 1.5
   library_offset: 0.25
+  sweep_passes:
+  - 2
+  - 3
   primary: sweep_smoothed
   study_dir: data/studies
   workers: 2
-  progress: true
+  progress: false
   release: false
 seed: 0
 out_dir: results/source_correction

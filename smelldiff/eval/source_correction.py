@@ -126,7 +126,8 @@ class SourceCorrectionSuite:
                      library: tuple[list[dict], dict] | None) -> tuple[list[dict], dict]:
         """The correction table of one observed-peak definition; with the dense ``library``, whole-map
         matching reads ``maps`` (the study's, rows as ``records``): sweep peaks the sweep maps, field
-        peaks the plane, both against the library's time-averaged planes as templates."""
+        peaks the plane, both against the library's time-averaged planes as templates. The shifted
+        lattice's sweeps have one pass whatever the study's (its planes do not depend on passes)."""
         if library is None:
             return method_rows(s)
         kind = observed.split("_")[0]

@@ -1,7 +1,7 @@
 """Source correction end to end on the reference room, from nothing: the flow solves (empty cache),
 the study of every configuration on 2 worker processes, and the analysis with its tables and
 figures (the paper's protocol); then the dense map library (a second study on the shifted lattice)
-and the analysis with whole-map matching; then the study with the sweep run back and forth
+and the analysis with whole-map matching; then the studies with the sweep run back and forth
 (``suite.sweep_passes``) and the analysis with every table. Target: the paper's protocol <= 15 min
 on 2 cores."""
 

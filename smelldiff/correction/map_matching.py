@@ -63,7 +63,8 @@ class MapLibrary:
             self.templates = self.maps
         sizes = [len(getattr(self, f)) for f in self.FIELDS]
         if len(set(sizes)) != 1:
-            raise ValueError("map library sizes disagree: " + ", ".join(f"{n} {f}" for n, f in zip(sizes, self.FIELDS)))
+            raise ValueError("map library sizes disagree: "
+                             + ", ".join(f"{n} {f}" for n, f in zip(sizes, self.FIELDS, strict=True)))
         if np.shape(self.templates)[1:] != np.shape(self.maps)[1:]:
             raise ValueError(f"map library templates are {np.shape(self.templates)[1:]} cells, its maps "
                              f"{np.shape(self.maps)[1:]}")
@@ -191,7 +192,8 @@ def shift_hypotheses(query: np.ndarray, observed: np.ndarray, inlets: np.ndarray
         q_rows, seen_rows = q[rows], seen[rows]
         num = np.empty((len(order), len(dx)))
         den = np.empty((len(order), len(dx)))
-        for j, (a, b) in enumerate(zip(dy, dx)):  # the template moved by (b, a) cells reads T(y - a, x - b)
+        # the template moved by (b, a) cells reads T(y - a, x - b)
+        for j, (a, b) in enumerate(zip(dy, dx, strict=True)):
             window = chosen[:, rows + r - a, r - b:r - b + nx]
             num[:, j] = np.einsum("cyx,yx->c", window, q_rows)
             den[:, j] = np.einsum("cyx,yx->c", window * window, seen_rows)

@@ -247,8 +247,11 @@ class SourceCorrectionSuite:
                      markdown_table(merged, list(merged[0])), "\n" + targets(rows) + "\n"]
             if "map_matching" in details:
                 m = details["map_matching"]
-                how = (f"templates moved by up to {m['radius_cells']} cells, mean of the best {m['combine']} "
-                       f"hypotheses" if m["mode"] == "shift" else f"k = {m['k']}, smoothing {m['smoothing_cells']:g} cells")
+                if m["mode"] == "shift":
+                    how = (f"templates moved by up to {m['radius_cells']} cells, mean of the best {m['combine']} "
+                           f"hypotheses")
+                else:
+                    how = f"k = {m['k']}, smoothing {m['smoothing_cells']:g} cells"
                 text.append(f"Whole-map matching chosen by leave-one-position-out error on the training split: "
                             f"{m['mode']} estimate, {m['transform']} transform, {how} (error {m['loo_error']:.3f} m); "
                             f"library of {m['library_maps']} maps, {m['extra_maps']} of them from the shifted "

@@ -116,13 +116,19 @@ def similarities(query: np.ndarray, inlets: np.ndarray, library: MapLibrary, tra
     return np.where(usable, sims, -np.inf)
 
 
+def best_first(scores: np.ndarray, k: int) -> np.ndarray:
+    """Indices of the ``k`` highest ``scores`` along the last axis, highest first, equal scores in
+    index order (so ties resolve the same way on every machine)."""
+    index = np.broadcast_to(np.arange(scores.shape[-1]), scores.shape)
+    return np.lexsort((index, -scores), axis=-1)[..., :k]
+
+
 def top_k_estimates(sims: np.ndarray, library: MapLibrary, k: int,
                     peaks: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Estimates from the ``k`` most similar usable library maps of each row of ``sims`` (ties in
     library order): their mean source, or with ``peaks`` (N, 2) the peak moved back by their mean
     displacement. (N, 2) estimates and (N,) best similarity; NaN where no map is usable."""
-    n_lib = sims.shape[1]
-    order = np.lexsort((np.broadcast_to(np.arange(n_lib), sims.shape), -sims), axis=-1)[:, :k]
+    order = best_first(sims, k)
     take = np.minimum(k, np.isfinite(sims).sum(axis=1))
     values = library.sources if peaks is None else library.peaks - library.sources
     mean = np.full((len(sims), 2), np.nan)
@@ -186,7 +192,7 @@ def shift_hypotheses(query: np.ndarray, observed: np.ndarray, inlets: np.ndarray
         # cosine over the observed cells: <q, T> / |T restricted to them|
         sims = np.round(flat @ q.ravel() / np.sqrt(np.maximum(flat_sq @ seen.ravel(), 1e-300)), 12)
         sims = np.where(usable[i], sims, -np.inf)
-        order = np.lexsort((np.arange(n_lib), -sims))[:min(candidates, int(usable[i].sum()))]
+        order = best_first(sims, min(candidates, int(usable[i].sum())))
         rows = np.flatnonzero(seen.any(axis=1))  # only rows holding a reading count (a sweep's lanes)
         chosen = padded[order]
         q_rows, seen_rows = q[rows], seen[rows]
@@ -209,7 +215,7 @@ def shift_estimates(scores: np.ndarray, positions: np.ndarray, reach: np.ndarray
     """(N, 2) mean source of the ``combine`` best hypotheses of :func:`shift_hypotheses` that move
     their template by at most ``radius`` cells (ties in hypothesis order); NaN without any."""
     s = np.where(reach[None, :] <= radius, scores, -np.inf)
-    order = np.lexsort((np.broadcast_to(np.arange(s.shape[1]), s.shape), -s), axis=-1)[:, :combine]
+    order = best_first(s, combine)
     best = np.take_along_axis(s, order, axis=1)
     picked = np.take_along_axis(positions, order[..., None], axis=1)
     ok = np.isfinite(best)

@@ -60,12 +60,18 @@ def test_source_correction_suite_on_a_small_study(tmp_path):
              f"suite.study_dir={tmp_path / 'studies'}", "suite.variants=[{physics: mean_field}]", "suite.workers=2",
              "suite.progress=false", "suite.study.averaging={duration: 90.0, spin_up: 30.0, sample_every: 1.0}",
              "suite.rooms=[study_cross_flow]", "suite.rooms_spacing=3.0", "suite.library_offset=0.75",
-             "suite.sweep_passes=[2]")
+             "suite.sweep_passes=[2]", "suite.local_look.radius=0.4", "suite.local_look.dwell=1.0")
     counts = table_rows(out / "displaced.csv")
     assert {r["observed peak"] for r in counts} == {"sweep_smoothed", "sweep_raw", "field_smoothed", "field_raw",
-                                                    "sweep_smoothed_2_passes", "sweep_raw_2_passes"}
+                                                    "sweep_smoothed_2_passes", "sweep_raw_2_passes",
+                                                    "sweep_smoothed_local_look", "sweep_raw_local_look"}
     n = int(counts[0]["configurations"])
     assert len(table_rows(out / "records_sweep_2_passes.csv")) == 2 * n
+    looked = table_rows(out / "records_local_look.csv")
+    assert len(looked) == 2 * n and all(int(r["look_stations"]) > 0 for r in looked)
+    shown = {(r["observed peak"], r["inlet (m/s)"]): r["displaced"] for r in counts}
+    for v in ("0.5", "1.0"):  # the look leaves the observed peak alone
+        assert shown[("sweep_smoothed_local_look", v)] == shown[("sweep_smoothed", v)]
     records = table_rows(out / "records.csv")
     assert len(records) == 2 * n
     table = {r["method"]: r for r in table_rows(out / "correction_sweep_smoothed.csv")}

@@ -27,6 +27,7 @@ suite:
       spin_up: 60.0
       sensor: pid
     lane_spacing: 0.5
+    local_look: null
     smoothing_sigma: 0.25
     flow: {}
     seed: 0
@@ -46,6 +47,10 @@ suite:
   sweep_passes:
   - 2
   - 3
+  local_look:
+    radius: 0.8
+    spacing: 0.2
+    dwell: 3.0
   primary: sweep_smoothed
   study_dir: data/studies
   workers: 2

@@ -60,6 +60,7 @@ class StudyConfig:
     seed: int
     lattice_offset: float  # m
     maps: bool
+    local_look: dict | None  # LocalLookConfig settings of a second look around the sweep's smoothed peak
 
     def __post_init__(self):
         if not isinstance(self.flow, (Mapping, str)):  # e.g. a {_target_: ...} node Hydra already instantiated
@@ -67,6 +68,16 @@ class StudyConfig:
                              f"settings, got {type(self.flow).__name__}")
         if self.physics not in ("filament", "mean_field"):
             raise ValueError(f"study physics must be 'filament' or 'mean_field', got {self.physics!r}")
+        if self.local_look is not None:
+            from smelldiff.sensing.local_look import LocalLookConfig
+
+            if self.physics != "filament":
+                raise ValueError(f"a second look (local_look) needs the filament physics, got {self.physics!r}")
+            known = set(LocalLookConfig.__dataclass_fields__)
+            if not isinstance(self.local_look, Mapping) or set(self.local_look) != known:
+                raise ValueError(f"study local_look must map each of {sorted(known)} to a value, got "
+                                 f"{self.local_look!r}")
+            LocalLookConfig(**self.local_look)
         if self.spacing <= 0 or self.margin < 0 or not self.inlets or min(self.inlets) <= 0:
             raise ValueError(f"study needs spacing > 0, margin >= 0 and positive inlet speeds, got spacing "
                              f"{self.spacing}, margin {self.margin}, inlets {self.inlets}")
@@ -78,6 +89,8 @@ class StudyConfig:
         del d["maps"]
         if d["lattice_offset"] == 0:
             del d["lattice_offset"]
+        if d["local_look"] is None:
+            del d["local_look"]
         return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:16]
 
 
@@ -168,7 +181,7 @@ class _Worker:
         """The record of one configuration and its maps (float32 sweep mean, visited mask, plane)."""
         from smelldiff.dispersion.filaments import FilamentConfig
         from smelldiff.dispersion.scene import AveragingConfig, mean_field_plane, time_averaged_plane
-        from smelldiff.mapping.zones import ZoneConfig, extract_zones
+        from smelldiff.sensing.local_look import LocalLookConfig
         from smelldiff.sensing.sweep import SweepConfig, fast_sweep, run_sweep
         from smelldiff.world.occupancy import PlanningMaps
 
@@ -178,11 +191,15 @@ class _Worker:
         domain, flow = self.domains[inlet], self.flows[inlet]
         filament = FilamentConfig(dt=cfg.dt, obstacle_mode=cfg.obstacle_mode)
         grid = domain.grid.planar()
+        look = None if cfg.local_look is None else LocalLookConfig(**cfg.local_look)
+        looked = None
         if cfg.physics == "filament":
             plane = time_averaged_plane(domain, cfg.gas, source, filament, AveragingConfig(z=cfg.z, **cfg.averaging),
                                         seed, cache=False).values
-            sweeps, _ = run_sweep(domain, {cfg.gas: source[None]}, self.path, SweepConfig(**cfg.sweep), filament,
-                                  seed)
+            sweeps, trace = run_sweep(domain, {cfg.gas: source[None]}, self.path, SweepConfig(**cfg.sweep), filament,
+                                      seed, look, None if look is None else
+                                      (lambda m: self._sweep_peaks(m[cfg.gas])["sweep_smoothed"]))
+            looked = None if look is None else trace["looked"][cfg.gas]
         else:
             f, self.solvers[inlet] = mean_field_plane(domain, cfg.gas, source[None], filament, z=cfg.z,
                                                       solver=self.solvers.get(inlet))
@@ -190,19 +207,26 @@ class _Worker:
             sweeps = fast_sweep({cfg.gas: f}, self.path, PlanningMaps(self.room), SweepConfig(**cfg.sweep))
         sweep = sweeps[cfg.gas]
         smooth_field = ndimage.gaussian_filter(plane, cfg.smoothing_sigma / grid.resolution, mode="nearest")
-        zones, _ = extract_zones(sweep, ZoneConfig(sigma=cfg.smoothing_sigma))
         peaks = {"field_raw": _peak(plane, grid, flow.fluid),
-                 "field_smoothed": _peak(smooth_field, grid, flow.fluid),
-                 "sweep_raw": _peak(sweep.mean, grid, sweep.observed)}
-        peaks["sweep_smoothed"] = [float(c) for c in zones[0].peak_position] if zones else peaks["sweep_raw"]
-        maps = {"sweep": sweep.mean.astype(np.float32), "observed": sweep.observed,
+                 "field_smoothed": _peak(smooth_field, grid, flow.fluid), **self._sweep_peaks(sweep)}
+        seen = sweep if looked is None else looked  # the maps hold every reading; the peaks are the sweep's
+        maps = {"sweep": seen.mean.astype(np.float32), "observed": seen.observed,
                 "field": plane.astype(np.float32)}
+        extra = {} if looked is None else {"look_stations": int(looked.meta["look_stations"])}
         return {"schema": RECORD_SCHEMA, "version": RECORD_VERSION, "study_key": cfg.key(), "id": cid,
                 "world": cfg.world, "inlet": float(inlet), "source": [float(c) for c in source],
                 "position_hash": position_hash(source), "physics": cfg.physics, "obstacle_mode": cfg.obstacle_mode,
                 "seed": seed, "peaks": peaks, "peak_ppm": float(plane.max()),
                 "flow": {"source": mean_flow_near(flow, source),
-                         **{k: mean_flow_near(flow, p) for k, p in peaks.items()}}}, maps
+                         **{k: mean_flow_near(flow, p) for k, p in peaks.items()}}} | extra, maps
+
+    def _sweep_peaks(self, sweep) -> dict[str, list[float]]:
+        """The sweep map's raw maximum over its visited cells and its smoothed peak (m)."""
+        from smelldiff.mapping.zones import ZoneConfig, extract_zones
+
+        zones, _ = extract_zones(sweep, ZoneConfig(sigma=self.config.smoothing_sigma))
+        raw = _peak(sweep.mean, sweep.grid, sweep.observed)
+        return {"sweep_raw": raw, "sweep_smoothed": [float(c) for c in zones[0].peak_position] if zones else raw}
 
 
 _WORKER: _Worker | None = None

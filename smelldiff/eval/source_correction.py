@@ -48,6 +48,7 @@ class SourceCorrectionSuite:
     release: bool  # also write the correction model into the package (smelldiff/checkpoints/correction/)
     library_offset: float | None  # m: the dense map library's lattice shift (None: no whole-map matching)
     sweep_passes: list[int]  # added tables whose sweeps run the path this many times (each a second main study)
+    local_look: dict | None  # LocalLookConfig settings: added tables whose robot also takes a second look
 
     def _run_study(self, overrides: dict) -> tuple[StudyConfig, list[dict], float, Path]:
         cfg = replace(self.study, **overrides)
@@ -80,6 +81,11 @@ class SourceCorrectionSuite:
                 {"sweep": {**cfg.sweep, "passes": passes}, "maps": self.library_offset is not None})
             write_csv(out_dir / f"records_sweep_{passes}_passes.csv", [flatten(r) for r in more_records])
             studies.append((more_cfg, more_records, more_folder, ("sweep_smoothed", "sweep_raw"), f"_{passes}_passes"))
+        if self.local_look is not None:  # more evidence where it is needed: dwelling around the sweep's peak
+            look_cfg, look_records, _, look_folder = self._run_study(
+                {"local_look": dict(self.local_look), "maps": self.library_offset is not None})
+            write_csv(out_dir / "records_local_look.csv", [flatten(r) for r in look_records])
+            studies.append((look_cfg, look_records, look_folder, ("sweep_smoothed", "sweep_raw"), "_local_look"))
         for study_cfg, study_records, where, observed_peaks, suffix in studies:
             maps = None if library is None else load_maps(where, [r["id"] for r in study_records], study_cfg)
             for observed in observed_peaks:
@@ -292,4 +298,4 @@ def flatten(record: dict) -> dict:
         out |= {f"{name}_x": p[0], f"{name}_y": p[1]}
     for name, u in record["flow"].items():
         out |= {f"flow_{name}_u": u[0], f"flow_{name}_v": u[1]}
-    return out
+    return out | ({"look_stations": record["look_stations"]} if "look_stations" in record else {})

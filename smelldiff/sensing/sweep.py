@@ -5,13 +5,15 @@ filament simulation advances in lock-step, so the sensor sees the intermittent, 
 plume, and MOX channels add their response lag. Samples accumulate into one SweepMap per gas
 (the mean reading per visited cell). With ``passes`` > 1 the robot runs the path back and forth
 that many times, so each cell's mean averages readings minutes apart: more evidence per case, at
-``passes`` times the sweep's duration. The fast path samples time-averaged fields at the same
-points instead.
+``passes`` times the sweep's duration. A second look (:mod:`smelldiff.sensing.local_look`)
+continues in the same plume after the sweep (:class:`PlumeSampler` keeps the simulations going).
+The fast path samples time-averaged fields at the same points instead.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -21,6 +23,7 @@ from smelldiff.dispersion.domain import DispersionDomain
 from smelldiff.dispersion.filaments import FilamentConfig, FilamentSimulation
 from smelldiff.dispersion.gases import get_gas
 from smelldiff.dispersion.scene import gas_seed
+from smelldiff.sensing.local_look import LocalLookConfig, look_stations, look_trajectory
 from smelldiff.sensing.sensors import make_sensor
 from smelldiff.sensing.sweep_map import SweepMap
 from smelldiff.world.fields import GridField
@@ -84,47 +87,96 @@ def sample_positions(path: np.ndarray, speed: float, sample_rate: float) -> tupl
     return times, path[k] + frac[:, None] * (path[k + 1] - path[k])
 
 
-def run_sweep(domain: DispersionDomain, sources: dict[str, np.ndarray], path: np.ndarray,
-              config: SweepConfig = SweepConfig(), filament: FilamentConfig = FilamentConfig(),
-              seed: int = 0) -> tuple[dict[str, SweepMap], dict]:
-    """Time-resolved sweep: one SweepMap per gas in ``sources`` ({gas: (S, 3) m}).
+class PlumeSampler:
+    """Every gas's filament simulation advanced in lock-step with the robot's samples.
 
-    Returns the maps and a record {"times", "positions", "true_ppm": {gas: (T,)}, "readings": ...}.
+    ``spin_up`` s of plume development, then each call of :meth:`sample` continues where the last
+    ended, one sample every 1 / ``sample_rate`` s, so a second look can follow the sweep in the same
+    plume. ``duration`` (s, spin-up included) only sizes the filament arrays.
     """
-    maps = PlanningMaps(domain.room)
-    check_sweep_path(path, maps)
-    times, positions = sample_positions(repeated_path(path, config.passes), config.speed, config.sample_rate)
-    steps_per_sample = 1.0 / (config.sample_rate * filament.dt)
-    if abs(steps_per_sample - round(steps_per_sample)) > 1e-6:
-        raise ValueError(f"1 / sample_rate ({1 / config.sample_rate} s) must be a multiple of dt ({filament.dt} s)")
-    steps_per_sample = int(round(steps_per_sample))
-    duration = config.spin_up + times[-1] + filament.dt
-    sims = {gas: FilamentSimulation(domain, pos, get_gas(gas).specific_gravity, filament, gas_seed(seed, gas),
-                                    duration) for gas, pos in sources.items()}
-    for sim in sims.values():
-        sim.run(config.spin_up)
-    true_ppm = {gas: np.zeros(len(times)) for gas in sims}
-    for k in range(len(times)):
-        if k:
-            for sim in sims.values():
-                for _ in range(steps_per_sample):
-                    sim.step()
-        for gas, sim in sims.items():
-            true_ppm[gas][k] = concentration_at(positions[k : k + 1], sim.live(), domain.kind,
-                                                domain.grid.resolution)[0]
+
+    def __init__(self, domain: DispersionDomain, sources: dict[str, np.ndarray], filament: FilamentConfig,
+                 seed: int, spin_up: float, sample_rate: float, duration: float):
+        steps = 1.0 / (sample_rate * filament.dt)
+        if abs(steps - round(steps)) > 1e-6:
+            raise ValueError(f"1 / sample_rate ({1 / sample_rate} s) must be a multiple of dt ({filament.dt} s)")
+        self.domain = domain
+        self.steps_per_sample = int(round(steps))
+        self.samples = 0
+        self.sims = {gas: FilamentSimulation(domain, pos, get_gas(gas).specific_gravity, filament,
+                                             gas_seed(seed, gas), duration) for gas, pos in sources.items()}
+        for sim in self.sims.values():
+            sim.run(spin_up)
+
+    def sample(self, positions: np.ndarray) -> dict[str, np.ndarray]:
+        """{gas: (T,) ppm} at ``positions`` (T, 3) m, one sample interval apart."""
+        out = {gas: np.zeros(len(positions)) for gas in self.sims}
+        for k in range(len(positions)):
+            if self.samples:
+                for sim in self.sims.values():
+                    for _ in range(self.steps_per_sample):
+                        sim.step()
+            for gas, sim in self.sims.items():
+                out[gas][k] = concentration_at(positions[k : k + 1], sim.live(), self.domain.kind,
+                                               self.domain.grid.resolution)[0]
+            self.samples += 1
+        return out
+
+
+def sensor_maps(true_ppm: dict[str, np.ndarray], positions: np.ndarray, config: SweepConfig, grid, seed: int,
+                meta: dict, used: np.ndarray | None = None) -> tuple[dict[str, SweepMap], dict[str, np.ndarray]]:
+    """The e-nose's readings of ``true_ppm`` ({gas: (T,) ppm}, one sample interval apart) and one
+    SweepMap per gas of the samples ``used`` ((T,) bool; None: all) at ``positions`` (T, 3) m.
+    The noise draws are sequential, so the readings of a series' first samples do not depend on
+    what follows them."""
     rng = np.random.default_rng(np.random.SeedSequence([seed, 7]))
+    keep = slice(None) if used is None else np.asarray(used, dtype=bool)
     out, readings = {}, {}
-    grid = domain.grid.planar()
     for gas, ppm in true_ppm.items():
         kwargs = {"noise_std": config.noise_std} if config.sensor == "pid" else {"model": config.mox_model}
         sensor = make_sensor(config.sensor, gas, **kwargs)
         reading = sensor.read(ppm, 1.0 / config.sample_rate, rng)
         readings[gas] = reading
         value = sensor.to_ppm(reading) if config.sensor == "mox" else reading
-        out[gas] = SweepMap.accumulate(gas, grid, positions, value, "ppm",
+        out[gas] = SweepMap.accumulate(gas, grid, positions[keep], value[keep], "ppm",
                                        {"mode": "time_resolved", "sensor": config.sensor, "seed": seed,
-                                        "samples": len(times), "duration_s": float(times[-1])})
-    return out, {"times": times, "positions": positions, "true_ppm": true_ppm, "readings": readings}
+                                        "samples": int(len(value[keep]))} | meta)
+    return out, readings
+
+
+def run_sweep(domain: DispersionDomain, sources: dict[str, np.ndarray], path: np.ndarray,
+              config: SweepConfig = SweepConfig(), filament: FilamentConfig = FilamentConfig(),
+              seed: int = 0, look: LocalLookConfig | None = None,
+              centre: Callable[[dict[str, SweepMap]], np.ndarray] | None = None) -> tuple[dict[str, SweepMap], dict]:
+    """Time-resolved sweep: one SweepMap per gas in ``sources`` ({gas: (S, 3) m}).
+
+    Returns the maps and a record {"times", "positions", "true_ppm": {gas: (T,)}, "readings": ...}.
+    With ``look``, the robot then takes a second look (:mod:`smelldiff.sensing.local_look`) around
+    ``centre(maps)`` (2,) m in the same plume; the record's "looked" holds the maps of the sweep's
+    and the dwelling readings together and "stations" the (S, 2) m stations. The returned maps stay
+    the sweep's alone, identical to a sweep without the look.
+    """
+    maps = PlanningMaps(domain.room)
+    check_sweep_path(path, maps)
+    if (look is None) != (centre is None):
+        raise ValueError("a second look needs both its settings (look) and where to look (centre)")
+    times, positions = sample_positions(repeated_path(path, config.passes), config.speed, config.sample_rate)
+    sampler = PlumeSampler(domain, sources, filament, seed, config.spin_up, config.sample_rate,
+                           config.spin_up + times[-1] + filament.dt)
+    true_ppm = sampler.sample(positions)
+    grid, meta = domain.grid.planar(), {"duration_s": float(times[-1])}
+    out, readings = sensor_maps(true_ppm, positions, config, grid, seed, meta)
+    record = {"times": times, "positions": positions, "true_ppm": true_ppm, "readings": readings}
+    if look is None:
+        return out, record
+    stations = look_stations(centre(out), maps, look)
+    more, dwelling = look_trajectory(positions[-1], stations, config.speed, config.sample_rate, look.dwell)
+    more_ppm = sampler.sample(more)
+    true_ppm = {gas: np.concatenate([v, more_ppm[gas]]) for gas, v in true_ppm.items()}
+    positions = np.concatenate([positions, more])
+    used = np.concatenate([np.ones(len(times), dtype=bool), dwelling])
+    looked, _ = sensor_maps(true_ppm, positions, config, grid, seed, meta | {"look_stations": len(stations)}, used)
+    return out, record | {"looked": looked, "stations": stations, "look_positions": more, "dwelling": dwelling}
 
 
 def fast_sweep(fields: dict[str, GridField], path: np.ndarray, maps: PlanningMaps,

@@ -101,6 +101,25 @@ def test_maps_do_not_change_the_study_key_and_are_kept_beside_records(small_stud
         load_maps(tmp_path, [records[0]["id"]], cfg)
 
 
+def test_a_study_with_a_second_look_keeps_the_sweep_peaks_and_adds_dwelling_readings(small_study, tmp_path):
+    cfg, folder, records = small_study
+    look = study_config(**(SMALL | {"inlets": [1.0], "local_look": {"radius": 0.4, "spacing": 0.2, "dwell": 1.0}}))
+    assert look.key() != cfg.key() and study_config(**(SMALL | {"local_look": None})).key() == cfg.key()
+    with pytest.raises(ValueError, match="local_look must map each of"):
+        study_config(local_look={"raduis": 0.4, "spacing": 0.2, "dwell": 1.0})
+    with pytest.raises(ValueError, match="needs the filament physics"):
+        study_config(physics="mean_field", local_look=look.local_look)
+    looked = generate_study(look, tmp_path, workers=1, progress=False)
+    plain = {r["id"]: r for r in records}
+    assert len(looked) == len(source_positions(cfg))
+    for r in looked:  # same seeds, same sweep: the observed peaks are the sweep's alone
+        assert r["peaks"] == plain[r["id"]]["peaks"] and r["look_stations"] > 0
+    ids = [r["id"] for r in looked]
+    more, base = load_maps(tmp_path, ids, look), load_maps(folder, ids, cfg)
+    assert np.all(more["observed"] >= base["observed"]) and more["observed"].sum() > base["observed"].sum()
+    np.testing.assert_array_equal(more["field"], base["field"])
+
+
 def test_map_matching_finds_the_library_map_and_breaks_ties_by_order():
     rng = np.random.default_rng(0)
     maps = rng.random((4, 6, 5))

@@ -4,6 +4,7 @@ import pytest
 from smelldiff.dispersion.domain import DispersionDomain
 from smelldiff.dispersion.filaments import FilamentConfig
 from smelldiff.flow.backends import UniformFlow
+from smelldiff.sensing.local_look import LocalLookConfig, look_stations, look_trajectory
 from smelldiff.sensing.sensors import Anemometer, MOXSensor, PIDSensor, SensorError, make_sensor
 from smelldiff.sensing.sweep import (
     SweepConfig,
@@ -110,3 +111,40 @@ def test_a_sweep_of_two_passes_runs_the_path_back_and_averages_both():
     assert not (one["ethanol"].observed & ~m.observed).any()  # every cell of the first pass is still seen
     columns = [np.flatnonzero(x.observed.any(axis=0)).tolist() for x in (m, one["ethanol"])]
     assert columns[0] == columns[1]  # on the lane alone, the way back sampling between the first pass's points
+
+
+def test_a_second_look_dwells_at_free_stations_around_the_peak_and_leaves_the_sweep_unchanged():
+    room = load_room("planning_map")
+    maps = PlanningMaps(room)
+    look = LocalLookConfig(radius=0.4, spacing=0.2, dwell=2.0)
+    stations = look_stations([1.0, 3.0], maps, look)
+    assert len(stations) == 13  # the lattice points within 0.4 m: 1 + 4 + 4 + 4
+    assert np.all(np.hypot(*(stations - [1.0, 3.0]).T) <= 0.4 + 1e-9)
+    assert np.abs(np.diff(stations, axis=0)).max() <= 0.4 + 1e-9  # row by row, alternating: short hops
+    cells = maps.grid.cell_of(look_stations([0.05, 3.0], maps, look))
+    assert len(cells) and not maps.inflated[tuple(cells.T)].any()  # by the wall: only free stations
+    with pytest.raises(ValueError, match="local look"):
+        LocalLookConfig(0.4, 0.2, 0.0)
+    positions, dwelling = look_trajectory(np.array([2.0, 3.0, 0.5]), stations, 0.5, 2.0, 2.0)
+    assert np.all(positions[:, 2] == 0.5)
+    assert dwelling.sum() == 4 * len(stations)  # 2 s at 2 Hz at each station
+    np.testing.assert_array_equal(np.unique(positions[dwelling][:, :2], axis=0), np.unique(stations, axis=0))
+    assert np.linalg.norm(np.diff(positions, axis=0), axis=1).max() <= 0.25 + 1e-9  # 0.5 m/s at 2 Hz
+
+    domain = DispersionDomain.build(room, UniformFlow((0.5, 0.0)).solve(room))
+    lane = np.array([[3.0, 0.6, 0.5], [3.0, 5.4, 0.5]])
+    source = {"ethanol": np.array([[1.0, 5.0, 0.5]])}
+    config = SweepConfig(spin_up=20.0, noise_std=0.3)
+    plain, _ = run_sweep(domain, source, lane, config, FilamentConfig(), seed=2)
+    with pytest.raises(ValueError, match="where to look"):
+        run_sweep(domain, source, lane, config, FilamentConfig(), seed=2, look=look)
+    centres = []
+    sweep, rec = run_sweep(domain, source, lane, config, FilamentConfig(), seed=2, look=look,
+                           centre=lambda m: centres.append(m["ethanol"].mean.copy()) or np.array([2.6, 5.0]))
+    np.testing.assert_array_equal(sweep["ethanol"].mean, plain["ethanol"].mean)  # noise draws included
+    np.testing.assert_array_equal(centres[0], plain["ethanol"].mean)  # the look is placed from the sweep alone
+    looked = rec["looked"]["ethanol"]
+    assert looked.count.sum() == plain["ethanol"].count.sum() + rec["dwelling"].sum()
+    assert np.all(np.hypot(*(rec["stations"] - [2.6, 5.0]).T) <= 0.4 + 1e-9)
+    new = looked.observed & ~plain["ethanol"].observed
+    assert new.sum() >= 8 and looked.mean[new].max() > 0  # off the lane, between lane and source: gas seen

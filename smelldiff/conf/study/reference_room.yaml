@@ -14,6 +14,8 @@ dt: 0.05                    # s; 1.0 m/s inlet peaks near 1.24 m/s, so dt <= 0.0
 averaging: {duration: 180.0, spin_up: 60.0, sample_every: 1.0}    # s, time-averaged field
 sweep: {speed: 0.5, sample_rate: 2.0, spin_up: 60.0, sensor: pid}  # the e-nose sweep
 lane_spacing: 0.5           # m, serpentine sweep
+local_look: null            # a second look after the sweep, dwelling around its smoothed peak:
+                            # {radius: m, spacing: m, dwell: s} (smelldiff.sensing.local_look)
 smoothing_sigma: 0.25       # m, smoothed peaks
 flow: {}                    # {}: the built-in solver (or its settings); or a conf/flow/ entry's name, e.g. openfoam
 seed: 0

@@ -18,6 +18,10 @@ library_offset: 0.25       # m: whole-map matching against the training maps plu
                           # shifted by this much (the positions between the main lattice's); null: off
 sweep_passes: [2, 3]      # more evidence per case: tables whose sweeps run the path back and forth this
                           # many times (one more main study each, same positions and seeds); []: none
+local_look:               # tables whose robot, after one pass, dwells at stations around the sweep's smoothed
+  radius: 0.8             # m    peak (smelldiff.sensing.local_look; one more main study; the observed peak
+  spacing: 0.2            # m    stays the sweep's); null: none
+  dwell: 3.0              # s
 primary: sweep_smoothed   # observed peak of the main table: the sweep map's smoothed peak
 study_dir: ${paths.data_dir}/studies
 workers: 2

@@ -1,9 +1,11 @@
 """Source correction end to end on the reference room, from nothing: the flow solves (empty cache),
 the study of every configuration on 2 worker processes, and the analysis with its tables and
 figures (the paper's protocol); then the dense map library (a second study on the shifted lattice)
-and the analysis with whole-map matching; then the studies with the sweep run back and forth
-(``suite.sweep_passes``) and the analysis with every table. Target: the paper's protocol <= 15 min
-on 2 cores."""
+and the analysis with whole-map matching; then the study whose robot takes a second look
+(``suite.local_look``) and the analysis with its tables, which give our best gate. Target: the
+paper's protocol <= 15 min on 2 cores; the best gate's own chain (flows, second-look study,
+library, analysis) is reported beside it. The repeated-sweep studies (``suite.sweep_passes``) are
+not part of either chain and not timed here."""
 
 from __future__ import annotations
 
@@ -18,6 +20,7 @@ from benchmarks.common import measure_table, write
 
 WORKERS = 2
 TARGET_S = 15 * 60
+TARGETED = ("paper", "best gate")  # the chains the 15 min target applies to
 
 
 def main() -> None:
@@ -34,9 +37,9 @@ def main() -> None:
         suite = compose_suite("source_correction", [f"suite.study_dir={tmp / 'studies'}", f"suite.workers={WORKERS}",
                                                     "suite.progress=false", "suite.variants=[]", "suite.rooms=[]"])
         offset = suite.library_offset  # the suite's dense library
+        look = dict(suite.local_look)  # the suite's second look
         cfg = replace(suite.study, maps=True)
-        passes = suite.sweep_passes  # the suite's repeated-sweep studies
-        suite = replace(suite, study=cfg, library_offset=None, sweep_passes=[])
+        suite = replace(suite, study=cfg, library_offset=None, sweep_passes=[], local_look=None)
         room = load_room(cfg.world)
         t0 = time.perf_counter()
         for v in cfg.inlets:
@@ -56,14 +59,13 @@ def main() -> None:
         t0 = time.perf_counter()
         replace(suite, library_offset=offset).run(tmp / "out_maps")
         map_analysis_s = time.perf_counter() - t0
+        look_cfg = replace(cfg, local_look=look)
         t0 = time.perf_counter()
-        for n in passes:
-            more_cfg = replace(cfg, sweep={**cfg.sweep, "passes": n})
-            generate_study(more_cfg, study_folder(studies, more_cfg), WORKERS, progress=False)
-        more_s = time.perf_counter() - t0
+        generate_study(look_cfg, study_folder(studies, look_cfg), WORKERS, progress=False)
+        look_s = time.perf_counter() - t0
         t0 = time.perf_counter()
-        replace(suite, library_offset=offset, sweep_passes=passes).run(tmp / "out_passes")
-        more_analysis_s = time.perf_counter() - t0
+        replace(suite, library_offset=offset, local_look=look).run(tmp / "out_look")
+        look_analysis_s = time.perf_counter() - t0
     finally:
         if old_cache is None:
             os.environ.pop("SMELLDIFF_CACHE", None)
@@ -79,14 +81,14 @@ def main() -> None:
             {"stage": f"dense map library ({len(library)} configurations, {WORKERS} workers)", "s": library_s},
             {"stage": "analysis with whole-map matching", "s": map_analysis_s},
             {"stage": "with whole-map matching, end to end", "s": protocol + library_s + map_analysis_s},
-            {"stage": f"studies with the sweep run {' and '.join(map(str, passes))} times ({len(records)} "
-                      f"configurations each, {WORKERS} workers)", "s": more_s},
-            {"stage": "analysis with whole-map matching and the repeated-sweep tables", "s": more_analysis_s},
-            {"stage": "everything, end to end", "s": protocol + library_s + more_s + more_analysis_s}]
+            {"stage": f"study with the second look ({len(records)} configurations, {WORKERS} workers)", "s": look_s},
+            {"stage": "analysis with whole-map matching and the second-look tables", "s": look_analysis_s},
+            {"stage": "best gate (second look, map matching), end to end: flows, second-look study, library, "
+                      "analysis", "s": flow_s + look_s + library_s + look_analysis_s}]
     text = measure_table(
         f"Source correction benchmark: {cfg.world}, {len(source_positions(cfg))} positions x {len(cfg.inlets)} "
         f"inlets, from an empty study folder and flow cache", [
-            *((r["stage"], f"{r['s']:.1f} s", f"<= {TARGET_S} s" if r["stage"].startswith("paper") else "-")
+            *((r["stage"], f"{r['s']:.1f} s", f"<= {TARGET_S} s" if r["stage"].startswith(TARGETED) else "-")
               for r in rows),
             ("simulation per configuration (one core)", f"{per_config:.2f} s", "-")])
     write("source_correction", rows, text)

@@ -4,7 +4,9 @@ ppm(x) = sum_f C_f exp(-|x - x_f|^2 / (2 sigma_f^2)), C_f = ppm_centre (sigma0 /
 filament only within ``cutoff`` sigma_f of x and only when the straight line from the filament
 to x crosses no obstacle cell (marched at half-cell steps), so gas never leaks through a box or
 a wall. Point queries gather over filaments; grid queries scatter each filament into the cells
-within its cut-off (the fast path for time averages).
+within its cut-off (the fast path for time averages), and skip the march for a row of cells
+whose lines of sight all lie in a box of cells that holds no obstacle (prefix sums of the
+obstacle cells answer that in constant time; the result is the march's, exactly).
 """
 
 from __future__ import annotations
@@ -53,7 +55,36 @@ def _ppm_at(points, pos, sigma, centre, kind, res, cutoff):
 
 
 @numba.njit(cache=True)
-def _deposit_plane(out, z, pos, sigma, centre, kind, res, cutoff):
+def obstacle_sums(kind):
+    """(nz + 1, ny + 1, nx + 1) int32: obstacle cells in kind[:iz, :iy, :ix] at [iz, iy, ix]."""
+    nz, ny, nx = kind.shape
+    s = np.zeros((nz + 1, ny + 1, nx + 1), np.int32)
+    for iz in range(nz):
+        for iy in range(ny):
+            for ix in range(nx):
+                s[iz + 1, iy + 1, ix + 1] = ((kind[iz, iy, ix] == OBSTACLE) + s[iz, iy + 1, ix + 1]
+                                             + s[iz + 1, iy, ix + 1] + s[iz + 1, iy + 1, ix] - s[iz, iy, ix + 1]
+                                             - s[iz, iy + 1, ix] - s[iz + 1, iy, ix] + s[iz, iy, ix])
+    return s
+
+
+@numba.njit(cache=True)
+def _clear_box(sums, res, x0, x1, y0, y1, z0, z1):
+    """True when every cell met by points in [x0, x1] x [y0, y1] x [z0, z1] m is in range and free."""
+    nz, ny, nx = sums.shape[0] - 1, sums.shape[1] - 1, sums.shape[2] - 1
+    i0, i1 = int(math.floor(x0 / res)), int(math.floor(x1 / res))
+    j0, j1 = int(math.floor(y0 / res)), int(math.floor(y1 / res))
+    k0, k1 = int(math.floor(z0 / res)), int(math.floor(z1 / res))
+    if i0 < 0 or j0 < 0 or k0 < 0 or i1 >= nx or j1 >= ny or k1 >= nz:
+        return False
+    count = (sums[k1 + 1, j1 + 1, i1 + 1] - sums[k0, j1 + 1, i1 + 1] - sums[k1 + 1, j0, i1 + 1]
+             - sums[k1 + 1, j1 + 1, i0] + sums[k0, j0, i1 + 1] + sums[k0, j1 + 1, i0] + sums[k1 + 1, j0, i0]
+             - sums[k0, j0, i0])
+    return count == 0
+
+
+@numba.njit(cache=True)
+def _deposit_plane(out, z, pos, sigma, centre, kind, sums, res, cutoff):
     ny, nx = out.shape
     for f in range(pos.shape[0]):
         s = sigma[f]
@@ -67,14 +98,19 @@ def _deposit_plane(out, z, pos, sigma, centre, kind, res, cutoff):
         ix1 = min(nx - 1, int(math.floor((fx + reach) / res)))
         iy0 = max(0, int(math.floor((fy - reach) / res)))
         iy1 = min(ny - 1, int(math.floor((fy + reach) / res)))
+        # the segments from the filament to a row's cell centres lie in one box of cells; where it holds
+        # no obstacle they are all visible (the border columns, walls in a room, are marched as ever)
+        jx0, jx1 = max(ix0, 1), min(ix1, nx - 2)
         for iy in range(iy0, iy1 + 1):
             cy = (iy + 0.5) * res
+            clear = jx0 <= jx1 and _clear_box(sums, res, min(fx, (jx0 + 0.5) * res), max(fx, (jx1 + 0.5) * res),
+                                              min(fy, cy), max(fy, cy), min(fz, z), max(fz, z))
             for ix in range(ix0, ix1 + 1):
                 cx = (ix + 0.5) * res
                 r2 = (cx - fx) ** 2 + (cy - fy) ** 2 + dz * dz
                 if r2 > (cutoff * s) ** 2:
                     continue
-                if _visible(kind, res, fx, fy, fz, cx, cy, z):
+                if (clear and jx0 <= ix <= jx1) or _visible(kind, res, fx, fy, fz, cx, cy, z):
                     out[iy, ix] += centre[f] * math.exp(-0.5 * r2 / (s * s))
 
 
@@ -87,9 +123,13 @@ def concentration_at(points: np.ndarray, filaments, kind: np.ndarray, resolution
 
 
 def concentration_plane(z: float, shape: tuple[int, int], filaments, kind: np.ndarray, resolution: float,
-                        cutoff: float = CUTOFF, out: np.ndarray | None = None) -> np.ndarray:
-    """ppm at the cell centres (ny, nx) of the horizontal plane at height ``z`` m (adds into ``out``)."""
+                        cutoff: float = CUTOFF, out: np.ndarray | None = None,
+                        sums: np.ndarray | None = None) -> np.ndarray:
+    """ppm at the cell centres (ny, nx) of the horizontal plane at height ``z`` m (adds into ``out``).
+    ``sums``: :func:`obstacle_sums` of ``kind``, passed in when planes of one domain are repeated."""
     pos, sigma, centre = filaments
     out = np.zeros(shape) if out is None else out
-    _deposit_plane(out, float(z), np.ascontiguousarray(pos), sigma, centre, kind, float(resolution), float(cutoff))
+    sums = obstacle_sums(kind) if sums is None else sums
+    _deposit_plane(out, float(z), np.ascontiguousarray(pos), sigma, centre, kind, sums, float(resolution),
+                   float(cutoff))
     return out

@@ -14,7 +14,7 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from smelldiff.cache import cached, config_key
-from smelldiff.dispersion.concentration import CUTOFF, concentration_plane
+from smelldiff.dispersion.concentration import CUTOFF, concentration_plane, obstacle_sums
 from smelldiff.dispersion.domain import DispersionDomain
 from smelldiff.dispersion.filaments import FilamentConfig, FilamentSimulation
 from smelldiff.dispersion.gases import get_gas
@@ -69,10 +69,12 @@ def time_averaged_plane(domain: DispersionDomain, gas: str, sources, config: Fil
                                  averaging.duration)
         sim.run(averaging.spin_up)
         plane = np.zeros(domain.grid.planar().shape)
+        sums = obstacle_sums(domain.kind)
         n_samples = int(round((averaging.duration - averaging.spin_up) / averaging.sample_every))
         for _ in range(n_samples):
             sim.run(averaging.sample_every)
-            concentration_plane(averaging.z, plane.shape, sim.live(), domain.kind, domain.grid.resolution, out=plane)
+            concentration_plane(averaging.z, plane.shape, sim.live(), domain.kind, domain.grid.resolution, out=plane,
+                                sums=sums)
         meta = {**settings, "room": domain.room.name, "filaments_released": int(sim.n),
                 "filament_steps": int(sim.filament_steps)}
         return GridField(plane / max(n_samples, 1), domain.grid.planar(), "concentration", "ppm", meta)

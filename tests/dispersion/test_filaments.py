@@ -3,8 +3,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from smelldiff.dispersion.concentration import concentration_at, concentration_plane
-from smelldiff.dispersion.domain import FREE, DispersionDomain
+from smelldiff.dispersion.concentration import concentration_at, concentration_plane, obstacle_sums
+from smelldiff.dispersion.domain import FREE, OBSTACLE, DispersionDomain
 from smelldiff.dispersion.filaments import FilamentConfig, FilamentSimulation
 from smelldiff.dispersion.gases import UnknownGasError, gas_catalogue, get_gas
 from smelldiff.dispersion.plume_validation import plume_widths
@@ -109,6 +109,25 @@ def test_gas_never_leaks_through_a_wall():
     assert concentration_at(np.array([[2.3, 1.5, 1.0]]), filaments, open_room.kind, 0.1)[0] > 0.1
     plane = concentration_plane(1.0, grid.planar().shape, filaments, domain.kind, 0.1)
     assert plane[:, 21:].max() == 0.0 and plane[:, :19].max() > 1.0
+
+
+def test_the_plane_skips_the_line_of_sight_march_only_where_the_answer_is_the_same():
+    room = small_room([((1.9, 0.0, 0.0), (2.1, 1.8, 2.0)), ((0.8, 2.2, 0.0), (1.2, 2.6, 1.2))])
+    grid = room.grid3d
+    still = FlowField(np.zeros(grid.shape + (3,)), grid, np.ones(grid.shape, dtype=bool))
+    domain = DispersionDomain.build(room, still)
+    rng = np.random.default_rng(3)
+    pos = rng.uniform([0.1, 0.1, 0.1], [3.9, 2.9, 1.9], size=(400, 3))
+    pos = pos[domain.kind[tuple(grid.cell_of(pos).T)] == FREE]  # beside walls, boxes and in the open
+    filaments = (pos, rng.uniform(0.05, 0.5, len(pos)), rng.uniform(1.0, 20.0, len(pos)))
+    sums = obstacle_sums(domain.kind)
+    assert sums[-1, -1, -1] == int(np.sum(domain.kind == OBSTACLE))
+    marched = obstacle_sums(np.full_like(domain.kind, OBSTACLE))  # no box is clear: every line marched
+    for z in (0.45, 1.0, 1.55):
+        fast = concentration_plane(z, grid.planar().shape, filaments, domain.kind, 0.1, sums=sums)
+        np.testing.assert_array_equal(fast, concentration_plane(z, grid.planar().shape, filaments, domain.kind,
+                                                                0.1, sums=marched))
+        assert fast.max() > 0
 
 
 def test_plume_widths_match_prediction():

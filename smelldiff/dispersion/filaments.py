@@ -139,6 +139,24 @@ def _count_steps(alive, n):
     return total
 
 
+@numba.njit(cache=True)
+def _free_points(points, kind, res):
+    """(P,) bool: whether each point (P, 3) m lies in a FREE cell (Grid.cell_of's cells: the far
+    face of the grid maps into the last cell)."""
+    shape = kind.shape
+    ok = np.zeros(points.shape[0], np.bool_)
+    for i in range(points.shape[0]):
+        idx = np.empty(3, np.int64)
+        inside = True
+        for a in range(3):  # x, y, z against array axes 2, 1, 0
+            n = shape[2 - a]
+            v = points[i, a]
+            idx[a] = n - 1 if abs(v - n * res) <= 1e-12 else int(math.floor(v / res))
+            inside = inside and 0 <= idx[a] < n
+        ok[i] = inside and kind[idx[2], idx[1], idx[0]] == FREE
+    return ok
+
+
 class FilamentSimulation:
     """A running filament simulation of one gas from one or more sources.
 
@@ -204,12 +222,10 @@ class FilamentSimulation:
         self._acc -= count
         new = np.repeat(self.sources, count, axis=0)
         r = self.domain.grid.resolution
-        grid, kind = self.domain.grid, self.domain.kind
+        kind = self.domain.kind
         points = new + self.rng.uniform(-r, r, size=new.shape)
         for _ in range(100):
-            idx = grid.cell_of(points)
-            ok = grid.index_in_range(idx)
-            ok[ok] = kind[tuple(idx[ok].T)] == FREE
+            ok = _free_points(points, kind, r)
             if ok.all():
                 break
             bad = ~ok

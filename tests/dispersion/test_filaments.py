@@ -5,7 +5,7 @@ from hypothesis import strategies as st
 
 from smelldiff.dispersion.concentration import concentration_at, concentration_plane, obstacle_sums
 from smelldiff.dispersion.domain import FREE, OBSTACLE, DispersionDomain
-from smelldiff.dispersion.filaments import FilamentConfig, FilamentSimulation
+from smelldiff.dispersion.filaments import FilamentConfig, FilamentSimulation, _free_points
 from smelldiff.dispersion.gases import UnknownGasError, gas_catalogue, get_gas
 from smelldiff.dispersion.plume_validation import plume_widths
 from smelldiff.flow.backends import UniformFlow
@@ -128,6 +128,21 @@ def test_the_plane_skips_the_line_of_sight_march_only_where_the_answer_is_the_sa
         np.testing.assert_array_equal(fast, concentration_plane(z, grid.planar().shape, filaments, domain.kind,
                                                                 0.1, sums=marched))
         assert fast.max() > 0
+
+
+def test_release_placement_reads_the_cells_that_grid_cell_of_gives():
+    room = small_room([((1.9, 0.0, 0.0), (2.1, 1.8, 2.0))])
+    grid = room.grid3d
+    domain = DispersionDomain.build(room, FlowField(np.zeros(grid.shape + (3,)), grid, np.ones(grid.shape, bool)))
+    rng = np.random.default_rng(0)
+    pts = rng.uniform(-0.2, 1.1, size=(20000, 3)) * np.asarray(grid.extent)
+    pts[:64] = np.asarray(grid.extent) * rng.integers(0, 2, (64, 3))  # faces and corners of the room
+    pts[64:500, 0] = np.round(pts[64:500, 0], 1)  # on cell faces
+    idx = grid.cell_of(pts)
+    ok = grid.index_in_range(idx)
+    ok[ok] = domain.kind[tuple(idx[ok].T)] == FREE
+    np.testing.assert_array_equal(_free_points(pts, domain.kind, grid.resolution), ok)
+    assert 0.3 < ok.mean() < 0.9
 
 
 def test_plume_widths_match_prediction():

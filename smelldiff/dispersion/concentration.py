@@ -19,6 +19,7 @@ import numpy as np
 from smelldiff.dispersion.domain import OBSTACLE
 
 CUTOFF = 3.0  # sigma
+BOX_PAD = 1e-9  # m, far above rounding, far below a cell
 
 
 @numba.njit(cache=True)
@@ -70,11 +71,13 @@ def obstacle_sums(kind):
 
 @numba.njit(cache=True)
 def _clear_box(sums, res, x0, x1, y0, y1, z0, z1):
-    """True when every cell met by points in [x0, x1] x [y0, y1] x [z0, z1] m is in range and free."""
+    """True when every cell met by points in [x0, x1] x [y0, y1] x [z0, z1] m is in range and free.
+    The box is widened by BOX_PAD m: a marched point may round an ulp past a segment's end (onto a
+    cell face, such as the plane z = 0.5 m)."""
     nz, ny, nx = sums.shape[0] - 1, sums.shape[1] - 1, sums.shape[2] - 1
-    i0, i1 = int(math.floor(x0 / res)), int(math.floor(x1 / res))
-    j0, j1 = int(math.floor(y0 / res)), int(math.floor(y1 / res))
-    k0, k1 = int(math.floor(z0 / res)), int(math.floor(z1 / res))
+    i0, i1 = int(math.floor((x0 - BOX_PAD) / res)), int(math.floor((x1 + BOX_PAD) / res))
+    j0, j1 = int(math.floor((y0 - BOX_PAD) / res)), int(math.floor((y1 + BOX_PAD) / res))
+    k0, k1 = int(math.floor((z0 - BOX_PAD) / res)), int(math.floor((z1 + BOX_PAD) / res))
     if i0 < 0 or j0 < 0 or k0 < 0 or i1 >= nx or j1 >= ny or k1 >= nz:
         return False
     count = (sums[k1 + 1, j1 + 1, i1 + 1] - sums[k0, j1 + 1, i1 + 1] - sums[k1 + 1, j0, i1 + 1]

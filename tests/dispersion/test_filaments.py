@@ -112,7 +112,8 @@ def test_gas_never_leaks_through_a_wall():
 
 
 def test_the_plane_skips_the_line_of_sight_march_only_where_the_answer_is_the_same():
-    room = small_room([((1.9, 0.0, 0.0), (2.1, 1.8, 2.0)), ((0.8, 2.2, 0.0), (1.2, 2.6, 1.2))])
+    room = small_room([((1.9, 0.0, 0.0), (2.1, 1.8, 2.0)), ((0.8, 2.2, 0.0), (1.2, 2.6, 1.2)),
+                       ((2.8, 0.5, 0.0), (3.4, 1.0, 0.5))])  # a table top on the plane z = 0.5 m's face
     grid = room.grid3d
     still = FlowField(np.zeros(grid.shape + (3,)), grid, np.ones(grid.shape, dtype=bool))
     domain = DispersionDomain.build(room, still)
@@ -123,7 +124,7 @@ def test_the_plane_skips_the_line_of_sight_march_only_where_the_answer_is_the_sa
     sums = obstacle_sums(domain.kind)
     assert sums[-1, -1, -1] == int(np.sum(domain.kind == OBSTACLE))
     marched = obstacle_sums(np.full_like(domain.kind, OBSTACLE))  # no box is clear: every line marched
-    for z in (0.45, 1.0, 1.55):
+    for z in (0.45, 0.5, 1.0, 1.55):
         fast = concentration_plane(z, grid.planar().shape, filaments, domain.kind, 0.1, sums=sums)
         np.testing.assert_array_equal(fast, concentration_plane(z, grid.planar().shape, filaments, domain.kind,
                                                                 0.1, sums=marched))

@@ -12,6 +12,9 @@ time-averaged plane are kept beside each record in ``<id>.npz``, for whole-map m
 
 ``physics``: ``filament`` (the GADEN-style model, ``obstacle_mode`` gaden or slide) or
 ``mean_field`` (the steady Eulerian solver; its sweep samples the field along the same path).
+With ``local_look`` the robot also takes a second look around the sweep's smoothed peak
+(:mod:`smelldiff.sensing.local_look`): the kept map holds the dwelling readings too, while the
+observed peaks stay the sweep's.
 """
 
 from __future__ import annotations

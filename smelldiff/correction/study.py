@@ -195,13 +195,17 @@ class _Worker:
         filament = FilamentConfig(dt=cfg.dt, obstacle_mode=cfg.obstacle_mode)
         grid = domain.grid.planar()
         look = None if cfg.local_look is None else LocalLookConfig(**cfg.local_look)
-        looked = None
+        looked, sweep_peaks = None, {}
+
+        def centre(sweeps: dict) -> list[float]:  # the look goes to the sweep's smoothed peak, found once
+            sweep_peaks.update(self._sweep_peaks(sweeps[cfg.gas]))
+            return sweep_peaks["sweep_smoothed"]
+
         if cfg.physics == "filament":
             plane = time_averaged_plane(domain, cfg.gas, source, filament, AveragingConfig(z=cfg.z, **cfg.averaging),
                                         seed, cache=False).values
             sweeps, trace = run_sweep(domain, {cfg.gas: source[None]}, self.path, SweepConfig(**cfg.sweep), filament,
-                                      seed, look, None if look is None else
-                                      (lambda m: self._sweep_peaks(m[cfg.gas])["sweep_smoothed"]))
+                                      seed, look, None if look is None else centre)
             looked = None if look is None else trace["looked"][cfg.gas]
         else:
             f, self.solvers[inlet] = mean_field_plane(domain, cfg.gas, source[None], filament, z=cfg.z,
@@ -211,7 +215,7 @@ class _Worker:
         sweep = sweeps[cfg.gas]
         smooth_field = ndimage.gaussian_filter(plane, cfg.smoothing_sigma / grid.resolution, mode="nearest")
         peaks = {"field_raw": _peak(plane, grid, flow.fluid),
-                 "field_smoothed": _peak(smooth_field, grid, flow.fluid), **self._sweep_peaks(sweep)}
+                 "field_smoothed": _peak(smooth_field, grid, flow.fluid), **(sweep_peaks or self._sweep_peaks(sweep))}
         seen = sweep if looked is None else looked  # the maps hold every reading; the peaks are the sweep's
         maps = {"sweep": seen.mean.astype(np.float32), "observed": seen.observed,
                 "field": plane.astype(np.float32)}

@@ -76,16 +76,15 @@ class SourceCorrectionSuite:
         write_csv(out_dir / "records.csv", [flatten(r) for r in records])
         counts, fits, tables, summary = [], [], {}, {}
         studies = [(cfg, records, folder, OBSERVED, "")]
-        for passes in self.sweep_passes:  # more evidence per case: the sweep run back and forth
-            more_cfg, more_records, _, more_folder = self._run_study(
-                {"sweep": {**cfg.sweep, "passes": passes}, "maps": self.library_offset is not None})
-            write_csv(out_dir / f"records_sweep_{passes}_passes.csv", [flatten(r) for r in more_records])
-            studies.append((more_cfg, more_records, more_folder, ("sweep_smoothed", "sweep_raw"), f"_{passes}_passes"))
-        if self.local_look is not None:  # more evidence where it is needed: dwelling around the sweep's peak
-            look_cfg, look_records, _, look_folder = self._run_study(
-                {"local_look": dict(self.local_look), "maps": self.library_offset is not None})
-            write_csv(out_dir / "records_local_look.csv", [flatten(r) for r in look_records])
-            studies.append((look_cfg, look_records, look_folder, ("sweep_smoothed", "sweep_raw"), "_local_look"))
+        # more evidence per case, one more main study each: the sweep run back and forth, a second look
+        more = [({"sweep": {**cfg.sweep, "passes": n}}, f"sweep_{n}_passes", f"_{n}_passes") for n in self.sweep_passes]
+        if self.local_look is not None:
+            more.append(({"local_look": dict(self.local_look)}, "local_look", "_local_look"))
+        keep_maps = {"maps": self.library_offset is not None}
+        for overrides, name, suffix in more:
+            more_cfg, more_records, _, more_folder = self._run_study(overrides | keep_maps)
+            write_csv(out_dir / f"records_{name}.csv", [flatten(r) for r in more_records])
+            studies.append((more_cfg, more_records, more_folder, ("sweep_smoothed", "sweep_raw"), suffix))
         for study_cfg, study_records, where, observed_peaks, suffix in studies:
             maps = None if library is None else load_maps(where, [r["id"] for r in study_records], study_cfg)
             for observed in observed_peaks:

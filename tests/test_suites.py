@@ -112,10 +112,11 @@ def test_diffusion_heldout_suite_on_a_tiny_split(tmp_path):
     assert float(expert["raw segment-valid rate"]) == 1.0 and expert["raw valid routes"] == "6/6"
     assert float(expert["raw length / expert (median)"]) == 1.0
     assert float(line["raw segment-valid rate"]) < 1.0
-    for key in [("one proposal", "v3", g) for g in ("unguided", "paper", "segments", "segments_tight")] + [
-            ("one proposal, map withheld", "v3", "unguided"), ("best of 3", "v3", "segments_tight")]:
+    for key in [("one proposal", "v3", g) for g in ("unguided", "paper", "segments", "segments_tight",
+                                                     "segments_refined")] + [
+            ("one proposal, map withheld", "v3", "unguided"), ("best of 3", "v3", "segments_refined")]:
         assert rows[key]["deployed valid"] == "6/6", key  # repair always gives a valid route
-    assert rows["best of 3", "v3", "segments_tight"]["any of N valid"].endswith("/6")
+    assert rows["best of 3", "v3", "segments_refined"]["any of N valid"].endswith("/6")
     cases = (out / "per_case.csv").read_text()
     assert "sample_ms" not in cases and (out / "timings.csv").exists()  # per-case results are timing-free
     run_eval("diffusion_heldout", tmp_path / "again", f"suite.data.out_dir={data}", "suite.data.val_fraction=0.34",

@@ -17,6 +17,13 @@ Two options beyond the paper, both off in its configuration (``conf/guidance/pap
   waypoint, and the sum capped at the largest shortfall among its points.
 - a schedule over the denoising steps: ``last_steps`` k guides only the last k steps (t < k), and
   ``ramp`` scales the step by (T - t) / T, weak while the sample is still mostly noise.
+- ``signed``: the clearance is signed, minus the distance to the nearest free cell inside an
+  obstacle, so a point inside an obstacle (where D is 0 and flat) is pushed out towards the nearest
+  free side instead of staying put.
+- ``iterations`` n: n capped steps per guided denoising step, each read at the points the last one
+  moved (Motion Planning Diffusion's ``n_guide_steps``), and ``final_iterations`` m more after the
+  last denoising step (t = 0), where no noise follows; the endpoints are held between iterations.
+  None of these evaluate the network.
 
 :class:`Guidance` is the configuration (``conf/guidance/*.yaml``); :meth:`Guidance.for_map` gives
 the per-request ``guide(mean, t)`` function the sampler calls.
@@ -31,6 +38,7 @@ import torch
 import torch.nn.functional as F
 
 from smelldiff.world.grid import Grid
+from smelldiff.world.occupancy import distance_cells
 
 PAPER_ACTIVATION = 0.9  # m
 PAPER_SCALE = 5.0
@@ -52,6 +60,12 @@ class Guidance:
         Guide only the last ``last_steps`` denoising steps (None: every step, as the paper).
     ramp
         Weight each step's guidance by (T - t) / T over the T diffusion steps.
+    signed
+        Read a signed clearance (negative inside obstacles) instead of the paper's D.
+    iterations
+        Capped steps per guided denoising step (paper: 1).
+    final_iterations
+        Extra capped steps after the last denoising step (paper: 0).
     """
 
     scale: float = PAPER_SCALE
@@ -59,6 +73,9 @@ class Guidance:
     segment_points: int = 0
     last_steps: int | None = None
     ramp: bool = False
+    signed: bool = False
+    iterations: int = 1
+    final_iterations: int = 0
 
     def __post_init__(self):
         if not np.isfinite(self.scale) or self.scale < 0:
@@ -69,11 +86,16 @@ class Guidance:
             raise ValueError(f"guidance segment_points must be >= 0, got {self.segment_points}")
         if self.last_steps is not None and self.last_steps < 1:
             raise ValueError(f"guidance last_steps must be >= 1 or null, got {self.last_steps}")
+        if self.iterations < 1:
+            raise ValueError(f"guidance iterations must be >= 1, got {self.iterations}")
+        if self.final_iterations < 0:
+            raise ValueError(f"guidance final_iterations must be >= 0, got {self.final_iterations}")
 
     @property
     def paper_form(self) -> bool:
         """True when these settings are the paper's form (waypoints only, every step)."""
-        return self.segment_points == 0 and self.last_steps is None and not self.ramp
+        return (self.segment_points == 0 and self.last_steps is None and not self.ramp and not self.signed
+                and self.iterations == 1 and self.final_iterations == 0)
 
     def for_map(self, clearance: np.ndarray, grid: Grid, n_steps: int) -> ClearanceGuidance | None:
         """The guide function for one map (None when the scale is 0)."""
@@ -86,7 +108,7 @@ class ClearanceGuidance:
     Parameters
     ----------
     clearance
-        (ny, nx) distance in m to the nearest original occupied cell.
+        (ny, nx) distance in m to the nearest original occupied cell (0 on occupied cells).
     grid
         The 2-D grid of ``clearance``.
     settings
@@ -102,6 +124,8 @@ class ClearanceGuidance:
         self.scale = float(settings.scale)
         self.activation = float(settings.activation)
         self.n_steps = int(n_steps)
+        if settings.signed:
+            self.clearance = self.clearance - distance_cells(self.clearance > 0) * grid.resolution
         gy, gx = np.gradient(self.clearance)  # per grid cell (m per cell)
         self.extent = grid.extent
         # [D, dD/dx, dD/dy] as an image read with bilinear sampling in the normalised frame (x_norm = -1 at
@@ -133,11 +157,20 @@ class ClearanceGuidance:
         w = self.weight(t)
         if self.scale == 0.0 or w == 0.0:
             return mean
-        step, shortfall = self.point_steps(mean, self.scale * w)  # (B, H, 2), (B, H, 1)
+        n = self.settings.iterations + (self.settings.final_iterations if t == 0 else 0)
+        x = self.displace(mean, self.scale * w)
+        for _ in range(n - 1):
+            x[:, 0], x[:, -1] = mean[:, 0], mean[:, -1]
+            x = self.displace(x, self.scale * w)
+        return x
+
+    def displace(self, mean: torch.Tensor, scale: float) -> torch.Tensor:
+        """One capped step of every waypoint of ``mean`` (B, H, 2), normalised frame."""
+        step, shortfall = self.point_steps(mean, scale)  # (B, H, 2), (B, H, 1)
         if len(self.s):
             s = self.s[None, None, :, None]  # (1, 1, k, 1)
             a, b = mean[:, :-1, None, :], mean[:, 1:, None, :]  # segment ends (B, H - 1, 1, 2)
-            inner, short = self.point_steps((1 - s) * a + s * b, self.scale * w)  # (B, H - 1, k, 2)
+            inner, short = self.point_steps((1 - s) * a + s * b, scale)  # (B, H - 1, k, 2)
             step = step.clone()
             step[:, :-1] += ((1 - s) * inner).sum(dim=2)
             step[:, 1:] += (s * inner).sum(dim=2)

@@ -3,7 +3,7 @@
 # raw proposals, projection + A* repair. Fields and defaults (samples, ddim_steps, selection, repair,
 # backend, ...): smelldiff.planning.diffusion.DiffusionPlanner, the one place for them.
 defaults:
-  - /guidance@guidance: segments_tight   # or paper, none, segments, ...
+  - /guidance@guidance: segments_refined   # or paper, none, segments, segments_tight, ...
   - _self_
 _target_: smelldiff.planning.diffusion.DiffusionPlanner
 model: v4             # a released checkpoint (v1, v3, v3_c32, v4) or a folder

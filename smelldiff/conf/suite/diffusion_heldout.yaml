@@ -6,11 +6,12 @@ defaults:
   - /guidance@guidance.paper: paper
   - /guidance@guidance.segments: segments
   - /guidance@guidance.segments_tight: segments_tight
+  - /guidance@guidance.segments_refined: segments_refined
   - _self_
 _target_: smelldiff.eval.diffusion_heldout.DiffusionHeldOutSuite
 models: [v1, v3, v4]
 best_of: 10
-best_of_guidance: segments_tight
+best_of_guidance: segments_refined
 map_ablation: true
 ddim_steps: [8, 16]        # extra rows: DDIM samplers with best_of_guidance (latency lever)
 requests: 100

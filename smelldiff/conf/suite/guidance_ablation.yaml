@@ -3,7 +3,7 @@
 defaults:
   - /guidance@guidance.unguided: none
   - /guidance@guidance.guided: paper
-  - /guidance@guidance.ours: segments_tight
+  - /guidance@guidance.ours: segments_refined
   - _self_
 _target_: smelldiff.eval.diffusion_planning.GuidanceAblationSuite
 scenes: {scattered: 11, cluttered: 12}   # procedural layout kind: layout seed (fixed endpoints per scene)

@@ -1,6 +1,6 @@
 # Paper Table "Controlled planner comparison" (12 pairs, seed 0, planning_map; the paper's diffusion rows are v1).
 defaults:
-  - /guidance@guidance: segments_tight   # ours (chosen on the development split); paper: the paper's
+  - /guidance@guidance: segments_refined   # ours (chosen on the development split); paper: the paper's
   - /planner@astar: astar
   - /planner@gas_astar: gas_astar
   - _self_

@@ -117,7 +117,7 @@ def build_parser() -> argparse.ArgumentParser:
     plan.add_argument("--samples", type=int, default=None, help="diffusion: proposals N (best-of-N)")
     plan.add_argument("--guidance", type=float, default=None, help="diffusion: clearance guidance scale")
     plan.add_argument("--guidance-config", default=None,
-                      help="diffusion: a conf/guidance option (segments_refined, segments_tight, paper, segments, none, ...)")
+                      help="diffusion: a conf/guidance option (segments_refined, segments_tight, paper, none, ...)")
     plan.add_argument("--ddim-steps", type=int, default=None, help="diffusion: DDIM steps (default DDPM)")
     plan.add_argument("--seed", type=int, default=None, help="diffusion: sampling seed")
     plan.add_argument("--backend", choices=("fused", "torch"), default=None,

@@ -17,13 +17,10 @@ Two options beyond the paper, both off in its configuration (``conf/guidance/pap
   waypoint, and the sum capped at the largest shortfall among its points.
 - a schedule over the denoising steps: ``last_steps`` k guides only the last k steps (t < k), and
   ``ramp`` scales the step by (T - t) / T, weak while the sample is still mostly noise.
-- ``signed``: the clearance is signed, minus the distance to the nearest free cell inside an
-  obstacle, so a point inside an obstacle (where D is 0 and flat) is pushed out towards the nearest
-  free side instead of staying put.
-- ``iterations`` n: n capped steps per guided denoising step, each read at the points the last one
-  moved (Motion Planning Diffusion's ``n_guide_steps``), and ``final_iterations`` m more after the
-  last denoising step (t = 0), where no noise follows; the endpoints are held between iterations.
-  None of these evaluate the network.
+- ``final_iterations`` m: m more capped steps after the last denoising step (t = 0), where no
+  noise follows, each read at the points the last one moved (as Motion Planning Diffusion repeats
+  its guide steps), so near-misses converge out of the band; the endpoints are held between them.
+  They do not evaluate the network.
 
 :class:`Guidance` is the configuration (``conf/guidance/*.yaml``); :meth:`Guidance.for_map` gives
 the per-request ``guide(mean, t)`` function the sampler calls.
@@ -38,7 +35,6 @@ import torch
 import torch.nn.functional as F
 
 from smelldiff.world.grid import Grid
-from smelldiff.world.occupancy import distance_cells
 
 PAPER_ACTIVATION = 0.9  # m
 PAPER_SCALE = 5.0
@@ -60,10 +56,6 @@ class Guidance:
         Guide only the last ``last_steps`` denoising steps (None: every step, as the paper).
     ramp
         Weight each step's guidance by (T - t) / T over the T diffusion steps.
-    signed
-        Read a signed clearance (negative inside obstacles) instead of the paper's D.
-    iterations
-        Capped steps per guided denoising step (paper: 1).
     final_iterations
         Extra capped steps after the last denoising step (paper: 0).
     """
@@ -73,8 +65,6 @@ class Guidance:
     segment_points: int = 0
     last_steps: int | None = None
     ramp: bool = False
-    signed: bool = False
-    iterations: int = 1
     final_iterations: int = 0
 
     def __post_init__(self):
@@ -86,16 +76,14 @@ class Guidance:
             raise ValueError(f"guidance segment_points must be >= 0, got {self.segment_points}")
         if self.last_steps is not None and self.last_steps < 1:
             raise ValueError(f"guidance last_steps must be >= 1 or null, got {self.last_steps}")
-        if self.iterations < 1:
-            raise ValueError(f"guidance iterations must be >= 1, got {self.iterations}")
         if self.final_iterations < 0:
             raise ValueError(f"guidance final_iterations must be >= 0, got {self.final_iterations}")
 
     @property
     def paper_form(self) -> bool:
         """True when these settings are the paper's form (waypoints only, every step)."""
-        return (self.segment_points == 0 and self.last_steps is None and not self.ramp and not self.signed
-                and self.iterations == 1 and self.final_iterations == 0)
+        return (self.segment_points == 0 and self.last_steps is None and not self.ramp
+                and self.final_iterations == 0)
 
     def for_map(self, clearance: np.ndarray, grid: Grid, n_steps: int) -> ClearanceGuidance | None:
         """The guide function for one map (None when the scale is 0)."""
@@ -124,8 +112,6 @@ class ClearanceGuidance:
         self.scale = float(settings.scale)
         self.activation = float(settings.activation)
         self.n_steps = int(n_steps)
-        if settings.signed:
-            self.clearance = self.clearance - distance_cells(self.clearance > 0) * grid.resolution
         gy, gx = np.gradient(self.clearance)  # per grid cell (m per cell)
         self.extent = grid.extent
         # [D, dD/dx, dD/dy] as an image read with bilinear sampling in the normalised frame (x_norm = -1 at
@@ -157,9 +143,8 @@ class ClearanceGuidance:
         w = self.weight(t)
         if self.scale == 0.0 or w == 0.0:
             return mean
-        n = self.settings.iterations + (self.settings.final_iterations if t == 0 else 0)
         x = self.displace(mean, self.scale * w)
-        for _ in range(n - 1):
+        for _ in range(self.settings.final_iterations if t == 0 else 0):
             x[:, 0], x[:, -1] = mean[:, 0], mean[:, -1]
             x = self.displace(x, self.scale * w)
         return x

@@ -67,41 +67,25 @@ def test_schedules(maps):
     assert ramp.weight(63) == pytest.approx(1 / 64) and ramp.weight(0) == 1.0
 
 
-def test_signed_clearance_pushes_a_point_out_of_an_obstacle(maps):
-    inside = np.array([7.2, 2.0])  # the middle of planning_map's crate (x 6.6-7.8 m, y 1.6-2.4 m)
-    x = torch.tensor(to_normalised(inside, maps.grid.extent)[None, None], dtype=torch.float32)
-    plain, signed = (ClearanceGuidance(maps.clearance, maps.grid, Guidance(scale=1.0, signed=s)) for s in (False, True))
-    assert torch.equal(plain(x, 0), x)  # D is 0 and flat inside: the paper's step cannot move it
-    y = x
-    for _ in range(40):
-        y = signed(y, 0)
-    out = from_normalised(y[0, 0].numpy(), maps.grid.extent)
-    assert maps.clearance[tuple(maps.grid.cell_of(out))] > 0.0  # out of the crate
-    assert signed.clearance.min() < 0.0 and np.array_equal(signed.clearance > 0, maps.clearance > 0)
-
-
-def test_iterations_repeat_the_step_and_final_iterations_run_after_the_last_denoising_step(maps):
+def test_final_iterations_repeat_the_step_after_the_last_denoising_step_only(maps):
     x = corner_cut(maps)
     one, final = (ClearanceGuidance(maps.clearance, maps.grid, Guidance(scale=1.0, activation=0.4, segment_points=4,
                                                                         final_iterations=k)) for k in (0, 7))
-    twice = ClearanceGuidance(maps.clearance, maps.grid,
-                              Guidance(scale=1.0, activation=0.4, segment_points=4, iterations=2))
     assert torch.equal(final(x, 5), one(x, 5))  # only t = 0 iterates
-    held = one(x, 0)
-    held[:, 0], held[:, -1] = x[:, 0], x[:, -1]
-    assert torch.equal(twice(x, 5), one(held, 5))
     y = x
-    for _ in range(8):
+    for _ in range(8):  # one step and 7 more, the endpoints held
         y = one(y, 0)
         y[:, 0], y[:, -1] = x[:, 0], x[:, -1]
     z = final(x, 0)
     assert torch.equal(z[:, 1:-1], y[:, 1:-1])
-    assert not Guidance(final_iterations=1).paper_form and not Guidance(signed=True).paper_form
+    valid = [path_segment_validity(maps.inflated, 0.1, from_normalised(p[0].numpy(), maps.grid.extent)).sum()
+             for p in (one(x, 0), z)]
+    assert valid == [2, 3]  # one capped step leaves the cut segment short of the band; eight free it
+    assert not Guidance(final_iterations=1).paper_form
 
 
 @pytest.mark.parametrize("bad", [{"scale": -1.0}, {"scale": float("nan")}, {"activation": 0.0},
-                                 {"segment_points": -1}, {"last_steps": 0}, {"iterations": 0},
-                                 {"final_iterations": -1}])
+                                 {"segment_points": -1}, {"last_steps": 0}, {"final_iterations": -1}])
 def test_bad_guidance_is_named(bad):
     with pytest.raises(ValueError, match="guidance " + next(iter(bad))):
         Guidance(**bad)

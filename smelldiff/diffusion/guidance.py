@@ -143,19 +143,24 @@ class ClearanceGuidance:
         w = self.weight(t)
         if self.scale == 0.0 or w == 0.0:
             return mean
-        x = self.displace(mean, self.scale * w)
+        x, _ = self.displace(mean, self.scale * w)
         for _ in range(self.settings.final_iterations if t == 0 else 0):
             x[:, 0], x[:, -1] = mean[:, 0], mean[:, -1]
-            x = self.displace(x, self.scale * w)
+            x, active = self.displace(x, self.scale * w)
+            if not active:  # every point is out of the band: the remaining steps are all zero
+                break
         return x
 
-    def displace(self, mean: torch.Tensor, scale: float) -> torch.Tensor:
-        """One capped step of every waypoint of ``mean`` (B, H, 2), normalised frame."""
+    def displace(self, mean: torch.Tensor, scale: float) -> tuple[torch.Tensor, bool]:
+        """One capped step of every waypoint of ``mean`` (B, H, 2), normalised frame, and whether
+        any point was in the band (if none, the result equals ``mean``)."""
         step, shortfall = self.point_steps(mean, scale)  # (B, H, 2), (B, H, 1)
+        active = bool(shortfall.any())
         if len(self.s):
             s = self.s[None, None, :, None]  # (1, 1, k, 1)
             a, b = mean[:, :-1, None, :], mean[:, 1:, None, :]  # segment ends (B, H - 1, 1, 2)
             inner, short = self.point_steps((1 - s) * a + s * b, scale)  # (B, H - 1, k, 2)
+            active = active or bool(short.any())
             step = step.clone()
             step[:, :-1] += ((1 - s) * inner).sum(dim=2)
             step[:, 1:] += (s * inner).sum(dim=2)
@@ -165,4 +170,4 @@ class ClearanceGuidance:
             cap[:, 1:] = torch.maximum(cap[:, 1:], seg_cap)
             norm = step.norm(dim=-1, keepdim=True)
             step = step * torch.clamp(cap / norm.clamp(min=1e-12), max=1.0)
-        return mean + (step * self.to_normalised).to(mean.dtype)
+        return mean + (step * self.to_normalised).to(mean.dtype), active

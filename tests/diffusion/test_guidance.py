@@ -82,6 +82,19 @@ def test_final_iterations_repeat_the_step_after_the_last_denoising_step_only(map
              for p in (one(x, 0), z)]
     assert valid == [2, 3]  # one capped step leaves the cut segment short of the band; eight free it
     assert not Guidance(final_iterations=1).paper_form
+    # stopping once no point is in the band changes nothing: a batch against all 33 steps taken
+    g = ClearanceGuidance(maps.clearance, maps.grid, Guidance(scale=0.5, activation=0.38, segment_points=2,
+                                                              final_iterations=32))
+    in_band = []
+    for x in (corner_cut(maps), torch.rand(16, 32, 2, generator=torch.Generator().manual_seed(0)) * 1.8 - 0.9):
+        y, _ = g.displace(x, 0.5)
+        in_band.append([])
+        for _ in range(32):
+            y[:, 0], y[:, -1] = x[:, 0], x[:, -1]
+            y, active = g.displace(y, 0.5)
+            in_band[-1].append(active)
+        assert torch.equal(g(x, 0), y)
+    assert not any(in_band[0][8:]) and all(in_band[1])  # the corner cut leaves the band early, the batch never
 
 
 @pytest.mark.parametrize("bad", [{"scale": -1.0}, {"scale": float("nan")}, {"activation": 0.0},

@@ -44,13 +44,20 @@ suite:
       activation: 0.4
       segment_points: 4
       last_steps: 16
+    segments_refined:
+      _target_: smelldiff.diffusion.guidance.Guidance
+      scale: 0.5
+      activation: 0.38
+      segment_points: 2
+      last_steps: 16
+      final_iterations: 32
   _target_: smelldiff.eval.diffusion_heldout.DiffusionHeldOutSuite
   models:
   - v1
   - v3
   - v4
   best_of: 10
-  best_of_guidance: segments_tight
+  best_of_guidance: segments_refined
   map_ablation: true
   ddim_steps:
   - 8

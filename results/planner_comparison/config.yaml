@@ -5,10 +5,11 @@ paths:
 suite:
   guidance:
     _target_: smelldiff.diffusion.guidance.Guidance
-    scale: 1.0
-    activation: 0.4
-    segment_points: 4
+    scale: 0.5
+    activation: 0.38
+    segment_points: 2
     last_steps: 16
+    final_iterations: 32
   astar:
     _target_: smelldiff.planning.astar.AStarPlanner
     name: A*

@@ -11,10 +11,11 @@ suite:
       _target_: smelldiff.diffusion.guidance.Guidance
     ours:
       _target_: smelldiff.diffusion.guidance.Guidance
-      scale: 1.0
-      activation: 0.4
-      segment_points: 4
+      scale: 0.5
+      activation: 0.38
+      segment_points: 2
       last_steps: 16
+      final_iterations: 32
   _target_: smelldiff.eval.diffusion_planning.GuidanceAblationSuite
   scenes:
     scattered: 11

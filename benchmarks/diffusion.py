@@ -1,9 +1,10 @@
 """Diffusion planner speed, one CPU thread, after an untimed warm-up, all in one run: one proposal,
 best-of-10 batched and ten sequential single-proposal loops, for every released model and every
 sampling backend: the fused numba loop (v1 / v3 only), and ``sample_loop`` with the step in torch
-eager, ONNX Runtime and ``torch.compile``; DDPM-64 and DDIM with 16 and 8 steps. Raw segment
-validity of one guided proposal (paper guidance) on requests from held-out layouts goes beside each
-sampler, so speed is never read without quality. Targets (issue: latency a constraint, quality
+eager, ONNX Runtime and ``torch.compile``; DDPM-64 and DDIM with 16 and 8 steps, with the paper's
+guidance; and the planner as deployed (its default guidance, ``segments_refined``) with DDPM-64 and
+DDIM-8. Raw segment validity of one guided proposal on requests from held-out layouts goes beside
+each sampler, so speed is never read without quality. Targets (issue: latency a constraint, quality
 first): one proposal <= 41.7 ms, best-of-10 batched <= 40.8 ms (paper: 41.7 ms and 407.7 ms
 sequential, v1). The hand-written fused kernels stay only where they are >= 2x faster than the
 best library backend and that backend misses the target; the summary states it per model."""
@@ -12,6 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 import torch
+from hydra.utils import instantiate
 
 from benchmarks.common import write
 from smelldiff.data.generate import dataset_spec
@@ -19,6 +21,7 @@ from smelldiff.diffusion.datamodule import ProceduralDataModule
 from smelldiff.eval.diffusion_heldout import held_out_requests
 from smelldiff.eval.tables import markdown_table
 from smelldiff.planning.diffusion import DiffusionPlanner
+from smelldiff.planning.requests import planner_config
 from smelldiff.world.occupancy import PlanningMaps
 from smelldiff.world.room import load_room
 from smelldiff.world.segments import path_segment_validity
@@ -30,6 +33,7 @@ SAMPLERS = {"v1": [(None, "fused"), (None, "torch"), (None, "onnx"), (None, "com
             "v3": [(None, "fused"), (None, "torch"), (None, "onnx"), (None, "compile"), (16, "fused"), (8, "fused")],
             "v4": [(None, "torch"), (None, "onnx"), (None, "compile"), (16, "torch"), (16, "onnx"), (8, "torch"),
                    (8, "onnx")]}
+DEPLOYED = [(None, "compile"), (None, "onnx"), (8, "onnx")]  # with the planner's default guidance
 LIBRARY = ("torch", "onnx", "compile")
 
 
@@ -43,11 +47,13 @@ def main() -> None:
     a, b = np.array([1.0, 1.0]), np.array([9.0, 5.0])
     loader = ProceduralDataModule(dataset_spec("procedural_paper"), map_size=(60, 100), augment=False)
     requests = held_out_requests(loader, VALIDITY_REQUESTS, 0)
+    deployed = instantiate(planner_config("diffusion")["guidance"])  # conf/planner/diffusion.yaml's
     rows = []
     for model, samplers in SAMPLERS.items():
-        for steps, backend in samplers:
-            planner = DiffusionPlanner(model=model, samples=10, guidance=5.0, ddim_steps=steps, threads=1,
-                                       backend=backend)
+        runs = [(s, b, "paper") for s, b in samplers] + [(s, b, "deployed") for s, b in DEPLOYED]
+        for steps, backend, guidance in runs:
+            planner = DiffusionPlanner(model=model, samples=10, guidance=5.0 if guidance == "paper" else deployed,
+                                       ddim_steps=steps, threads=1, backend=backend)
             for n in (1, 10):  # compile specialises on the batch size: warm both
                 planner.propose(maps, a, b, samples=n, seed=0)
             one = [timed(planner, maps, a, b, 1, s) for s in range(REPEATS)]
@@ -58,14 +64,16 @@ def main() -> None:
                 raw, _ = planner.propose(q.maps, q.start, q.goal, q.concentration, samples=1, seed=q.index)
                 valid.append(path_segment_validity(q.maps.inflated, q.maps.grid.resolution, raw[0]).mean())
             rows.append({"model": model, "sampler": "DDPM-64" if steps is None else f"DDIM-{steps}", "backend": backend,
+                         "guidance": guidance,
                          "one_proposal_ms": float(np.median(one)), "best_of_10_batched_ms": float(np.median(batched)),
                          "best_of_10_sequential_ms": float(np.median(seq)),
                          "raw_segment_validity": float(np.mean(valid))})
             print(rows[-1], flush=True)
-    lines = ["# Diffusion planner benchmark (1 CPU thread, paper guidance, after warm-up)", "",
+    lines = ["# Diffusion planner benchmark (1 CPU thread, after warm-up)", "",
              f"Medians of {REPEATS} runs (sequential: 5 runs of ten single-proposal loops); raw segment validity "
-             f"of one unrepaired guided proposal on {VALIDITY_REQUESTS} requests from held-out layouts.", ""]
-    shown = [{"model": r["model"], "sampler": r["sampler"], "backend": r["backend"],
+             f"of one unrepaired guided proposal on {VALIDITY_REQUESTS} requests from held-out layouts. Guidance: "
+             f"the paper's, or the planner's as deployed ({deployed}).", ""]
+    shown = [{"model": r["model"], "sampler": r["sampler"], "backend": r["backend"], "guidance": r["guidance"],
               "one proposal (ms)": f"{r['one_proposal_ms']:.1f}",
               "best-of-10 batched (ms)": f"{r['best_of_10_batched_ms']:.1f}",
               "best-of-10 sequential (ms)": f"{r['best_of_10_sequential_ms']:.1f}",
@@ -73,7 +81,7 @@ def main() -> None:
     lines.append(markdown_table(shown, list(shown[0])).rstrip("\n"))
     lines += ["", "## Hand-written kernels against the best library backend (DDPM-64)", ""]
     for model in SAMPLERS:
-        ddpm = [r for r in rows if r["model"] == model and r["sampler"] == "DDPM-64"]
+        ddpm = [r for r in rows if r["model"] == model and r["sampler"] == "DDPM-64" and r["guidance"] == "paper"]
         lib = min((r for r in ddpm if r["backend"] in LIBRARY), key=lambda r: r["best_of_10_batched_ms"])
         fused = next((r for r in ddpm if r["backend"] == "fused"), None)
         misses = lib["one_proposal_ms"] > TARGET_ONE_MS or lib["best_of_10_batched_ms"] > TARGET_BATCHED_MS

@@ -7,7 +7,7 @@ One refinement of ours: a displacement never exceeds what brings D up to ``activ
 step is min(scale |g|, activation - D) along g), so a waypoint is not thrown past the activation
 band and back at every step.
 
-Two options beyond the paper, both off in its configuration (``conf/guidance/paper.yaml``):
+Options beyond the paper, all off in its configuration (``conf/guidance/paper.yaml``):
 
 - ``segment_points`` k > 0: segment-aware guidance. The paper's step sees only waypoints, so a
   segment cutting a corner between two clear waypoints is never pushed. Here k points are also

@@ -5,9 +5,6 @@ paths:
 suite:
   flow:
     _target_: smelldiff.flow.backends.UniformFlow
-    velocity:
-    - 0.5
-    - 0.0
   planners:
     astar:
       _target_: smelldiff.planning.astar.AStarPlanner
@@ -16,13 +13,13 @@ suite:
     diffusion:
       guidance:
         _target_: smelldiff.diffusion.guidance.Guidance
-        scale: 1.0
-        activation: 0.4
-        segment_points: 4
+        scale: 0.5
+        activation: 0.38
+        segment_points: 2
         last_steps: 16
+        final_iterations: 32
       _target_: smelldiff.planning.diffusion.DiffusionPlanner
       model: v4
-      name: diffusion
       snap: true
   filament:
     _target_: smelldiff.dispersion.filaments.FilamentConfig

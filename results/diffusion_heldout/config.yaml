@@ -55,6 +55,7 @@ suite:
   models:
   - v1
   - v3
+  - v3_large
   - v4
   best_of: 10
   best_of_guidance: segments_refined

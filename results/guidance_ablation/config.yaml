@@ -23,6 +23,7 @@ suite:
   models:
   - v1
   - v3
+  - v3_large
   - v4
   seeds: 10
   seed: 0

@@ -5,8 +5,8 @@
 # channels, v4's warm-up (500 steps) and EMA (0.999), one 10-epoch cosine cycle on procedural_large
 # (10,540 steps, as v4's first leg):
 #   python train.py experiment=v3_large hydra.run.dir=outputs/train/v3_large
-# resumed with ckpt_path=outputs/train/v3_large/checkpoints/last.ckpt, or on another machine with
-# ckpt_path=runs/v3_large/last.ckpt (the committed state; runs/README.md).
+# checkpoints/v3_large/last.ckpt is the run's final state: a further leg resumes from it with a
+# larger trainer.max_epochs (as conf/experiment/v4.yaml describes).
 defaults:
   - v4
   - override /model: v3

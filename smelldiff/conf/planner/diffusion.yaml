@@ -6,4 +6,4 @@ defaults:
   - /guidance@guidance: segments_refined   # or paper, none, segments, segments_tight, ...
   - _self_
 _target_: smelldiff.planning.diffusion.DiffusionPlanner
-model: v4             # a released checkpoint (v1, v3, v3_c32, v4) or a folder
+model: v4             # a released checkpoint (v1, v3, v3_c32, v3_large, v4) or a folder

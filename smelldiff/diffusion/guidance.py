@@ -19,8 +19,8 @@ Options beyond the paper, all off in its configuration (``conf/guidance/paper.ya
   ``ramp`` scales the step by (T - t) / T, weak while the sample is still mostly noise.
 - ``final_iterations`` m: m more capped steps after the last denoising step (t = 0), where no
   noise follows, each read at the points the last one moved (as Motion Planning Diffusion repeats
-  its guide steps), so near-misses converge out of the band; the endpoints are held between them.
-  They do not evaluate the network.
+  its guide steps), so near-misses converge out of the band; the endpoints are held between them,
+  and they stop once no point is in the band. They do not evaluate the network.
 
 :class:`Guidance` is the configuration (``conf/guidance/*.yaml``); :meth:`Guidance.for_map` gives
 the per-request ``guide(mean, t)`` function the sampler calls.

@@ -18,6 +18,7 @@ from hydra.utils import instantiate
 from benchmarks.common import write
 from smelldiff.data.generate import dataset_spec
 from smelldiff.diffusion.datamodule import ProceduralDataModule
+from smelldiff.diffusion.guidance import Guidance
 from smelldiff.eval.diffusion_heldout import held_out_requests
 from smelldiff.eval.tables import markdown_table
 from smelldiff.planning.diffusion import DiffusionPlanner
@@ -48,12 +49,13 @@ def main() -> None:
     loader = ProceduralDataModule(dataset_spec("procedural_paper"), map_size=(60, 100), augment=False)
     requests = held_out_requests(loader, VALIDITY_REQUESTS, 0)
     deployed = instantiate(planner_config("diffusion")["guidance"])  # conf/planner/diffusion.yaml's
+    guidances = {"paper": Guidance(), "deployed": deployed}
     rows = []
     for model, samplers in SAMPLERS.items():
         runs = [(s, b, "paper") for s, b in samplers] + [(s, b, "deployed") for s, b in DEPLOYED]
         for steps, backend, guidance in runs:
-            planner = DiffusionPlanner(model=model, samples=10, guidance=5.0 if guidance == "paper" else deployed,
-                                       ddim_steps=steps, threads=1, backend=backend)
+            planner = DiffusionPlanner(model=model, samples=10, guidance=guidances[guidance], ddim_steps=steps,
+                                       threads=1, backend=backend)
             for n in (1, 10):  # compile specialises on the batch size: warm both
                 planner.propose(maps, a, b, samples=n, seed=0)
             one = [timed(planner, maps, a, b, 1, s) for s in range(REPEATS)]

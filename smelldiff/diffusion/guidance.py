@@ -143,12 +143,12 @@ class ClearanceGuidance:
         w = self.weight(t)
         if self.scale == 0.0 or w == 0.0:
             return mean
-        x, _ = self.displace(mean, self.scale * w)
+        x, active = self.displace(mean, self.scale * w)
         for _ in range(self.settings.final_iterations if t == 0 else 0):
-            x[:, 0], x[:, -1] = mean[:, 0], mean[:, -1]
-            x, active = self.displace(x, self.scale * w)
             if not active:  # every point is out of the band: the remaining steps are all zero
                 break
+            x[:, 0], x[:, -1] = mean[:, 0], mean[:, -1]
+            x, active = self.displace(x, self.scale * w)
         return x
 
     def displace(self, mean: torch.Tensor, scale: float) -> tuple[torch.Tensor, bool]:

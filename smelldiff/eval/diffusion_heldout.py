@@ -22,7 +22,7 @@ import numpy as np
 from smelldiff.data.generate import DatasetSpec
 from smelldiff.diffusion.datamodule import ProceduralDataModule
 from smelldiff.eval.tables import markdown_table, write_csv, write_table
-from smelldiff.planning.diffusion import DiffusionPlanner
+from smelldiff.planning.diffusion import DiffusionPlanner, deploy_route
 from smelldiff.planning.metrics import PathEvaluator
 from smelldiff.world.frame import from_normalised
 from smelldiff.world.occupancy import PlanningMaps
@@ -74,7 +74,7 @@ def held_out_requests(dm: ProceduralDataModule, n: int, seed: int, split: str = 
 def raw_route_stats(maps: PlanningMaps, raw: np.ndarray, expert: np.ndarray | None = None) -> dict:
     """Raw validity of a route (H, 2) m and the workload of deploying it (projection + A* repair)."""
     valid = path_segment_validity(maps.inflated, maps.grid.resolution, raw)
-    route, report, _ = DiffusionPlanner.deploy(maps, raw)
+    route, report, _ = deploy_route(maps, raw)
     out = {"raw_valid_segments": int(valid.sum()), "segments": len(valid), "raw_valid_route": bool(valid.all()),
            "projected": report.projected, "repaired_continuous": report.invalid_continuous,
            "repaired_grid_los": report.invalid_grid_los,

@@ -48,12 +48,20 @@ def checkpoint_dir(model: str) -> Path:
     return RELEASES / model
 
 
+def deploy_route(maps: PlanningMaps, raw: np.ndarray, margin: float = 0.0):
+    """Projection and A* repair of a raw route (H, 2) m with plain A*'s cost and a keep-off
+    ``margin`` m: (route or None, report, reason)."""
+    return RouteRepairer(maps, AStarPlanner().cost_map(maps, None), margin).repair(raw)
+
+
 @dataclass
 class DiffusionPlanner:
     """Parameters: ``model`` (released checkpoint name under checkpoints/ or a folder), ``samples`` N,
     ``guidance`` (a :class:`~smelldiff.diffusion.guidance.Guidance`, ``conf/guidance/``; a number is
     the paper's guidance at that scale, 0 = off), ``ddim_steps`` (None = DDPM over all steps),
-    ``eta`` (DDIM noise), ``selection`` rule, ``seed``, ``repair`` (projection + A* repair), ``snap``,
+    ``eta`` (DDIM noise), ``selection`` rule, ``seed``, ``repair`` (projection + A* repair),
+    ``margin`` (m of keep-off room beyond the robot radius that the deployed route keeps where the
+    map allows, :class:`~smelldiff.planning.repair.RouteRepairer`; 0 = the paper's repair), ``snap``,
     ``backend``: ``fused`` (the whole loop in one numba function, one BLAS thread; v1 and v3 with
     the paper's form of guidance), or :func:`~smelldiff.diffusion.sampling.sample_loop` with the
     step in ``torch`` (eager, the reference), ``onnx`` (ONNX Runtime) or ``compile``
@@ -68,6 +76,7 @@ class DiffusionPlanner:
     selection: str = "max_exposure"
     seed: int = 0
     repair: bool = True
+    margin: float = 0.1  # m
     snap: bool = False
     name: str = "diffusion"
     threads: int | None = None
@@ -163,10 +172,10 @@ class DiffusionPlanner:
             best = int(pool[np.argmax(exposure[pool])])
         return best, {"raw_valid_proposals": int((invalid == 0).sum()), "raw_invalid_segments": invalid.tolist()}
 
-    @staticmethod
-    def deploy(maps: PlanningMaps, raw: np.ndarray):
-        """Projection and A* repair of a raw route with plain A*'s cost: (route or None, report, reason)."""
-        return RouteRepairer(maps, AStarPlanner().cost_map(maps, None)).repair(raw)
+    def deploy(self, maps: PlanningMaps, raw: np.ndarray):
+        """Projection and A* repair of a raw route with plain A*'s cost and the planner's keep-off
+        margin: (route or None, report, reason)."""
+        return deploy_route(maps, raw, self.margin)
 
     def plan(self, maps: PlanningMaps, start, goal, concentration: np.ndarray | None = None,
              auxiliary: np.ndarray | None = None, samples: int | None = None, seed: int | None = None) -> PlanResult:
@@ -194,6 +203,7 @@ class DiffusionPlanner:
         route, report, reason = self.deploy(maps, raw)
         info.update(projected_waypoints=report.projected, repaired_segments=report.invalid_continuous,
                     repaired_segments_grid_los=report.invalid_grid_los, segments=report.segments,
+                    margin_repaired_segments=report.margin_repaired,
                     repair_ms=(time.perf_counter() - t0) * 1e3)
         if route is None:
             return PlanResult(self.name, False, reason, raw, evaluator(raw), ms, info)

@@ -2,8 +2,9 @@
 best-of-10 batched and ten sequential single-proposal loops, for every released model and every
 sampling backend: the fused numba loop (v1 / v3 only), and ``sample_loop`` with the step in torch
 eager, ONNX Runtime and ``torch.compile``; DDPM-64 and DDIM with 16 and 8 steps, with the paper's
-guidance; and the planner as deployed (its default guidance, ``segments_refined``) with DDPM-64 and
-DDIM-8. Raw segment validity of one guided proposal on requests from held-out layouts goes beside
+guidance; and the planner as deployed (its default guidance, ``segments_refined``) with DDPM-64,
+DDIM-8 and the ancestral DDPM sampler on 16 and 10 strided steps (DDIM with eta 1). Raw segment
+validity of one guided proposal on requests from held-out layouts goes beside
 each sampler, so speed is never read without quality. Targets (issue: latency a constraint, quality
 first): one proposal <= 41.7 ms, best-of-10 batched <= 40.8 ms (paper: 41.7 ms and 407.7 ms
 sequential, v1). The hand-written fused kernels stay only where they are >= 2x faster than the
@@ -34,7 +35,9 @@ SAMPLERS = {"v1": [(None, "fused"), (None, "torch"), (None, "onnx"), (None, "com
             "v3": [(None, "fused"), (None, "torch"), (None, "onnx"), (None, "compile"), (16, "fused"), (8, "fused")],
             "v4": [(None, "torch"), (None, "onnx"), (None, "compile"), (16, "torch"), (16, "onnx"), (8, "torch"),
                    (8, "onnx")]}
-DEPLOYED = [(None, "compile"), (None, "onnx"), (8, "onnx")]  # with the planner's default guidance
+# with the planner's default guidance: (steps, eta, backend)
+DEPLOYED = [(None, 0.0, "compile"), (None, 0.0, "onnx"), (8, 0.0, "onnx"), (16, 1.0, "onnx"), (10, 1.0, "onnx"),
+            (10, 1.0, "compile")]
 LIBRARY = ("torch", "onnx", "compile")
 
 
@@ -52,10 +55,10 @@ def main() -> None:
     guidances = {"paper": Guidance(), "deployed": deployed}
     rows = []
     for model, samplers in SAMPLERS.items():
-        runs = [(s, b, "paper") for s, b in samplers] + [(s, b, "deployed") for s, b in DEPLOYED]
-        for steps, backend, guidance in runs:
+        runs = [(s, 0.0, b, "paper") for s, b in samplers] + [(s, e, b, "deployed") for s, e, b in DEPLOYED]
+        for steps, eta, backend, guidance in runs:
             planner = DiffusionPlanner(model=model, samples=10, guidance=guidances[guidance], ddim_steps=steps,
-                                       threads=1, backend=backend)
+                                       eta=eta, threads=1, backend=backend)
             for n in (1, 10):  # compile specialises on the batch size: warm both
                 planner.propose(maps, a, b, samples=n, seed=0)
             one = [timed(planner, maps, a, b, 1, s) for s in range(REPEATS)]
@@ -65,7 +68,7 @@ def main() -> None:
             for q in requests:
                 raw, _ = planner.propose(q.maps, q.start, q.goal, q.concentration, samples=1, seed=q.index)
                 valid.append(path_segment_validity(q.maps.inflated, q.maps.grid.resolution, raw[0]).mean())
-            rows.append({"model": model, "sampler": "DDPM-64" if steps is None else f"DDIM-{steps}", "backend": backend,
+            rows.append({"model": model, "sampler": planner.sampler, "backend": backend,
                          "guidance": guidance,
                          "one_proposal_ms": float(np.median(one)), "best_of_10_batched_ms": float(np.median(batched)),
                          "best_of_10_sequential_ms": float(np.median(seq)),

@@ -114,7 +114,9 @@ def test_diffusion_heldout_suite_on_a_tiny_split(tmp_path):
     assert float(line["raw segment-valid rate"]) < 1.0
     for key in [("one proposal", "v3", g) for g in ("unguided", "paper", "segments", "segments_tight",
                                                      "segments_refined")] + [
-            ("one proposal, map withheld", "v3", "unguided"), ("best of 3", "v3", "segments_refined")]:
+            ("one proposal, map withheld", "v3", "unguided"), ("best of 3", "v3", "segments_refined"),
+            ("one proposal, DDIM-8", "v3", "segments_refined"), ("best of 3, DDPM-16", "v3", "segments_refined"),
+            ("one proposal, DDPM-10", "v3", "segments_refined")]:
         assert rows[key]["deployed valid"] == "6/6", key  # repair always gives a valid route
     assert rows["best of 3", "v3", "segments_refined"]["any of N valid"].endswith("/6")
     cases = (out / "per_case.csv").read_text()

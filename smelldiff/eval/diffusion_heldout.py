@@ -121,7 +121,7 @@ class DiffusionHeldOutSuite:
     best_of: int
     best_of_guidance: str
     map_ablation: bool
-    ddim_steps: list  # extra rows: DDIM with these step counts (best_of_guidance)
+    samplers: list  # extra rows with best_of_guidance: DiffusionPlanner sampling fields, e.g. {ddim_steps: 16, eta: 1}
     requests: int
     seed: int
 
@@ -168,14 +168,16 @@ class DiffusionHeldOutSuite:
                         (raw,), _ = diff.propose(q.withheld(), q.start, q.goal, None)
                         stats.append(raw_route_stats(q.maps, raw, q.expert))
                     record("one proposal, map withheld", model, name, 1, stats)
-            for steps in [None, *self.ddim_steps]:
-                sampler = "" if steps is None else f", DDIM-{steps}"
-                if steps is not None:
-                    stats, ms = one_proposal(DiffusionPlanner(model=model, samples=1, seed=self.seed, ddim_steps=steps,
-                                                              guidance=self.guidance[self.best_of_guidance]))
+            for fields in [{}, *self.samplers]:
+                sampling = dict(fields)
+                diff = DiffusionPlanner(model=model, samples=self.best_of, seed=self.seed,
+                                        guidance=self.guidance[self.best_of_guidance], **sampling)
+                sampler = f", {diff.sampler}" if sampling else ""
+                if sampling:
+                    stats, ms = one_proposal(DiffusionPlanner(model=model, samples=1, seed=self.seed,
+                                                              guidance=self.guidance[self.best_of_guidance],
+                                                              **sampling))
                     record(f"one proposal{sampler}", model, self.best_of_guidance, 1, stats, ms=ms)
-                diff = DiffusionPlanner(model=model, samples=self.best_of, seed=self.seed, ddim_steps=steps,
-                                        guidance=self.guidance[self.best_of_guidance])
                 stats, any_valid, ms = [], [], []
                 for q in requests:
                     proposals, t = diff.propose(q.maps, q.start, q.goal, q.concentration)

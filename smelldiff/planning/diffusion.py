@@ -58,8 +58,10 @@ def deploy_route(maps: PlanningMaps, raw: np.ndarray, margin: float = 0.0):
 class DiffusionPlanner:
     """Parameters: ``model`` (released checkpoint name under checkpoints/ or a folder), ``samples`` N,
     ``guidance`` (a :class:`~smelldiff.diffusion.guidance.Guidance`, ``conf/guidance/``; a number is
-    the paper's guidance at that scale, 0 = off), ``ddim_steps`` (None = DDPM over all steps),
-    ``eta`` (DDIM noise), ``selection`` rule, ``seed``, ``repair`` (projection + A* repair),
+    the paper's guidance at that scale, 0 = off), ``ddim_steps`` (None = DDPM over all steps, else
+    that many evenly spaced steps), ``eta`` (DDIM noise: 0 deterministic DDIM; 1 is the ancestral DDPM
+    sampler on the strided steps, Song et al. 2021, and is run with DDPM's posterior coefficients;
+    :attr:`sampler` names the result), ``selection`` rule, ``seed``, ``repair`` (projection + A* repair),
     ``margin`` (m of keep-off room beyond the robot radius that the deployed route keeps where the
     map allows, :class:`~smelldiff.planning.repair.RouteRepairer`; 0 = the paper's repair), ``snap``,
     ``backend``: ``fused`` (the whole loop in one numba function, one BLAS thread; v1 and v3 with
@@ -124,8 +126,16 @@ class DiffusionPlanner:
     def _steps(self) -> list[int]:
         return timesteps(self.schedule.n_steps, self.ddim_steps)
 
+    @property
+    def sampler(self) -> str:
+        """``DDPM-64``, ``DDPM-16`` (strided ancestral: DDIM with eta 1), ``DDIM-8`` or ``DDIM-8 eta 0.5``."""
+        n = len(self._steps())
+        if self.ddim_steps is None or self.eta == 1.0:
+            return f"DDPM-{n}"
+        return f"DDIM-{n}" + (f" eta {self.eta:g}" if self.eta else "")
+
     def _coefficients(self):
-        if self.ddim_steps is None:
+        if self.ddim_steps is None or self.eta == 1.0:
             return ddpm_coefficients
         return lambda s, t, tp: ddim_coefficients(s, t, tp, eta=self.eta)
 
@@ -195,7 +205,8 @@ class DiffusionPlanner:
         info = {"raw_path": raw.round(6).tolist(), "selected": best, "samples": len(proposals),
                 "raw_valid": bool(sel["raw_invalid_segments"][best] == 0), **sel,
                 "start_snapped": s_snap, "goal_snapped": g_snap, "model": self.meta["architecture"],
-                "guidance": self.guidance.scale, "ddim_steps": self.ddim_steps}
+                "guidance": self.guidance.scale, "ddim_steps": self.ddim_steps,
+                "sampler": self.sampler}
         if not self.repair:
             return PlanResult(self.name, info["raw_valid"], "ok" if info["raw_valid"] else "raw route invalid",
                               raw, evaluator(raw), ms, info)

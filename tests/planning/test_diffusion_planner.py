@@ -100,3 +100,21 @@ def test_a_folder_in_the_working_directory_does_not_shadow_a_release(tmp_path, m
     (tmp_path / "v3").mkdir()
     assert checkpoint_dir("v3") == RELEASES / "v3" and (checkpoint_dir("v3") / "metadata.json").exists()
     assert checkpoint_dir("./v3").resolve() == (tmp_path / "v3").resolve()
+
+
+def test_eta_one_is_the_strided_ddpm_sampler(releases):
+    from smelldiff.diffusion.sampling import ddim_coefficients, ddpm_coefficients
+
+    maps = PlanningMaps(load_room("planning_map"))
+    model = str(releases / "v4")
+    full = DiffusionPlanner(model=model, samples=2, seed=1)
+    same = DiffusionPlanner(model=model, samples=2, seed=1, ddim_steps=64, eta=1.0)
+    np.testing.assert_array_equal(full.propose(maps, [1.0, 1.0], [9.0, 5.0])[0],
+                                  same.propose(maps, [1.0, 1.0], [9.0, 5.0])[0])
+    names = [DiffusionPlanner(model=model, ddim_steps=k, eta=e).sampler
+             for k, e in ((None, 0.0), (16, 1.0), (8, 0.0), (8, 0.5))]
+    assert names == ["DDPM-64", "DDPM-16", "DDIM-8", "DDIM-8 eta 0.5"]
+    schedule = DDPMSchedule()
+    for t, t_prev in ((63, 59), (20, 16), (4, 0), (3, -1)):  # DDIM at eta 1 is DDPM's strided posterior
+        np.testing.assert_allclose(ddim_coefficients(schedule, t, t_prev, eta=1.0),
+                                   ddpm_coefficients(schedule, t, t_prev), rtol=1e-9, atol=1e-12)

@@ -13,6 +13,10 @@ models: [v1, v3, v3_large, v4]
 best_of: 10
 best_of_guidance: segments_refined
 map_ablation: true
-ddim_steps: [8, 16]        # extra rows: DDIM samplers with best_of_guidance (latency lever)
+samplers:                  # extra rows with best_of_guidance (the latency lever): fewer steps
+  - {ddim_steps: 8}          # DDIM-8, deterministic
+  - {ddim_steps: 16}         # DDIM-16
+  - {ddim_steps: 16, eta: 1.0}   # DDPM-16: the ancestral sampler on 16 strided steps
+  - {ddim_steps: 10, eta: 1.0}   # DDPM-10
 requests: 100
 seed: ${seed}

@@ -1,6 +1,8 @@
 # Paper Table "Controlled planner comparison" (12 pairs, seed 0, planning_map; the paper's diffusion rows are v1).
+# The diffusion rows are the planner as deployed (conf/planner/diffusion.yaml) with each model;
+# the paper's guidance: guidance@suite.diffusion.guidance=paper.
 defaults:
-  - /guidance@guidance: segments_refined   # ours (chosen on the development split); paper: the paper's
+  - /planner@diffusion: diffusion
   - /planner@astar: astar
   - /planner@gas_astar: gas_astar
   - _self_

@@ -34,7 +34,8 @@ TARGET_ONE_MS, TARGET_BATCHED_MS = 41.7, 40.8
 SAMPLERS = {"v1": [(None, "fused"), (None, "torch"), (None, "onnx"), (None, "compile"), (16, "fused"), (8, "fused")],
             "v3": [(None, "fused"), (None, "torch"), (None, "onnx"), (None, "compile"), (16, "fused"), (8, "fused")],
             "v4": [(None, "torch"), (None, "onnx"), (None, "compile"), (16, "torch"), (16, "onnx"), (8, "torch"),
-                   (8, "onnx")]}
+                   (8, "onnx")],
+            "v4_c128": [(None, "torch"), (None, "onnx"), (None, "compile"), (16, "onnx"), (8, "onnx")]}
 # with the planner's default guidance: (steps, eta, backend)
 DEPLOYED = [(None, 0.0, "compile"), (None, 0.0, "onnx"), (8, 0.0, "onnx"), (16, 1.0, "onnx"), (10, 1.0, "onnx"),
             (10, 1.0, "compile")]

@@ -29,7 +29,7 @@ def _plan(args: argparse.Namespace) -> int:
     overrides = {}
     if args.planner == "diffusion":
         overrides = {k: v for k, v in {"model": args.model, "samples": args.samples, "guidance.scale": args.guidance,
-                                       "ddim_steps": args.ddim_steps, "seed": args.seed,
+                                       "ddim_steps": args.ddim_steps, "eta": args.eta, "seed": args.seed,
                                        "backend": args.backend}.items() if v is not None}
     result = plan_request(args.world, args.start, args.goal, args.planner, args.field, overrides,
                           args.guidance_config if args.planner == "diffusion" else None)
@@ -113,15 +113,19 @@ def build_parser() -> argparse.ArgumentParser:
     plan.add_argument("--start", nargs=2, type=float, required=True, metavar=("X", "Y"), help="m")
     plan.add_argument("--goal", nargs=2, type=float, required=True, metavar=("X", "Y"), help="m")
     plan.add_argument("--planner", default="astar", help="planner config in conf/planner (astar, gas_astar, diffusion)")
-    plan.add_argument("--model", default=None, help="diffusion: released checkpoint (v1, v3 or a folder)")
+    plan.add_argument("--model", default=None,
+                      help="diffusion: released checkpoint (v1, v3, v4, v4_c128, ...) or a folder")
     plan.add_argument("--samples", type=int, default=None, help="diffusion: proposals N (best-of-N)")
     plan.add_argument("--guidance", type=float, default=None, help="diffusion: clearance guidance scale")
     plan.add_argument("--guidance-config", default=None,
                       help="diffusion: a conf/guidance option (segments_refined, segments_tight, paper, none, ...)")
-    plan.add_argument("--ddim-steps", type=int, default=None, help="diffusion: DDIM steps (default DDPM)")
+    plan.add_argument("--ddim-steps", type=int, default=None,
+                      help="diffusion: evenly spaced sampling steps (default: the planner config's)")
+    plan.add_argument("--eta", type=float, default=None,
+                      help="diffusion: DDIM noise on those steps, 0 deterministic, 1 ancestral DDPM")
     plan.add_argument("--seed", type=int, default=None, help="diffusion: sampling seed")
-    plan.add_argument("--backend", choices=("fused", "torch"), default=None,
-                      help="diffusion: fused numba loop (default) or the torch reference loop")
+    plan.add_argument("--backend", choices=("auto", "fused", "torch", "onnx", "compile"), default=None,
+                      help="diffusion: sampling backend (default auto: fused numba where it applies, else torch)")
     plan.add_argument("--field", default=None, help="saved concentration field (.npz); default zero")
     plan.add_argument("--json", action="store_true", help="print the result as JSON")
     plan.set_defaults(func=_plan)

@@ -9,7 +9,7 @@ defaults:
   - /guidance@guidance.segments_refined: segments_refined
   - _self_
 _target_: smelldiff.eval.diffusion_heldout.DiffusionHeldOutSuite
-models: [v1, v3, v3_large, v4]
+models: [v1, v3, v3_large, v4, v4_c128]
 best_of: 10
 best_of_guidance: segments_refined
 map_ablation: true

@@ -7,7 +7,7 @@ defaults:
   - _self_
 _target_: smelldiff.eval.diffusion_planning.GuidanceAblationSuite
 scenes: {scattered: 11, cluttered: 12}   # procedural layout kind: layout seed (fixed endpoints per scene)
-models: [v1, v3, v3_large, v4]
+models: [v1, v3, v3_large, v4, v4_c128]
 seeds: 10
 seed: ${seed}             # paired draws seed * 1000 + k, k < seeds
 min_distance: 6.0

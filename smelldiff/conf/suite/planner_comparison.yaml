@@ -14,7 +14,7 @@ pair_seed: 0
 source: [2.0, 5.0, 0.5]     # the common gas source (m); uniform wind below (2-D mean-field plume)
 wind: [0.5, -0.1]           # m/s
 diffusivity: 0.1            # m^2/s, room-scale turbulent mixing for the common field
-models: [v1, v4]
+models: [v1, v4, v4_c128]
 samples: 10
 astar: {name: "A*"}
 gas_astar: {name: "gas A*"}

@@ -57,12 +57,17 @@ suite:
   - v3
   - v3_large
   - v4
+  - v4_c128
   best_of: 10
   best_of_guidance: segments_refined
   map_ablation: true
-  ddim_steps:
-  - 8
-  - 16
+  samplers:
+  - ddim_steps: 8
+  - ddim_steps: 16
+  - ddim_steps: 16
+    eta: 1.0
+  - ddim_steps: 10
+    eta: 1.0
   requests: 100
   seed: 0
 seed: 0

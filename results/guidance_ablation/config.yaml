@@ -25,6 +25,7 @@ suite:
   - v3
   - v3_large
   - v4
+  - v4_c128
   seeds: 10
   seed: 0
   min_distance: 6.0

@@ -3,13 +3,18 @@ paths:
   output_dir: outputs
   results_dir: results
 suite:
-  guidance:
-    _target_: smelldiff.diffusion.guidance.Guidance
-    scale: 0.5
-    activation: 0.38
-    segment_points: 2
-    last_steps: 16
-    final_iterations: 32
+  diffusion:
+    guidance:
+      _target_: smelldiff.diffusion.guidance.Guidance
+      scale: 0.5
+      activation: 0.38
+      segment_points: 2
+      last_steps: 16
+      final_iterations: 32
+    _target_: smelldiff.planning.diffusion.DiffusionPlanner
+    model: v4_c128
+    ddim_steps: 16
+    eta: 1.0
   astar:
     _target_: smelldiff.planning.astar.AStarPlanner
     name: A*
@@ -33,6 +38,7 @@ suite:
   models:
   - v1
   - v4
+  - v4_c128
   samples: 10
   seed: 0
 seed: 0

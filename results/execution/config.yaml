@@ -19,7 +19,9 @@ suite:
         last_steps: 16
         final_iterations: 32
       _target_: smelldiff.planning.diffusion.DiffusionPlanner
-      model: v4
+      model: v4_c128
+      ddim_steps: 16
+      eta: 1.0
       snap: true
   filament:
     _target_: smelldiff.dispersion.filaments.FilamentConfig

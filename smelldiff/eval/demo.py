@@ -118,7 +118,7 @@ def _query_and_route(out_dir: Path, room, domain) -> list[str]:
     planners = {label: hydra.utils.instantiate(planner_config(name, {"snap": True}))  # conf/planner/
                 for label, name in (("A*", "astar"), ("gas A*", "gas_astar"))}
     diffusion = hydra.utils.instantiate(planner_config("diffusion", {"snap": True}))  # the default planner
-    planners[f"diffusion ({diffusion.meta['architecture']}, best of {diffusion.samples})"] = diffusion
+    planners[f"diffusion ({diffusion.model}, {diffusion.sampler}, best of {diffusion.samples})"] = diffusion
     for p in planners.values():
         p.warm_up()
     results = {name: p.plan(maps, start, goal, c) for name, p in planners.items()}

@@ -1,6 +1,7 @@
 """Deployed post-processing of a diffusion route: project waypoints out of inflated obstacles, then
 replace every invalid segment by an A* subpath (paper: "every intersecting segment is replaced by
-an A* subpath").
+an A* subpath"). A run of consecutive replaced segments is shortened as one stretch, so a raw
+waypoint between two of them does not leave a detour through its cell centre.
 
 With a keep-off ``margin`` (ours), the deployed route also keeps that much room beyond the robot
 radius where the map allows it: interior waypoints within the margin are nudged out of it when a

@@ -37,8 +37,8 @@ SAMPLERS = {"v1": [(None, "fused"), (None, "torch"), (None, "onnx"), (None, "com
                    (8, "onnx")],
             "v4_c128": [(None, "torch"), (None, "onnx"), (None, "compile"), (16, "onnx"), (8, "onnx")]}
 # with the planner's default guidance: (steps, eta, backend)
-DEPLOYED = [(None, 0.0, "compile"), (None, 0.0, "onnx"), (8, 0.0, "onnx"), (16, 1.0, "onnx"), (10, 1.0, "onnx"),
-            (10, 1.0, "compile")]
+DEPLOYED = [(None, 0.0, "compile"), (None, 0.0, "onnx"), (8, 0.0, "onnx"), (16, 1.0, "torch"), (16, 1.0, "onnx"),
+            (10, 1.0, "onnx"), (10, 1.0, "compile")]
 LIBRARY = ("torch", "onnx", "compile")
 
 

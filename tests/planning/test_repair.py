@@ -51,7 +51,7 @@ def test_margin_keeps_a_route_that_hugs_the_inflation_off_the_wall():
     crate = ((3.0, 1.6), (5.0, 2.4))
     raw_pts, kept_pts = along(raw), along(kept)
     beside = (raw_pts[:, 0] >= 3.0) & (raw_pts[:, 0] <= 5.0)
-    assert distance_to_box(raw_pts[beside], *crate).max() < 0.34  # 0.09 m between the base and the crate
+    assert distance_to_box(raw_pts[beside], *crate).max() < 0.34  # about 0.08 m between the base and the crate
     beside = (kept_pts[:, 0] >= 3.0) & (kept_pts[:, 0] <= 5.0)
     assert distance_to_box(kept_pts[beside], *crate).min() > 0.39  # at least the margin along the face
     # the margin is read on cells: at the crate's corners the route may keep the raw route's room only

@@ -151,7 +151,7 @@ class DiffusionHeldOutSuite:
         def one_proposal(diff: DiffusionPlanner) -> tuple[list[dict], list[float]]:
             stats, ms = [], []
             for q in requests:
-                (raw,), t = diff.propose(q.maps, q.start, q.goal, q.concentration)
+                (raw,), t = diff.propose(q.maps, q.start, q.goal, q.concentration, samples=1)
                 stats.append(raw_route_stats(q.maps, raw, q.expert))
                 ms.append(t)
             return stats, ms
@@ -174,9 +174,7 @@ class DiffusionHeldOutSuite:
                                         guidance=self.guidance[self.best_of_guidance], **sampling)
                 sampler = f", {diff.sampler}" if sampling else ""
                 if sampling:
-                    stats, ms = one_proposal(DiffusionPlanner(model=model, samples=1, seed=self.seed,
-                                                              guidance=self.guidance[self.best_of_guidance],
-                                                              **sampling))
+                    stats, ms = one_proposal(diff)  # the first draw of the same seed, as a planner of one sample
                     record(f"one proposal{sampler}", model, self.best_of_guidance, 1, stats, ms=ms)
                 stats, any_valid, ms = [], [], []
                 for q in requests:

@@ -17,7 +17,8 @@ checker) and projected waypoints.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, replace
+from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -61,9 +62,10 @@ def common_field(maps: PlanningMaps, source, wind, diffusivity: float) -> np.nda
 @dataclass
 class PlannerComparisonSuite:
     """Rows: the straight line (raw, the trivial baseline), A*, gas A*, and per model in ``models``
-    one guided proposal (the first draw) and best-of-N, deployed. ``diffusion`` is the planner as
-    deployed (``conf/planner/diffusion.yaml``: guidance, sampler, margin); each model row is it with
-    that model, ``samples`` and the suite's seed. Timings go to ``timings.csv``."""
+    one guided proposal (the first draw) and best-of-N, deployed. ``diffusion`` builds the planner as
+    deployed (``conf/planner/diffusion.yaml``, composed as a partial: guidance, sampler, margin);
+    each model row is it with that model, ``samples`` and the suite's seed. Timings go to
+    ``timings.csv``."""
 
     world: str
     pairs: int
@@ -74,7 +76,7 @@ class PlannerComparisonSuite:
     diffusivity: float
     models: list
     samples: int
-    diffusion: DiffusionPlanner  # composed from conf/planner/diffusion.yaml by the suite config
+    diffusion: Callable[..., DiffusionPlanner]  # conf/planner/diffusion.yaml, partial (no release loaded twice)
     astar: AStarPlanner  # ... and conf/planner/astar.yaml
     gas_astar: AStarPlanner  # ... and conf/planner/gas_astar.yaml
     seed: int
@@ -87,8 +89,7 @@ class PlannerComparisonSuite:
         c = np.clip(ppm / ppm.max(), 0, 1)
         evaluator = PathEvaluator(maps, c)
         astar, gas = self.astar, self.gas_astar
-        diffs = {m: replace(self.diffusion, model=m, samples=self.samples, seed=self.seed, threads=1)
-                 for m in self.models}
+        diffs = {m: self.diffusion(model=m, samples=self.samples, seed=self.seed, threads=1) for m in self.models}
         AStarPlanner.warm_up()
         for diff in diffs.values():
             diff.warm_up()
@@ -136,11 +137,12 @@ class PlannerComparisonSuite:
             rows.append(row)
         cols = ["planner", "success", "exposure", "clearance (m)", "length (m)", "runtime (ms)", "raw segment-valid",
                 "raw length (m)", "best-10 sequential (ms)"]
-        g = self.diffusion.guidance
+        deployed = next(iter(diffs.values()))  # every model row shares its settings
+        g = deployed.guidance
         write_table(out_dir, rows, cols, f"Controlled planner comparison on {room.name} (mean ± s.d. over successes; "
-                    f"diffusion {self.diffusion.sampler}, guidance scale {g.scale:g}"
+                    f"diffusion {deployed.sampler}, guidance scale {g.scale:g}"
                     f"{', segment-aware' if g.segment_points else ''}, deployed routes with a "
-                    f"{self.diffusion.margin:g} m margin; the straight line raw; 1 torch thread).", "tab:planner")
+                    f"{deployed.margin:g} m margin; the straight line raw; 1 torch thread).", "tab:planner")
         write_csv(out_dir / "per_case.csv", [{k: v for k, v in r.items() if not k.endswith("_ms")} for r in cases])
         write_csv(out_dir / "timings.csv", [{"pair": r["pair"], "planner": r["planner"], "runtime_ms": r["runtime_ms"],
                                              "sequential_ms": r.get("sequential_ms")} for r in cases])

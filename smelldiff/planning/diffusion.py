@@ -127,15 +127,20 @@ class DiffusionPlanner:
         return timesteps(self.schedule.n_steps, self.ddim_steps)
 
     @property
+    def ancestral(self) -> bool:
+        """Whether sampling is DDPM's ancestral step (all steps, or strided with eta 1)."""
+        return self.ddim_steps is None or self.eta == 1.0
+
+    @property
     def sampler(self) -> str:
         """``DDPM-64``, ``DDPM-16`` (strided ancestral: DDIM with eta 1), ``DDIM-8`` or ``DDIM-8 eta 0.5``."""
         n = len(self._steps())
-        if self.ddim_steps is None or self.eta == 1.0:
+        if self.ancestral:
             return f"DDPM-{n}"
         return f"DDIM-{n}" + (f" eta {self.eta:g}" if self.eta else "")
 
     def _coefficients(self):
-        if self.ddim_steps is None or self.eta == 1.0:
+        if self.ancestral:
             return ddpm_coefficients
         return lambda s, t, tp: ddim_coefficients(s, t, tp, eta=self.eta)
 

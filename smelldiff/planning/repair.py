@@ -14,6 +14,7 @@ projection and repairs, so its numbers do not depend on the margin."""
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
 
@@ -22,7 +23,7 @@ from scipy import ndimage
 
 from smelldiff.planning.astar import astar_grid
 from smelldiff.planning.shortcut import shortcut_keeping_clearance, shortcut_path
-from smelldiff.world.occupancy import PlanningMaps, inflate
+from smelldiff.world.occupancy import PlanningMaps
 from smelldiff.world.segments import grid_line_of_sight, path_segment_validity
 
 
@@ -48,11 +49,12 @@ class RouteRepairer:
         self.h_scale = float(cost[self.free].min())
         _, self.nearest = ndimage.distance_transform_edt(maps.inflated, return_indices=True)
         r = maps.grid.resolution
-        extra = int(math.ceil(margin / r - 1e-9))
-        self.keep_off = inflate(maps.occupancy, maps.inflation + extra) if extra else maps.inflated
-        self.nudge = (margin + r) if extra else 0.0
-        self.floor = (maps.inflation + extra) * r + 1e-6  # m: the clearance of a cell outside keep_off
-        if extra:
+        self.margin_cells = int(math.ceil(margin / r - 1e-9))
+        if self.margin_cells:
+            reach = maps.inflation + self.margin_cells  # cells, as PlanningMaps inflates by the robot radius
+            self.keep_off = maps.clearance <= (reach + 1e-9) * r  # the occupancy inflated by reach cells
+            self.floor = reach * r + 1e-6  # m: the clearance of every cell outside keep_off
+            self.nudge = margin + r
             self.off_distance, self.off_nearest = ndimage.distance_transform_edt(
                 self.keep_off, sampling=r, return_indices=True)
 
@@ -70,7 +72,7 @@ class RouteRepairer:
         """Interior waypoints inside the margin moved to the nearest cell outside it, where that
         cell is within the margin plus one cell (the endpoints stay)."""
         out = path.copy()
-        if not self.nudge or len(path) < 3:
+        if not self.margin_cells or len(path) < 3:
             return out
         grid = self.maps.grid
         cells = grid.cell_of(path[1:-1])
@@ -85,7 +87,7 @@ class RouteRepairer:
         """A repaired stretch (K, 2) m shortened: on the inflated map, keeping its clearance up to
         the margin when there is one."""
         r = self.maps.grid.resolution
-        if self.nudge:
+        if self.margin_cells:
             return shortcut_keeping_clearance(self.maps.inflated, r, path, self.maps.clearance, self.floor)
         return shortcut_path(self.maps.inflated, r, path)
 
@@ -97,28 +99,28 @@ class RouteRepairer:
         los = np.array([grid_line_of_sight(self.maps.inflated, r, a, b)
                         for a, b in zip(projected[:-1], projected[1:], strict=True)])
         report = RepairReport(n_proj, int((~los).sum()), int((~valid).sum()), len(projected) - 1)
-        if self.nudge:
+        if self.margin_cells:
             projected = self.keep_off_margin(projected)
             roomy = path_segment_validity(self.keep_off, r, projected)
             report.margin_repaired = int((path_segment_validity(self.maps.inflated, r, projected) & ~roomy).sum())
             valid = roomy
         pieces = [projected[:1]]
         grid = self.maps.grid
-        run: list[np.ndarray] = []  # the A* subpaths of a run of consecutive repaired segments
-        for k, ok in enumerate(valid):
-            a, b = projected[k], projected[k + 1]
-            if not ok:
+        segments = np.arange(len(valid))
+        for ok, run in itertools.groupby(segments, key=lambda k: bool(valid[k])):
+            run = list(run)
+            if ok:
+                pieces.append(projected[run[0] + 1:run[-1] + 2])
+                continue
+            # a run of repaired segments: A* subpaths through its raw waypoints, shortened as one stretch
+            stretch = [projected[run[0]][None]]
+            for k in run:
+                a, b = projected[k], projected[k + 1]
                 cells, _, _ = astar_grid(self.free, self.cost, grid.cell_of(a), grid.cell_of(b), r, self.h_scale)
                 if len(cells) == 0:
                     return None, report, f"segment {k} cannot be repaired: waypoint {b.tolist()} is unreachable"
-                run.append(np.vstack([a[None], grid.centre_of(cells), b[None]]) if not run else
-                           np.vstack([grid.centre_of(cells), b[None]]))
-            if run and (ok or k == len(valid) - 1):
-                # one shortcut over the whole run, so the raw waypoints inside it may be skipped too
-                pieces.append(self.shortcut(np.vstack(run))[1:])
-                run = []
-            if ok:
-                pieces.append(b[None])
+                stretch += [grid.centre_of(cells), b[None]]
+            pieces.append(self.shortcut(np.vstack(stretch))[1:])
         route = np.vstack(pieces)
         keep = np.r_[True, np.any(np.diff(route, axis=0) != 0, axis=1)]
         return route[keep], report, "ok"

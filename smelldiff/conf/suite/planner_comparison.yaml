@@ -16,6 +16,7 @@ wind: [0.5, -0.1]           # m/s
 diffusivity: 0.1            # m^2/s, room-scale turbulent mixing for the common field
 models: [v1, v4, v4_c128]
 samples: 10
+diffusion: {_partial_: true}   # built once per model
 astar: {name: "A*"}
 gas_astar: {name: "gas A*"}
 seed: ${seed}

@@ -1,14 +1,15 @@
 """Diffusion planner speed, one CPU thread, after an untimed warm-up, all in one run: one proposal,
 best-of-10 batched and ten sequential single-proposal loops, for every released model and every
 sampling backend: the fused numba loop (v1 / v3 only), and ``sample_loop`` with the step in torch
-eager, ONNX Runtime and ``torch.compile``; DDPM-64 and DDIM with 16 and 8 steps, with the paper's
-guidance; and the planner as deployed (its default guidance, ``segments_refined``) with DDPM-64,
-DDIM-8 and the ancestral DDPM sampler on 16 and 10 strided steps (DDIM with eta 1). Raw segment
-validity of one guided proposal on requests from held-out layouts goes beside
-each sampler, so speed is never read without quality. Targets (issue: latency a constraint, quality
-first): one proposal <= 41.7 ms, best-of-10 batched <= 40.8 ms (paper: 41.7 ms and 407.7 ms
-sequential, v1). The hand-written fused kernels stay only where they are >= 2x faster than the
-best library backend and that backend misses the target; the summary states it per model."""
+eager, ONNX Runtime, ``torch.compile`` and OpenVINO (float32 and bfloat16); DDPM-64 and DDIM with
+16 and 8 steps, with the paper's guidance; and the planner as deployed (its default guidance,
+``segments_refined``) with DDPM-64, DDIM-8 and the ancestral DDPM sampler on 16 and 10 strided
+steps (DDIM with eta 1). Raw segment validity of one guided proposal on requests from held-out
+layouts goes beside each sampler, so speed is never read without quality. Targets (issue: latency
+a constraint, quality first): one proposal <= 41.7 ms, best-of-10 batched <= 40.8 ms (paper: 41.7
+ms and 407.7 ms sequential, v1). The hand-written fused kernels stay only where they are >= 2x
+faster than the best library backend and that backend misses the target; the summary states it
+per model, and whether the planner as deployed meets the targets."""
 
 from __future__ import annotations
 
@@ -31,15 +32,15 @@ from smelldiff.world.segments import path_segment_validity
 REPEATS = 20
 VALIDITY_REQUESTS = 50
 TARGET_ONE_MS, TARGET_BATCHED_MS = 41.7, 40.8
-SAMPLERS = {"v1": [(None, "fused"), (None, "torch"), (None, "onnx"), (None, "compile"), (16, "fused"), (8, "fused")],
-            "v3": [(None, "fused"), (None, "torch"), (None, "onnx"), (None, "compile"), (16, "fused"), (8, "fused")],
+LIBRARY = ("torch", "onnx", "compile", "openvino", "openvino_bf16")
+SAMPLERS = {"v1": [(None, "fused"), *((None, b) for b in LIBRARY), (16, "fused"), (8, "fused")],
+            "v3": [(None, "fused"), *((None, b) for b in LIBRARY), (16, "fused"), (8, "fused")],
             "v4": [(None, "torch"), (None, "onnx"), (None, "compile"), (16, "torch"), (16, "onnx"), (8, "torch"),
                    (8, "onnx")],
             "v4_c128": [(None, "torch"), (None, "onnx"), (None, "compile"), (16, "onnx"), (8, "onnx")]}
 # with the planner's default guidance: (steps, eta, backend)
 DEPLOYED = [(None, 0.0, "compile"), (None, 0.0, "onnx"), (8, 0.0, "onnx"), (16, 1.0, "torch"), (16, 1.0, "onnx"),
-            (10, 1.0, "onnx"), (10, 1.0, "compile")]
-LIBRARY = ("torch", "onnx", "compile")
+            (16, 1.0, "openvino"), (16, 1.0, "openvino_bf16"), (10, 1.0, "onnx"), (10, 1.0, "compile")]
 
 
 def timed(planner, maps, a, b, samples, seed):
@@ -52,7 +53,8 @@ def main() -> None:
     a, b = np.array([1.0, 1.0]), np.array([9.0, 5.0])
     loader = ProceduralDataModule(dataset_spec("procedural_paper"), map_size=(60, 100), augment=False)
     requests = held_out_requests(loader, VALIDITY_REQUESTS, 0)
-    deployed = instantiate(planner_config("diffusion")["guidance"])  # conf/planner/diffusion.yaml's
+    config = planner_config("diffusion")  # conf/planner/diffusion.yaml
+    deployed = instantiate(config["guidance"])
     guidances = {"paper": Guidance(), "deployed": deployed}
     rows = []
     for model, samplers in SAMPLERS.items():
@@ -98,6 +100,13 @@ def main() -> None:
             line += (f"; fused {fused['best_of_10_batched_ms']:.1f} ms batched, {ratio:.1f}x faster: "
                      f"{'kept' if ratio >= 2 and misses else 'not justified'}")
         lines.append(line + ".")
+    planner = instantiate(config)
+    row = next(r for r in rows if r["guidance"] == "deployed" and (r["model"], r["sampler"], r["backend"])
+               == (planner.model, planner.sampler, planner.backend))
+    meets = row["one_proposal_ms"] <= TARGET_ONE_MS and row["best_of_10_batched_ms"] <= TARGET_BATCHED_MS
+    lines += ["", f"The planner as deployed (conf/planner/diffusion.yaml: {row['model']}, {row['sampler']}, "
+              f"{row['backend']}): {row['one_proposal_ms']:.1f} ms one, {row['best_of_10_batched_ms']:.1f} ms "
+              f"best of 10 batched; it {'meets' if meets else 'misses'} the targets."]
     lines += ["", f"Paper (v1): one proposal 41.7 ms, best-of-ten sequential 407.7 ms. Targets: one proposal <= "
               f"{TARGET_ONE_MS} ms, best-of-10 batched <= {TARGET_BATCHED_MS} ms."]
     write("diffusion", rows, "\n".join(lines) + "\n")

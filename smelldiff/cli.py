@@ -7,6 +7,9 @@ import json
 import sys
 from pathlib import Path
 
+# smelldiff.planning.diffusion.BACKENDS, spelled out so that parsing the command line does not import torch
+BACKENDS = ("auto", "fused", "torch", "compile", "onnx", "openvino", "openvino_bf16")
+
 
 def _demo(args: argparse.Namespace) -> int:
     import shutil
@@ -124,8 +127,8 @@ def build_parser() -> argparse.ArgumentParser:
     plan.add_argument("--eta", type=float, default=None,
                       help="diffusion: DDIM noise on those steps, 0 deterministic, 1 ancestral DDPM")
     plan.add_argument("--seed", type=int, default=None, help="diffusion: sampling seed")
-    plan.add_argument("--backend", choices=("auto", "fused", "torch", "onnx", "compile"), default=None,
-                      help="diffusion: sampling backend (default auto: fused numba where it applies, else torch)")
+    plan.add_argument("--backend", choices=BACKENDS, default=None,
+                      help="diffusion: sampling backend (default: the planner config's)")
     plan.add_argument("--field", default=None, help="saved concentration field (.npz); default zero")
     plan.add_argument("--json", action="store_true", help="print the result as JSON")
     plan.set_defaults(func=_plan)

@@ -48,6 +48,13 @@ def test_eval_multirun_writes_one_folder_per_job(tmp_path):
         assert f"suite.lane_spacing={spacing}" in (out / f"job_{job}" / "overrides.txt").read_text()
 
 
+def test_the_command_offers_every_sampling_backend():
+    from smelldiff.cli import BACKENDS
+    from smelldiff.planning.diffusion import BACKENDS as PLANNER_BACKENDS
+
+    assert BACKENDS == PLANNER_BACKENDS
+
+
 def test_plan_diffusion_with_either_backend(capsys):
     import numpy as np
 

@@ -412,8 +412,9 @@ class FusedSampler:
         step table; v3 also the maps and endpoints."""
         w = self.weights
         if self.kind == "v1":
-            cond = self.net.condition(start.reshape(1, 2), goal.reshape(1, 2), maps[None], n_steps=n_steps)
-            tables = _f32(torch.stack([table[:, 0] for table in cond["table"]]))  # (blocks, T, C)
+            cond = self.net.condition(start.reshape(1, 2), goal.reshape(1, 2), maps[None], steps=range(n_steps))
+            tables = _f32(torch.stack([torch.stack([p[0] for p in cond["table"][t]]) for t in range(n_steps)],
+                                      dim=1))  # (blocks, T, C)
             return (w["w_in"], w["b_in"], w["ln"], tables, w["w1"], w["b1"], w["w2"], w["b2"], w["ln_out"], w["w_out"],
                     w["b_out"])
         tables = self._v3_tables(start, goal, n_steps)

@@ -120,6 +120,7 @@ class ClearanceGuidance:
         self.to_normalised = torch.tensor(2.0 / self.extent, dtype=torch.float32)
         k = settings.segment_points
         self.s = torch.arange(1, k + 1, dtype=torch.float32) / (k + 1)  # (k,) positions inside a segment
+        self._interpolation: dict[int, torch.Tensor] = {}
 
     def weight(self, t: int) -> float:
         """The schedule's factor at step t."""
@@ -133,11 +134,12 @@ class ClearanceGuidance:
         shortfall activation - D (..., 1), 0 where D >= activation."""
         shape = points.shape[:-1]
         grid = points.reshape(1, 1, -1, 2).to(torch.float32)
-        vals = F.grid_sample(self.fields, grid, mode="bilinear", padding_mode="border", align_corners=False)[0, :, 0]
-        gradient = vals[1:].T.reshape(*shape, 2)  # m per cell
-        norm = gradient.norm(dim=-1, keepdim=True).clamp(min=1e-12)
-        shortfall = (self.activation - vals[0]).clamp(min=0.0).reshape(*shape, 1)
-        return torch.minimum(scale * norm, shortfall) * gradient / norm, shortfall
+        d, gx, gy = F.grid_sample(self.fields, grid, mode="bilinear", padding_mode="border",
+                                  align_corners=False)[0, :, 0]  # (N,) each; gradient in m per cell
+        norm = torch.hypot(gx, gy).clamp(min=1e-12)
+        shortfall = (self.activation - d).clamp(min=0.0)
+        length = torch.minimum(scale * norm, shortfall) / norm
+        return torch.stack([length * gx, length * gy], dim=-1).reshape(*shape, 2), shortfall.reshape(*shape, 1)
 
     def __call__(self, mean: torch.Tensor, t: int) -> torch.Tensor:
         w = self.weight(t)
@@ -151,23 +153,32 @@ class ClearanceGuidance:
             x, active = self.displace(x, self.scale * w)
         return x
 
+    def interpolation(self, h: int) -> torch.Tensor:
+        """(h + (h - 1) k, h) weights that give the h waypoints and then, segment by segment, the k
+        points inside each segment from the waypoints (its transpose sums point steps per waypoint)."""
+        if h not in self._interpolation:
+            k = len(self.s)
+            inner = torch.zeros(h - 1, k, h)
+            rows = torch.arange(h - 1)
+            inner[rows, :, rows] = 1 - self.s
+            inner[rows, :, rows + 1] = self.s
+            self._interpolation[h] = torch.cat([torch.eye(h), inner.reshape(-1, h)])
+        return self._interpolation[h]
+
     def displace(self, mean: torch.Tensor, scale: float) -> tuple[torch.Tensor, bool]:
         """One capped step of every waypoint of ``mean`` (B, H, 2), normalised frame, and whether
         any point was in the band (if none, the result equals ``mean``)."""
-        step, shortfall = self.point_steps(mean, scale)  # (B, H, 2), (B, H, 1)
-        active = bool(shortfall.any())
-        if len(self.s):
-            s = self.s[None, None, :, None]  # (1, 1, k, 1)
-            a, b = mean[:, :-1, None, :], mean[:, 1:, None, :]  # segment ends (B, H - 1, 1, 2)
-            inner, short = self.point_steps((1 - s) * a + s * b, scale)  # (B, H - 1, k, 2)
-            active = active or bool(short.any())
-            step = step.clone()
-            step[:, :-1] += ((1 - s) * inner).sum(dim=2)
-            step[:, 1:] += (s * inner).sum(dim=2)
-            cap = shortfall.clone()
-            seg_cap = short.amax(dim=2)  # (B, H - 1, 1)
-            cap[:, :-1] = torch.maximum(cap[:, :-1], seg_cap)
-            cap[:, 1:] = torch.maximum(cap[:, 1:], seg_cap)
-            norm = step.norm(dim=-1, keepdim=True)
-            step = step * torch.clamp(cap / norm.clamp(min=1e-12), max=1.0)
-        return mean + (step * self.to_normalised).to(mean.dtype), active
+        b, h, _ = mean.shape
+        weights = self.interpolation(h)  # (N, H)
+        steps, shortfalls = self.point_steps(weights @ mean, scale)  # (B, N, 2), (B, N, 1)
+        if not bool(shortfalls.any()):
+            return mean, False
+        if not len(self.s):
+            return mean + (steps * self.to_normalised).to(mean.dtype), True
+        step = weights.T @ steps  # (B, H, 2): each waypoint's own step plus its share of its segments' points
+        cap = shortfalls[:, :h]
+        seg_cap = shortfalls[:, h:].reshape(b, h - 1, -1).amax(dim=2, keepdim=True)  # (B, H - 1, 1)
+        cap = torch.maximum(cap, torch.maximum(F.pad(seg_cap, (0, 0, 0, 1)), F.pad(seg_cap, (0, 0, 1, 0))))
+        norm = torch.hypot(step[..., 0], step[..., 1]).unsqueeze(-1)
+        step = step * torch.clamp(cap / norm.clamp(min=1e-12), max=1.0)
+        return mean + (step * self.to_normalised).to(mean.dtype), True

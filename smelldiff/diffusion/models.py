@@ -18,6 +18,8 @@ and start-relative (g - x, x - s), and a pooled map vector joins the step embedd
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
+
 import torch
 import torch.nn.functional as F
 from einops import rearrange, repeat
@@ -48,17 +50,20 @@ class V1(nn.Module):
     def embedding(self, t, map_vec, start, goal):
         return self.cond(torch.cat([map_vec, self.time(t), start, goal], dim=-1))
 
-    def condition(self, start, goal, maps, n_steps: int | None = None, map_index: torch.Tensor | None = None) -> dict:
-        """What does not change over the denoising steps: the pooled map vector and, when
-        ``n_steps`` is given, the condition embedding of every step (T, B, cond_dim). ``map_index``
-        (B,) names each request's row of ``maps`` (None: one map per request)."""
+    def condition(self, start, goal, maps, steps: Sequence[int] | None = None,
+                  map_index: torch.Tensor | None = None) -> dict:
+        """What does not change over the denoising steps: the pooled map vector and, for the step
+        indices ``steps`` a sampler visits, every block's projected condition embedding (``table``,
+        see :func:`step_table`). ``map_index`` (B,) names each request's row of ``maps`` (None: one
+        map per request)."""
         pooled = self.map_encoder(maps)
         cond = {"map": pooled if map_index is None else pooled[map_index], "start": start, "goal": goal}
-        if n_steps:
-            b = start.shape[0]
-            t = repeat(torch.arange(n_steps, device=start.device), "t -> (t b)", b=b)
-            table = self.embedding(t, *(repeat(v, "b c -> (t b) c", t=n_steps) for v in cond.values()))
-            cond["table"] = [rearrange(block.emb(table), "(t b) c -> t b c", b=b) for block in self.blocks]
+        if steps is not None:
+            b, n = start.shape[0], len(steps)
+            t = repeat(torch.tensor(list(steps), device=start.device), "t -> (t b)", b=b)
+            table = self.embedding(t, *(repeat(v, "b c -> (t b) c", t=n) for v in cond.values()))
+            cond["table"] = step_table(steps, [rearrange(block.emb(table), "(t b) c -> t b c", b=b)
+                                               for block in self.blocks])
         return cond
 
     STEP_INPUTS = ()
@@ -72,7 +77,7 @@ class V1(nn.Module):
 
     def denoise(self, x, t, cond):
         if "table" in cond:  # sampling: one step index for the whole batch, block embeddings precomputed
-            return self.step(x, [table[int(t[0])] for table in cond["table"]], cond)
+            return self.step(x, cond["table"][int(t[0])], cond)
         h = self.inp(rearrange(x, "b h d -> b (h d)"))
         e = self.embedding(t, cond["map"], cond["start"], cond["goal"])
         for block in self.blocks:
@@ -97,7 +102,7 @@ class TemporalDenoiser(nn.Module):
 
     def denoise(self, x, t, cond):
         if "table" in cond:  # sampling: one step index for the whole batch, block embeddings precomputed
-            return self.step(x, [table[int(t[0])] for table in cond["table"]], cond)
+            return self.step(x, cond["table"][int(t[0])], cond)
         h = self._inputs(x, cond)
         e = self._embedding(t, cond)
         for block in self.blocks:
@@ -123,14 +128,16 @@ class V3(TemporalDenoiser):
                                      for _ in range(n_blocks)])
         self.out = nn.Conv1d(channels, 2, 1)
 
-    def condition(self, start, goal, maps, n_steps: int | None = None, map_index: torch.Tensor | None = None) -> dict:
-        """Maps, endpoints, their embedding and (with ``n_steps``) every step's time embedding."""
-        maps = maps if map_index is None else maps[map_index]
+    def condition(self, start, goal, maps, steps: Sequence[int] | None = None,
+                  map_index: torch.Tensor | None = None) -> dict:
+        """Maps, endpoints, their embedding and (for the step indices ``steps``) every block's
+        projected step embedding (``table``, see :func:`step_table`)."""
+        maps = maps if map_index is None or len(maps) == 1 else maps[map_index]  # read_at shares one map
         ends = torch.cat([start, goal], dim=-1)
         cond = {"maps": maps, "ends": repeat(ends, "b c -> b c h", h=self.horizon), "ends_emb": self.goal(ends)}
-        if n_steps:
-            e = self.time(torch.arange(n_steps, device=start.device))[:, None, :] + cond["ends_emb"][None]  # (T, B, E)
-            cond["table"] = [block.emb(e) for block in self.blocks]
+        if steps is not None:
+            e = self.time(torch.tensor(list(steps), device=start.device))[:, None, :] + cond["ends_emb"][None]
+            cond["table"] = step_table(steps, [block.emb(e) for block in self.blocks])  # e: (S, B, E)
         return cond
 
     STEP_INPUTS = ("maps", "ends")
@@ -143,12 +150,19 @@ class V3(TemporalDenoiser):
         return self.time(t) + cond["ends_emb"]
 
 
+def step_table(steps: Sequence[int], projected: list[torch.Tensor]) -> dict[int, list[torch.Tensor]]:
+    """Step index t -> every block's projected embedding at t, a list of (B, C) tensors, from one
+    (S, B, C) tensor per block over the S step indices ``steps``."""
+    return {int(t): [p[i] for p in projected] for i, t in enumerate(steps)}
+
+
 def read_at(features: torch.Tensor, x: torch.Tensor) -> torch.Tensor:
-    """Bilinear values of ``features`` (B, C, h, w) at waypoints x (B, H, 2) in [-1, 1]^2 -> (B, C, H)."""
+    """Bilinear values of ``features`` (B, C, h, w), or (1, C, h, w) shared by every request, at
+    waypoints x (B, H, 2) in [-1, 1]^2 -> (B, C, H)."""
     # grid_sample reads (x, y) with y = -1 at row 0, which is our y = 0 edge: no flip needed
-    grid = rearrange(x, "b h d -> b 1 h d")
+    grid = x.reshape(features.shape[0], -1, x.shape[1], 2)  # (B, 1, H, 2), or (1, B, H, 2) for one map
     out = F.grid_sample(features, grid, mode="bilinear", padding_mode="border", align_corners=False)
-    return rearrange(out, "b c 1 h -> b c h")
+    return out.transpose(1, 2).reshape(x.shape[0], -1, x.shape[1])
 
 
 class MapEncoder(nn.Module):
@@ -174,7 +188,8 @@ class MapEncoder(nn.Module):
 class V4(TemporalDenoiser):
     """Local-context temporal-conv denoiser. Input x (B, H, 2), t (B,), start/goal (B, 2), maps
     (L, K, h, w) with ``map_index`` (B,) naming each request's map (several requests of a training
-    batch share a layout, so the encoder runs once per layout); without ``map_index``, L = B."""
+    batch share a layout, so the encoder runs once per layout; with L = 1 the one encoded map is
+    read by every request without copies); without ``map_index``, L = B."""
 
     def __init__(self, horizon: int = 32, in_channels: int = 4, features: int = 32, dilations: tuple = (1, 2, 4, 8),
                  channels: int = 64, time_dim: int = 64, emb_dim: int = 128, n_blocks: int = 4, kernel: int = 5):
@@ -188,18 +203,23 @@ class V4(TemporalDenoiser):
                                      for _ in range(n_blocks)])
         self.out = nn.Conv1d(channels, 2, 1)
 
-    def condition(self, start, goal, maps, n_steps: int | None = None, map_index: torch.Tensor | None = None) -> dict:
-        """Encoded maps (per request), endpoints, the context embedding and (with ``n_steps``)
-        every step's block embeddings (T, B, C)."""
-        feats = self.encoder(maps)
+    def condition(self, start, goal, maps, steps: Sequence[int] | None = None,
+                  map_index: torch.Tensor | None = None, encode: Callable | None = None) -> dict:
+        """Encoded maps (per request), endpoints, the context embedding and (for the step indices
+        ``steps``) every block's projected step embedding (``table``, see :func:`step_table`).
+        ``encode``: what runs ``self.encoder`` (a sampling backend's converted copy of it; None: the
+        module itself)."""
+        feats = (encode or self.encoder)(maps)
         pooled = torch.cat([feats.mean(dim=(-2, -1)), feats.amax(dim=(-2, -1))], dim=-1)
-        if map_index is not None:
+        if map_index is not None and len(maps) == 1:  # one map for every request: read_at shares it
+            pooled = pooled.expand(len(map_index), -1)
+        elif map_index is not None:
             feats, pooled, maps = feats[map_index], pooled[map_index], maps[map_index]
         ctx = self.context(torch.cat([pooled, start, goal], dim=-1))
         cond = {"features": feats, "maps": maps, "start": start[:, :, None], "goal": goal[:, :, None], "ctx": ctx}
-        if n_steps:
-            e = self.time(torch.arange(n_steps, device=start.device))[:, None, :] + ctx[None]  # (T, B, E)
-            cond["table"] = [block.emb(e) for block in self.blocks]
+        if steps is not None:
+            e = self.time(torch.tensor(list(steps), device=start.device))[:, None, :] + ctx[None]  # (S, B, E)
+            cond["table"] = step_table(steps, [block.emb(e) for block in self.blocks])
         return cond
 
     STEP_INPUTS = ("features", "maps", "start", "goal")

@@ -95,14 +95,14 @@ def sample_loop(model, schedule: DDPMSchedule, start: torch.Tensor, goal: torch.
                 conditioning: Callable = inpaint, map_index: torch.Tensor | None = None) -> torch.Tensor:
     """Reverse diffusion for a batch of requests; returns x_0 (B, horizon, 2) in the normalised frame.
 
-    ``model`` is a denoiser with ``condition(start, goal, maps)`` (computed once) and
+    ``model`` is a denoiser with ``condition(start, goal, maps, steps)`` (computed once) and
     ``denoise(x, t, cond)`` predicting the noise; ``guide_fn(mean, t)`` returns a displaced mean
     (normalised frame); ``step_fn(schedule, x, eps, t, t_prev)`` returns (mean, std). ``map_index``
     (B,) names each request's row of ``maps`` (several samples of one request share its map).
     """
     steps = list(range(schedule.n_steps - 1, -1, -1)) if steps is None else steps
     b = start.shape[0]
-    cond = model.condition(start, goal, maps, n_steps=schedule.n_steps, map_index=map_index)
+    cond = model.condition(start, goal, maps, steps=steps, map_index=map_index)
     t_batch = {t: torch.full((b,), t, dtype=torch.long, device=start.device) for t in steps}
     x = torch.randn((b, horizon, 2), generator=generator, dtype=start.dtype, device=start.device)
     x = conditioning(x, start, goal)

@@ -172,7 +172,8 @@ class DiffusionHeldOutSuite:
                 sampling = dict(fields)
                 diff = DiffusionPlanner(model=model, samples=self.best_of, seed=self.seed,
                                         guidance=self.guidance[self.best_of_guidance], **sampling)
-                sampler = f", {diff.sampler}" if sampling else ""
+                named = ([diff.sampler] if sampling else []) + ([diff.backend] if "backend" in sampling else [])
+                sampler = "".join(f", {v}" for v in named)
                 if sampling:
                     stats, ms = one_proposal(diff)  # the first draw of the same seed, as a planner of one sample
                     record(f"one proposal{sampler}", model, self.best_of_guidance, 1, stats, ms=ms)

@@ -66,9 +66,13 @@ class DiffusionPlanner:
     map allows, :class:`~smelldiff.planning.repair.RouteRepairer`; 0 = the paper's repair), ``snap``,
     ``backend``: ``fused`` (the whole loop in one numba function, one BLAS thread; v1 and v3 with
     the paper's form of guidance), or :func:`~smelldiff.diffusion.sampling.sample_loop` with the
-    step in ``torch`` (eager, the reference), ``onnx`` (ONNX Runtime) or ``compile``
-    (``torch.compile``), every model and guidance; ``auto``: fused where it applies, else torch. All
-    give the same samples up to float rounding; ``threads`` sets the thread count while sampling."""
+    step in ``torch`` (eager, the reference), ``onnx`` (ONNX Runtime), ``compile``
+    (``torch.compile``), ``openvino`` (OpenVINO, float32) or ``openvino_bf16`` (OpenVINO with
+    bfloat16 convolutions and products, where the CPU has them), every model and guidance; ``auto``:
+    fused where it applies, else torch. All but ``openvino_bf16`` give the same samples up to float32
+    rounding (bfloat16: about a centimetre, :mod:`~smelldiff.diffusion.step_backends`); ``threads``
+    sets the thread count while sampling (and OpenVINO's inference threads, fixed when the planner
+    is built)."""
 
     model: str = "v1"
     samples: int = 10
@@ -211,7 +215,7 @@ class DiffusionPlanner:
                 "raw_valid": bool(sel["raw_invalid_segments"][best] == 0), **sel,
                 "start_snapped": s_snap, "goal_snapped": g_snap, "model": self.meta["architecture"],
                 "guidance": self.guidance.scale, "ddim_steps": self.ddim_steps,
-                "sampler": self.sampler}
+                "sampler": self.sampler, "backend": self.backend}
         if not self.repair:
             return PlanResult(self.name, info["raw_valid"], "ok" if info["raw_valid"] else "raw route invalid",
                               raw, evaluator(raw), ms, info)

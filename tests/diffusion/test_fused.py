@@ -42,7 +42,7 @@ def test_fused_denoiser_matches_torch(kind, network):
     m = torch.rand(3, *hw)
     x = torch.randn(5, net.horizon, 2).clamp(-1, 1)
     with torch.inference_mode():
-        cond = net.condition(START.expand(5, 2), GOAL.expand(5, 2), m[None].expand(5, -1, -1, -1), n_steps=64)
+        cond = net.condition(START.expand(5, 2), GOAL.expand(5, 2), m[None].expand(5, -1, -1, -1), steps=range(64))
         for k in (0, 17, 63):
             ref = net.denoise(x, torch.full((5,), k), cond).numpy()
             out = sampler.denoise(x.numpy().copy(), k, START, GOAL, m)

@@ -85,12 +85,26 @@ def test_repaired_routes_are_always_valid(releases, kind, seed, scale, model):
 def test_step_backends_give_the_same_samples(releases, model):
     # unguided: the hinge of guidance amplifies float32 roundings of untrained weights into other samples
     maps = PlanningMaps(load_room("planning_map"))
-    ref = DiffusionPlanner(model=str(releases / model), samples=3, seed=2, guidance=0.0, backend="torch")
-    onnx = DiffusionPlanner(model=str(releases / model), samples=3, seed=2, guidance=0.0, backend="onnx")
-    a, b = (p.propose(maps, [1.0, 1.0], [9.0, 5.0])[0] for p in (ref, onnx))
-    np.testing.assert_allclose(a, b, atol=1e-3)  # metres; the two float32 kernels differ by roundings only
+    runs = {backend: DiffusionPlanner(model=str(releases / model), samples=3, seed=2, guidance=0.0,
+                                      backend=backend).propose(maps, [1.0, 1.0], [9.0, 5.0])[0]
+            for backend in ("torch", "onnx", "openvino", "openvino_bf16")}
+    for backend in ("onnx", "openvino"):  # metres; float32 kernels differ by roundings only
+        np.testing.assert_allclose(runs[backend], runs["torch"], atol=1e-3)
+    # bfloat16 keeps 8 mantissa bits: the samples stay close, and differ (where the CPU has bfloat16)
+    np.testing.assert_allclose(runs["openvino_bf16"], runs["torch"], atol=0.15)
     with pytest.raises(ValueError, match="backend 'fused'"):
         DiffusionPlanner(model=str(releases / model), guidance=Guidance(segment_points=4), backend="fused")
+
+
+def test_openvino_rebinds_each_request(releases):
+    # one backend, requests on two maps in turn: each equals a fresh planner's (no stale map is read)
+    rooms = [PlanningMaps(load_room("planning_map")), PlanningMaps(procedural_room("cluttered", 3))]
+    ends = [([1.0, 1.0], [9.0, 5.0]), ([1.5, 1.5], [8.0, 4.5])]
+    shared = DiffusionPlanner(model=str(releases / "v4"), samples=2, seed=3, backend="openvino_bf16")
+    for k in (0, 1, 0):
+        fresh = DiffusionPlanner(model=str(releases / "v4"), samples=2, seed=3, backend="openvino_bf16")
+        np.testing.assert_array_equal(shared.propose(rooms[k], *ends[k])[0], fresh.propose(rooms[k], *ends[k])[0])
+    assert shared.stepper.precision in ("bf16", "f32")
 
 
 def test_a_folder_in_the_working_directory_does_not_shadow_a_release(tmp_path, monkeypatch):

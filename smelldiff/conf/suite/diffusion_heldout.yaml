@@ -18,5 +18,6 @@ samplers:                  # extra rows with best_of_guidance (the latency lever
   - {ddim_steps: 16}         # DDIM-16
   - {ddim_steps: 16, eta: 1.0}   # DDPM-16: the ancestral sampler on 16 strided steps
   - {ddim_steps: 10, eta: 1.0}   # DDPM-10
+  - {ddim_steps: 16, eta: 1.0, backend: openvino_bf16}   # the deployed planner (conf/planner/diffusion.yaml)
 requests: 100
 seed: ${seed}

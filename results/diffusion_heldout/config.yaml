@@ -68,6 +68,9 @@ suite:
     eta: 1.0
   - ddim_steps: 10
     eta: 1.0
+  - ddim_steps: 16
+    eta: 1.0
+    backend: openvino_bf16
   requests: 100
   seed: 0
 seed: 0

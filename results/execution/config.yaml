@@ -22,6 +22,7 @@ suite:
       model: v4_c128
       ddim_steps: 16
       eta: 1.0
+      backend: openvino_bf16
       snap: true
   filament:
     _target_: smelldiff.dispersion.filaments.FilamentConfig

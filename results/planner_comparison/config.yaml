@@ -15,6 +15,8 @@ suite:
     model: v4_c128
     ddim_steps: 16
     eta: 1.0
+    backend: openvino_bf16
+    _partial_: true
   astar:
     _target_: smelldiff.planning.astar.AStarPlanner
     name: A*

@@ -1,6 +1,6 @@
 """Diffusion planner speed, one CPU thread, after an untimed warm-up, all in one run: one proposal,
 best-of-10 batched and ten sequential single-proposal loops, for every released model and every
-sampling backend: the fused numba loop (v1 / v3 only), and ``sample_loop`` with the step in torch
+sampling backend: the fused numba loop (v3 only), and ``sample_loop`` with the step in torch
 eager, ONNX Runtime, ``torch.compile`` and OpenVINO (float32 and bfloat16); DDPM-64 and DDIM with
 16 and 8 steps, with the paper's guidance; and the planner as deployed (its default guidance,
 ``segments_refined``) with DDPM-64, DDIM-8 and the ancestral DDPM sampler on 16 and 10 strided
@@ -33,7 +33,7 @@ REPEATS = 20
 VALIDITY_REQUESTS = 50
 TARGET_ONE_MS, TARGET_BATCHED_MS = 41.7, 40.8
 LIBRARY = ("torch", "onnx", "compile", "openvino", "openvino_bf16")
-SAMPLERS = {"v1": [(None, "fused"), *((None, b) for b in LIBRARY), (16, "fused"), (8, "fused")],
+SAMPLERS = {"v1": [(None, b) for b in LIBRARY],
             "v3": [(None, "fused"), *((None, b) for b in LIBRARY), (16, "fused"), (8, "fused")],
             "v4": [(None, "torch"), (None, "onnx"), (None, "compile"), (16, "torch"), (16, "onnx"), (8, "torch"),
                    (8, "onnx")],

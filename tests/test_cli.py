@@ -63,7 +63,7 @@ def test_plan_diffusion_with_either_backend(capsys):
     routes = {}
     for backend in ("fused", "torch"):
         code = main(["plan", "--world", "planning_map", "--start", "1", "1", "--goal", "9", "5", "--planner",
-                     "diffusion", "--model", "v1", "--samples", "3", "--seed", "2", "--backend", backend,
+                     "diffusion", "--model", "v3", "--samples", "3", "--seed", "2", "--backend", backend,
                      "--guidance-config", "paper", "--json"])
         result = json.loads(capsys.readouterr().out)
         assert code == 0 and result["success"], result

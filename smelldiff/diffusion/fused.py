@@ -1,15 +1,15 @@
-"""Fused CPU sampler: ``sample_loop``'s reverse diffusion (denoiser, DDPM/DDIM update, clearance
-guidance, endpoint inpainting) for N samples of one request in a single numba function over the
-denoiser's weights exported to float32 arrays.
+"""Fused CPU sampler for V3: ``sample_loop``'s reverse diffusion (denoiser, DDPM/DDIM update, the
+paper's clearance guidance, endpoint inpainting) for N samples of one request in a single numba
+function over the denoiser's weights exported to float32 arrays.
 
-Why it exists: at 1-10 samples the torch loop is bound by operator dispatch (about 40 operators
-a step at a few microseconds each), not by arithmetic. Here V1's matrix products go to BLAS
-through numba's ``np.dot`` (one BLAS thread); V3's convolutions and GroupNorm + Mish, whose
-16 x 16 matrices are too small for BLAS to pay, run as 16-lane vector code
-(:mod:`smelldiff.diffusion.simd`) whenever the width is a multiple of 16 (BLAS per tap
-otherwise); everything else is plain loops. The request's condition
-(v1: pooled map vector and every step's block embeddings; v3: every step's block embeddings) is
-computed once in torch for the request, not once per sample. The noise is drawn beforehand from
+Why it exists: at 1-10 samples V3's step is bound by dispatch, not by arithmetic, in every library
+backend (``python -m benchmarks diffusion`` compares them; V1's fused loop was removed once the
+library backends met the latency targets). V3's convolutions and GroupNorm + Mish, whose 16 x 16
+matrices are too small for BLAS to pay, run as 16-lane vector code (:mod:`smelldiff.diffusion.simd`)
+whenever the width is a multiple of 16 (one BLAS product per tap otherwise, one BLAS thread);
+everything else is plain loops. The guidance step is the guidance's own kernel
+(:func:`~smelldiff.diffusion.guidance.point_step`). Every step's block embeddings are computed once
+in torch for the request, not once per sample. The noise is drawn beforehand from
 the same torch generator in the same order as ``sample_loop``, so both give the same samples up
 to float rounding (tested).
 """
@@ -23,9 +23,9 @@ from einops import rearrange
 from numba import literally
 from threadpoolctl import ThreadpoolController
 
-from smelldiff.diffusion.blocks import ResidualMLPBlock, ResidualTemporalBlock
-from smelldiff.diffusion.guidance import ClearanceGuidance
-from smelldiff.diffusion.models import V1, V3
+from smelldiff.diffusion.blocks import ResidualTemporalBlock
+from smelldiff.diffusion.guidance import ClearanceGuidance, bilinear3, point_step
+from smelldiff.diffusion.models import V3
 from smelldiff.diffusion.schedule import DDPMSchedule
 from smelldiff.diffusion.simd import (
     EXP_CLAMP,
@@ -78,48 +78,6 @@ def _mish_value(v):
 
 
 @_kernel
-def _mish(v):
-    """In place, Mish over a C-contiguous array."""
-    flat = v.ravel()
-    for i in range(flat.size):
-        flat[i] = _mish_value(flat[i])
-
-
-@_kernel
-def _layer_norm(h, weight, bias, shift):
-    """Rows of h (B, W) normalised (eps 1e-5, biased variance, statistics in float64), scaled,
-    shifted, plus ``shift`` (W,) (a block's step embedding; zeros for none)."""
-    b, w = h.shape
-    out = np.empty_like(h)
-    for i in range(b):
-        total, square = 0.0, 0.0
-        for j in range(w):
-            total += h[i, j]
-            square += h[i, j] * h[i, j]
-        mean = total / w
-        inv = 1.0 / np.sqrt(max(square / w - mean * mean, 0.0) + 1e-5)
-        for j in range(w):
-            out[i, j] = (h[i, j] - mean) * inv * weight[j] + bias[j] + shift[j]
-    return out
-
-
-@_kernel
-def _bilinear3(fields, xn, yn):
-    """grid_sample(fields (3, ny, nx), align_corners=False, padding border) at normalised (xn, yn):
-    the three values, with one set of weights for all fields."""
-    ny, nx = fields.shape[1], fields.shape[2]
-    ix = min(max(((xn + 1.0) * nx - 1.0) * 0.5, 0.0), nx - 1.0)
-    iy = min(max(((yn + 1.0) * ny - 1.0) * 0.5, 0.0), ny - 1.0)
-    x0, y0 = int(ix), int(iy)  # ix, iy >= 0: truncation is the floor
-    wx, wy = ix - x0, iy - y0
-    x1, y1 = min(x0 + 1, nx - 1), min(y0 + 1, ny - 1)
-    w00, w01, w10, w11 = (1 - wy) * (1 - wx), (1 - wy) * wx, wy * (1 - wx), wy * wx
-    return (w00 * fields[0, y0, x0] + w01 * fields[0, y0, x1] + w10 * fields[0, y1, x0] + w11 * fields[0, y1, x1],
-            w00 * fields[1, y0, x0] + w01 * fields[1, y0, x1] + w10 * fields[1, y1, x0] + w11 * fields[1, y1, x1],
-            w00 * fields[2, y0, x0] + w01 * fields[2, y0, x1] + w10 * fields[2, y1, x0] + w11 * fields[2, y1, x1])
-
-
-@_kernel
 def _advance(x, eps, coef, noise, fields, guide, start, goal):
     """One step in place: x0 estimate (clipped), mean = p x0 + q x, clearance guidance, scheduled
     noise, endpoint inpainting. coef = (sqrt a, sqrt(1 - a), p, q, std); guide = (scale, activation,
@@ -131,41 +89,16 @@ def _advance(x, eps, coef, noise, fields, guide, start, goal):
             for d in range(2):
                 x0 = min(max((x[i, k, d] - sqrt_1m_a * eps[i, k, d]) / sqrt_a, -1.0), 1.0)
                 x[i, k, d] = p * x0 + q * x[i, k, d]
-            if guide[0] != 0.0:
-                clearance, gx, gy = _bilinear3(fields, x[i, k, 0], x[i, k, 1])
-                norm = max(np.sqrt(gx * gx + gy * gy), 1e-12)
-                step = min(guide[0] * norm, max(guide[1] - clearance, 0.0)) / norm
-                x[i, k, 0] += step * gx * guide[2]
-                x[i, k, 1] += step * gy * guide[3]
+            if guide[0] != 0.0:  # the paper's form: the waypoint's own capped step
+                sx, sy, _ = point_step(fields, x[i, k, 0], x[i, k, 1], guide[0], guide[1])
+                x[i, k, 0] += sx * guide[2]
+                x[i, k, 1] += sy * guide[3]
             if std != 0.0:
                 for d in range(2):
                     x[i, k, d] += std * noise[i, k, d]
         for d in range(2):
             x[i, 0, d] = start[d]
             x[i, h - 1, d] = goal[d]
-
-
-@_kernel
-def _v1_eps(x, k, w_in, b_in, ln, tables, w1, b1, w2, b2, ln_out, w_out, b_out):
-    """V1's noise prediction at step index k for x (B, H, 2) -> (B, H, 2)."""
-    b, h = x.shape[0], x.shape[1]
-    z = np.dot(np.ascontiguousarray(x).reshape(b, 2 * h), w_in) + b_in
-    for j in range(tables.shape[0]):
-        u = np.dot(_layer_norm(z, ln[j, 0], ln[j, 1], tables[j, k]), w1[j]) + b1[j]
-        _mish(u)
-        z = z + np.dot(u, w2[j]) + b2[j]
-    out = np.dot(_layer_norm(z, ln_out[0], ln_out[1], np.zeros_like(b_in)), w_out) + b_out
-    return out.reshape(b, h, 2)
-
-
-@_kernel
-def _sample_v1(x, noise, coefs, step_index, fields, guide, start, goal,
-               w_in, b_in, ln, tables, w1, b1, w2, b2, ln_out, w_out, b_out):
-    """The whole loop for V1; x (B, H, 2) is x_T after inpainting and is overwritten with x_0."""
-    for s in range(coefs.shape[0]):
-        eps = _v1_eps(x, step_index[s], w_in, b_in, ln, tables, w1, b1, w2, b2, ln_out, w_out, b_out)
-        _advance(x, eps, coefs[s], noise[s], fields, guide, start, goal)
-    return x
 
 
 # V3 keeps its activations channels-last in a padded layout: sample i owns rows
@@ -295,7 +228,7 @@ def _v3_eps(x, k, maps, ends, w_in, b_in, conv1, cb1, gn1, conv2, cb2, gn2, tabl
     for i in range(b):
         for t in range(h):
             r = i * size + pad + t  # flat indices, not row views: a view per waypoint costs more than the work
-            f0, f1, f2 = _bilinear3(maps, x[i, t, 0], x[i, t, 1])
+            f0, f1, f2 = bilinear3(maps, x[i, t, 0], x[i, t, 1])
             for ch in range(c):
                 zf[r * c + ch] = (constant[ch] + f0 * w_in[0, ch] + f1 * w_in[1, ch] + f2 * w_in[2, ch]
                                   + x[i, t, 0] * w_in[3, ch] + x[i, t, 1] * w_in[4, ch])
@@ -330,20 +263,6 @@ def _sample_v3(x, noise, coefs, step_index, fields, guide, start, goal, maps, en
 
 
 # ---------------------------------------------------------------------------- weights
-def _v1_weights(net: V1) -> dict:
-    blocks: list[ResidualMLPBlock] = list(net.blocks)
-    return {
-        "w_in": _f32(net.inp.weight.T), "b_in": _f32(net.inp.bias),
-        "ln": _f32(torch.stack([torch.stack([b.norm.weight, b.norm.bias]) for b in blocks])),
-        "w1": _f32(torch.stack([b.mlp[0].weight.T for b in blocks])),
-        "b1": _f32(torch.stack([b.mlp[0].bias for b in blocks])),
-        "w2": _f32(torch.stack([b.mlp[2].weight.T for b in blocks])),
-        "b2": _f32(torch.stack([b.mlp[2].bias for b in blocks])),
-        "ln_out": _f32(torch.stack([net.out[0].weight, net.out[0].bias])),
-        "w_out": _f32(net.out[1].weight.T), "b_out": _f32(net.out[1].bias),
-    }
-
-
 def _v3_weights(net: V3) -> dict:
     blocks: list[ResidualTemporalBlock] = list(net.blocks)
     if any(not isinstance(b.skip, torch.nn.Identity) for b in blocks):
@@ -372,27 +291,24 @@ def guidance_arrays(guidance: ClearanceGuidance | None) -> tuple[np.ndarray, np.
     m, 2 / extent_x, 2 / extent_y); scale 0 (or no guidance) switches it off."""
     if guidance is None or guidance.scale == 0.0:
         return np.zeros((3, 1, 1), dtype=F32), np.zeros(4)
-    return _f32(guidance.fields[0]), np.array([guidance.scale, guidance.activation, *guidance.to_normalised.tolist()])
+    return guidance.fields, np.array([guidance.scale, guidance.activation, *guidance.to_normalised.tolist()])
 
 
 class FusedSampler:
-    """The fused loop for a V1 or V3 denoiser in eval mode (weights copied at construction, step
+    """The fused loop for a V3 denoiser in eval mode (weights copied at construction, step
     embeddings cached: the denoiser must not change afterwards)."""
 
-    ARCHITECTURES = ("v1", "v3")
+    ARCHITECTURES = ("v3",)
 
     def __init__(self, net: torch.nn.Module):
-        if isinstance(net, V1):
-            self.kind, self.weights = "v1", _v1_weights(net)
-        elif isinstance(net, V3):
-            self.kind, self.weights = "v3", _v3_weights(net)
-        else:
-            raise TypeError(f"the fused sampler supports V1 and V3 denoisers, got {type(net).__name__}")
+        if not isinstance(net, V3):
+            raise TypeError(f"the fused sampler supports V3 denoisers, got {type(net).__name__}")
+        self.weights = _v3_weights(net)
         self.net = net
         self._time: dict[int, torch.Tensor] = {}
-        if self.kind == "v3":  # the blocks' step projections stacked: (blocks C, E) and (blocks C,)
-            self._projection = (torch.cat([b.emb[1].weight for b in net.blocks]).detach(),
-                                torch.cat([b.emb[1].bias for b in net.blocks]).detach())
+        # the blocks' step projections stacked: (blocks C, E) and (blocks C,)
+        self._projection = (torch.cat([b.emb[1].weight for b in net.blocks]).detach(),
+                            torch.cat([b.emb[1].bias for b in net.blocks]).detach())
 
     @torch.inference_mode()
     def _v3_tables(self, start: torch.Tensor, goal: torch.Tensor, n_steps: int) -> np.ndarray:
@@ -408,15 +324,9 @@ class FusedSampler:
 
     @torch.inference_mode()
     def _request(self, start: torch.Tensor, goal: torch.Tensor, maps: torch.Tensor, n_steps: int) -> tuple:
-        """The request's arrays for the kernels after x and the step data: v1 its weights with the
-        step table; v3 also the maps and endpoints."""
+        """The request's arrays for the kernels after x and the step data: the maps, endpoints,
+        weights and step table."""
         w = self.weights
-        if self.kind == "v1":
-            cond = self.net.condition(start.reshape(1, 2), goal.reshape(1, 2), maps[None], steps=range(n_steps))
-            tables = _f32(torch.stack([torch.stack([p[0] for p in cond["table"][t]]) for t in range(n_steps)],
-                                      dim=1))  # (blocks, T, C)
-            return (w["w_in"], w["b_in"], w["ln"], tables, w["w1"], w["b1"], w["w2"], w["b2"], w["ln_out"], w["w_out"],
-                    w["b_out"])
         tables = self._v3_tables(start, goal, n_steps)
         ends = np.concatenate([_f32(start.reshape(2)), _f32(goal.reshape(2))])
         return (_f32(maps), ends, w["w_in"], w["b_in"], w["conv1"], w["cb1"], w["gn1"], w["conv2"], w["cb2"],
@@ -428,8 +338,6 @@ class FusedSampler:
         x = np.ascontiguousarray(x, dtype=F32)
         request = self._request(start, goal, maps, n_steps)
         with _BLAS.limit(limits=1, user_api="blas"):
-            if self.kind == "v1":
-                return _v1_eps(x, k, *request)
             return _v3_eps(x, k, *request, _v3_workspace(x.shape[0], x.shape[1], request[2].shape[1], request[-2]))
 
     @torch.inference_mode()
@@ -450,7 +358,6 @@ class FusedSampler:
         x[:, 0], x[:, -1] = s, g
         fields, guide = guidance_arrays(guidance)
         request = self._request(start, goal, maps, schedule.n_steps)
-        loop = _sample_v1 if self.kind == "v1" else _sample_v3
         with _BLAS.limit(limits=1, user_api="blas"):
-            loop(x, noise, coefs, np.asarray(steps, dtype=np.int64), fields, guide, s, g, *request)
+            _sample_v3(x, noise, coefs, np.asarray(steps, dtype=np.int64), fields, guide, s, g, *request)
         return torch.from_numpy(x)

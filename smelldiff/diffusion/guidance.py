@@ -20,19 +20,21 @@ Options beyond the paper, all off in its configuration (``conf/guidance/paper.ya
 - ``final_iterations`` m: m more capped steps after the last denoising step (t = 0), where no
   noise follows, each read at the points the last one moved (as Motion Planning Diffusion repeats
   its guide steps), so near-misses converge out of the band; the endpoints are held between them,
-  and they stop once no point is in the band. They do not evaluate the network.
+  and they stop once no point is in the band (deeper than a micrometre). They do not evaluate
+  the network.
 
 :class:`Guidance` is the configuration (``conf/guidance/*.yaml``); :meth:`Guidance.for_map` gives
-the per-request ``guide(mean, t)`` function the sampler calls.
+the per-request ``guide(mean, t)`` function the sampler calls. The step runs as one numba kernel
+per call (final iterations included), shared with the fused sampler's paper-form step.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numba as nb
 import numpy as np
 import torch
-import torch.nn.functional as F
 
 from smelldiff.world.grid import Grid
 
@@ -114,13 +116,12 @@ class ClearanceGuidance:
         self.n_steps = int(n_steps)
         gy, gx = np.gradient(self.clearance)  # per grid cell (m per cell)
         self.extent = grid.extent
-        # [D, dD/dx, dD/dy] as an image read with bilinear sampling in the normalised frame (x_norm = -1 at
+        # [D, dD/dx, dD/dy] (3, ny, nx) as an image read bilinearly in the normalised frame (x_norm = -1 at
         # the west edge, y_norm = -1 at row 0), clamped at the outer cell centres
-        self.fields = torch.tensor(np.stack([self.clearance, gx, gy])[None], dtype=torch.float32)
+        self.fields = np.ascontiguousarray(np.stack([self.clearance, gx, gy]), dtype=np.float32)
         self.to_normalised = torch.tensor(2.0 / self.extent, dtype=torch.float32)
         k = settings.segment_points
-        self.s = torch.arange(1, k + 1, dtype=torch.float32) / (k + 1)  # (k,) positions inside a segment
-        self._interpolation: dict[int, torch.Tensor] = {}
+        self.s = np.arange(1, k + 1, dtype=np.float64) / (k + 1)  # (k,) positions inside a segment
 
     def weight(self, t: int) -> float:
         """The schedule's factor at step t."""
@@ -129,56 +130,109 @@ class ClearanceGuidance:
             return 0.0
         return (self.n_steps - t) / self.n_steps if s.ramp else 1.0
 
-    def point_steps(self, points: torch.Tensor, scale: float) -> tuple[torch.Tensor, torch.Tensor]:
-        """Capped steps (..., 2) in m at ``points`` (..., 2) (normalised frame), and each point's
-        shortfall activation - D (..., 1), 0 where D >= activation."""
-        shape = points.shape[:-1]
-        grid = points.reshape(1, 1, -1, 2).to(torch.float32)
-        d, gx, gy = F.grid_sample(self.fields, grid, mode="bilinear", padding_mode="border",
-                                  align_corners=False)[0, :, 0]  # (N,) each; gradient in m per cell
-        norm = torch.hypot(gx, gy).clamp(min=1e-12)
-        shortfall = (self.activation - d).clamp(min=0.0)
-        length = torch.minimum(scale * norm, shortfall) / norm
-        return torch.stack([length * gx, length * gy], dim=-1).reshape(*shape, 2), shortfall.reshape(*shape, 1)
-
     def __call__(self, mean: torch.Tensor, t: int) -> torch.Tensor:
         w = self.weight(t)
         if self.scale == 0.0 or w == 0.0:
             return mean
-        x, active = self.displace(mean, self.scale * w)
-        for _ in range(self.settings.final_iterations if t == 0 else 0):
-            if not active:  # every point is out of the band: the remaining steps are all zero
-                break
-            x[:, 0], x[:, -1] = mean[:, 0], mean[:, -1]
-            x, active = self.displace(x, self.scale * w)
-        return x
-
-    def interpolation(self, h: int) -> torch.Tensor:
-        """(h + (h - 1) k, h) weights that give the h waypoints and then, segment by segment, the k
-        points inside each segment from the waypoints (its transpose sums point steps per waypoint)."""
-        if h not in self._interpolation:
-            k = len(self.s)
-            inner = torch.zeros(h - 1, k, h)
-            rows = torch.arange(h - 1)
-            inner[rows, :, rows] = 1 - self.s
-            inner[rows, :, rows + 1] = self.s
-            self._interpolation[h] = torch.cat([torch.eye(h), inner.reshape(-1, h)])
-        return self._interpolation[h]
+        return self._guide(mean, self.scale * w, self.settings.final_iterations if t == 0 else 0)[0]
 
     def displace(self, mean: torch.Tensor, scale: float) -> tuple[torch.Tensor, bool]:
         """One capped step of every waypoint of ``mean`` (B, H, 2), normalised frame, and whether
         any point was in the band (if none, the result equals ``mean``)."""
-        b, h, _ = mean.shape
-        weights = self.interpolation(h)  # (N, H)
-        steps, shortfalls = self.point_steps(weights @ mean, scale)  # (B, N, 2), (B, N, 1)
-        if not bool(shortfalls.any()):
-            return mean, False
-        if not len(self.s):
-            return mean + (steps * self.to_normalised).to(mean.dtype), True
-        step = weights.T @ steps  # (B, H, 2): each waypoint's own step plus its share of its segments' points
-        cap = shortfalls[:, :h]
-        seg_cap = shortfalls[:, h:].reshape(b, h - 1, -1).amax(dim=2, keepdim=True)  # (B, H - 1, 1)
-        cap = torch.maximum(cap, torch.maximum(F.pad(seg_cap, (0, 0, 0, 1)), F.pad(seg_cap, (0, 0, 1, 0))))
-        norm = torch.hypot(step[..., 0], step[..., 1]).unsqueeze(-1)
-        step = step * torch.clamp(cap / norm.clamp(min=1e-12), max=1.0)
-        return mean + (step * self.to_normalised).to(mean.dtype), True
+        return self._guide(mean, scale, 0)
+
+    def _guide(self, mean: torch.Tensor, scale: float, iterations: int) -> tuple[torch.Tensor, bool]:
+        x = np.array(mean.detach().numpy(), dtype=np.float32)  # a copy: the kernel works in place
+        active = _guide(x, self.fields, self.s, scale, self.activation, self.to_normalised.numpy().astype(np.float64),
+                        iterations)
+        return torch.from_numpy(x).to(mean.dtype), active
+
+
+# ---------------------------------------------------------------------------- numba kernels
+# At 10 x 32 waypoints a guidance step is a few thousand flops: as tensor operations it costs the
+# dispatch of about 25 of them (0.15-0.2 ms), and the final iterations repeat it 32 times.
+_kernel = nb.njit(cache=True, error_model="numpy")
+IN_BAND = 1e-6  # m: a point counts as in the band when it is deeper than this (a float32 waypoint
+# converging onto the band's edge can stay a few nanometres inside it for ever)
+
+
+@_kernel
+def bilinear3(fields, xn, yn):
+    """grid_sample(fields (3, ny, nx), align_corners=False, padding border) at normalised (xn, yn):
+    the three values, with one set of weights for all fields."""
+    ny, nx = fields.shape[1], fields.shape[2]
+    ix = min(max(((xn + 1.0) * nx - 1.0) * 0.5, 0.0), nx - 1.0)
+    iy = min(max(((yn + 1.0) * ny - 1.0) * 0.5, 0.0), ny - 1.0)
+    x0, y0 = int(ix), int(iy)  # ix, iy >= 0: truncation is the floor
+    wx, wy = ix - x0, iy - y0
+    x1, y1 = min(x0 + 1, nx - 1), min(y0 + 1, ny - 1)
+    w00, w01, w10, w11 = (1 - wy) * (1 - wx), (1 - wy) * wx, wy * (1 - wx), wy * wx
+    return (w00 * fields[0, y0, x0] + w01 * fields[0, y0, x1] + w10 * fields[0, y1, x0] + w11 * fields[0, y1, x1],
+            w00 * fields[1, y0, x0] + w01 * fields[1, y0, x1] + w10 * fields[1, y1, x0] + w11 * fields[1, y1, x1],
+            w00 * fields[2, y0, x0] + w01 * fields[2, y0, x1] + w10 * fields[2, y1, x0] + w11 * fields[2, y1, x1])
+
+
+@_kernel
+def point_step(fields, xn, yn, scale, activation):
+    """The capped step (m, x and y) at the normalised point (xn, yn): min(scale |g|, activation - D)
+    along the clearance gradient g, and the point's shortfall max(activation - D, 0)."""
+    clearance, gx, gy = bilinear3(fields, xn, yn)
+    norm = max(np.sqrt(gx * gx + gy * gy), 1e-12)
+    shortfall = max(activation - clearance, 0.0)
+    length = min(scale * norm, shortfall) / norm
+    return length * gx, length * gy, shortfall
+
+
+@_kernel
+def _displace(x, fields, s, scale, activation, to_normalised, step, cap):
+    """One capped step of every waypoint of x (B, H, 2) in place, with k = len(s) points inside each
+    segment at s (their steps shared by the segment's ends with weights 1 - s and s, each
+    waypoint's sum capped at the largest shortfall among its points); whether any point was in
+    the band (deeper than :data:`IN_BAND`). ``step`` (H, 2) and ``cap`` (H,) are scratch."""
+    b, h, k = x.shape[0], x.shape[1], s.shape[0]
+    active = False
+    for i in range(b):
+        for j in range(h):
+            step[j, 0], step[j, 1], cap[j] = point_step(fields, x[i, j, 0], x[i, j, 1], scale, activation)
+            active = active or cap[j] > IN_BAND
+        if k > 0:
+            for j in range(h - 1):
+                seg = 0.0
+                for q in range(k):
+                    px = (1.0 - s[q]) * x[i, j, 0] + s[q] * x[i, j + 1, 0]
+                    py = (1.0 - s[q]) * x[i, j, 1] + s[q] * x[i, j + 1, 1]
+                    sx, sy, short = point_step(fields, px, py, scale, activation)
+                    step[j, 0] += (1.0 - s[q]) * sx
+                    step[j, 1] += (1.0 - s[q]) * sy
+                    step[j + 1, 0] += s[q] * sx
+                    step[j + 1, 1] += s[q] * sy
+                    seg = max(seg, short)
+                active = active or seg > IN_BAND
+                cap[j] = max(cap[j], seg)
+                cap[j + 1] = max(cap[j + 1], seg)
+            for j in range(h):
+                norm = max(np.sqrt(step[j, 0] ** 2 + step[j, 1] ** 2), 1e-12)
+                factor = min(cap[j] / norm, 1.0)
+                step[j, 0] *= factor
+                step[j, 1] *= factor
+        for j in range(h):
+            x[i, j, 0] += step[j, 0] * to_normalised[0]
+            x[i, j, 1] += step[j, 1] * to_normalised[1]
+    return active
+
+
+@_kernel
+def _guide(x, fields, s, scale, activation, to_normalised, iterations):
+    """:func:`_displace` on x (B, H, 2) in place, then up to ``iterations`` more with the endpoints
+    held at x's, stopping once no point is in the band; whether the last step found one in it."""
+    h = x.shape[1]
+    start, goal = x[:, 0].copy(), x[:, h - 1].copy()
+    step, cap = np.empty((h, 2)), np.empty(h)
+    active = _displace(x, fields, s, scale, activation, to_normalised, step, cap)
+    for _ in range(iterations):
+        if not active:
+            break
+        x[:, 0] = start
+        x[:, h - 1] = goal
+        active = _displace(x, fields, s, scale, activation, to_normalised, step, cap)
+    return active

@@ -64,8 +64,8 @@ class DiffusionPlanner:
     :attr:`sampler` names the result), ``selection`` rule, ``seed``, ``repair`` (projection + A* repair),
     ``margin`` (m of keep-off room beyond the robot radius that the deployed route keeps where the
     map allows, :class:`~smelldiff.planning.repair.RouteRepairer`; 0 = the paper's repair), ``snap``,
-    ``backend``: ``fused`` (the whole loop in one numba function, one BLAS thread; v1 and v3 with
-    the paper's form of guidance), or :func:`~smelldiff.diffusion.sampling.sample_loop` with the
+    ``backend``: ``fused`` (the whole loop in one numba function, one BLAS thread; v3 with the
+    paper's form of guidance), or :func:`~smelldiff.diffusion.sampling.sample_loop` with the
     step in ``torch`` (eager, the reference), ``onnx`` (ONNX Runtime), ``compile``
     (``torch.compile``), ``openvino`` (OpenVINO, float32) or ``openvino_bf16`` (OpenVINO with
     bfloat16 convolutions and products, where the CPU has them), every model and guidance; ``auto``:
@@ -105,7 +105,7 @@ class DiffusionPlanner:
         self.horizon = int(meta["network"].get("horizon", 32))
         fusable = meta["architecture"] in FusedSampler.ARCHITECTURES and self.guidance.paper_form
         if self.backend == "fused" and not fusable:
-            raise ValueError(f"backend 'fused' runs v1 / v3 with the paper's form of guidance; model "
+            raise ValueError(f"backend 'fused' runs v3 with the paper's form of guidance; model "
                              f"{meta['architecture']!r} with {self.guidance} needs backend 'torch' or 'auto'")
         self.fused = FusedSampler(net) if self.backend == "fused" or (self.backend == "auto" and fusable) else None
         self.stepper = None if self.fused else STEP_BACKENDS["torch" if self.backend == "auto" else self.backend](

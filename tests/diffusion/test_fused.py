@@ -31,15 +31,13 @@ def maps():
 
 
 # v3 with 8 channels: the BLAS / scalar paths; 32: two vector columns; horizon 20: a partial block of rows
-@pytest.mark.parametrize("kind, network", [("v1", {"width": 64}), ("v3", {"channels": 16}),
-                                           ("v3", {"channels": 8, "horizon": 20}),
-                                           ("v3", {"channels": 32, "horizon": 20})])
-def test_fused_denoiser_matches_torch(kind, network):
+@pytest.mark.parametrize("network", [{"channels": 16}, {"channels": 8, "horizon": 20},
+                                     {"channels": 32, "horizon": 20}])
+def test_fused_denoiser_matches_torch(network):
     torch.manual_seed(0)
-    net, hw = (V1(**network), (60, 100)) if kind == "v1" else (V3(**network), (64, 64))
-    net.eval()
+    net = V3(**network).eval()
     sampler = FusedSampler(net)
-    m = torch.rand(3, *hw)
+    m = torch.rand(3, 64, 64)
     x = torch.randn(5, net.horizon, 2).clamp(-1, 1)
     with torch.inference_mode():
         cond = net.condition(START.expand(5, 2), GOAL.expand(5, 2), m[None].expand(5, -1, -1, -1), steps=range(64))
@@ -65,7 +63,7 @@ def test_fused_step_matches_torch(scale, ddim, maps):
     np.testing.assert_allclose(out, ref.numpy(), atol=1e-6)
 
 
-@pytest.mark.parametrize("model", ["v1", "v3"])
+@pytest.mark.parametrize("model", ["v3", "v3_c32"])
 def test_fused_loop_matches_torch_on_released_checkpoints(model, maps):
     runs = {}
     for backend in ("fused", "torch"):
@@ -78,8 +76,9 @@ def test_fused_loop_matches_torch_on_released_checkpoints(model, maps):
 
 
 def test_fused_rejects_other_networks():
-    with pytest.raises(TypeError, match="V1 and V3"):
-        FusedSampler(torch.nn.Linear(2, 2))
+    for net in (torch.nn.Linear(2, 2), V1()):
+        with pytest.raises(TypeError, match="supports V3"):
+            FusedSampler(net)
 
 
 _DENOISE_ONCE = """

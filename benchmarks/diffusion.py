@@ -1,15 +1,13 @@
 """Diffusion planner speed, one CPU thread, after an untimed warm-up, all in one run: one proposal,
-best-of-10 batched and ten sequential single-proposal loops, for every released model and every
-sampling backend: the fused numba loop (v3 only), and ``sample_loop`` with the step in torch
-eager, ONNX Runtime, ``torch.compile`` and OpenVINO (float32 and bfloat16); DDPM-64 and DDIM with
-16 and 8 steps, with the paper's guidance; and the planner as deployed (its default guidance,
-``segments_refined``) with DDPM-64, DDIM-8 and the ancestral DDPM sampler on 16 and 10 strided
-steps (DDIM with eta 1). Raw segment validity of one guided proposal on requests from held-out
-layouts goes beside each sampler, so speed is never read without quality. Targets (issue: latency
-a constraint, quality first): one proposal <= 41.7 ms, best-of-10 batched <= 40.8 ms (paper: 41.7
-ms and 407.7 ms sequential, v1). The hand-written fused kernels stay only where they are >= 2x
-faster than the best library backend and that backend misses the target; the summary states it
-per model, and whether the planner as deployed meets the targets."""
+best-of-10 batched and ten sequential single-proposal loops, for every released model with the
+step in torch eager, ONNX Runtime, ``torch.compile`` and OpenVINO (float32 and bfloat16): DDPM-64
+and DDIM with 16 and 8 steps with the paper's guidance, and the planner as deployed (its default
+guidance, ``segments_refined``) with DDPM-64, DDIM-8 and the ancestral DDPM sampler on 16 and 10
+strided steps (DDIM with eta 1). Raw segment validity of one guided proposal on requests from
+held-out layouts goes beside each sampler, so speed is never read without quality. Targets (issue:
+latency a constraint, quality first): one proposal <= 41.7 ms, best-of-10 batched <= 40.8 ms
+(paper: 41.7 ms and 407.7 ms sequential, v1). The summary names each model's fastest backend and
+whether the planner as deployed meets the targets."""
 
 from __future__ import annotations
 
@@ -32,12 +30,12 @@ from smelldiff.world.segments import path_segment_validity
 REPEATS = 20
 VALIDITY_REQUESTS = 50
 TARGET_ONE_MS, TARGET_BATCHED_MS = 41.7, 40.8
-LIBRARY = ("torch", "onnx", "compile", "openvino", "openvino_bf16")
+LIBRARY = ("torch", "onnx", "compile", "openvino", "openvino_bf16")  # every sampling backend
+# with the paper's guidance: DDPM-64 on every backend, and DDIM on 16 and 8 steps: (steps, backend)
 SAMPLERS = {"v1": [(None, b) for b in LIBRARY],
-            "v3": [(None, "fused"), *((None, b) for b in LIBRARY), (16, "fused"), (8, "fused")],
-            "v4": [(None, "torch"), (None, "onnx"), (None, "compile"), (16, "torch"), (16, "onnx"), (8, "torch"),
-                   (8, "onnx")],
-            "v4_c128": [(None, "torch"), (None, "onnx"), (None, "compile"), (16, "onnx"), (8, "onnx")]}
+            "v3": [*((None, b) for b in LIBRARY), (16, "onnx"), (8, "onnx")],
+            "v4": [*((None, b) for b in LIBRARY), (16, "torch"), (16, "onnx"), (8, "torch"), (8, "onnx")],
+            "v4_c128": [*((None, b) for b in LIBRARY), (16, "onnx"), (8, "onnx")]}
 # with the planner's default guidance: (steps, eta, backend)
 DEPLOYED = [(None, 0.0, "compile"), (None, 0.0, "onnx"), (8, 0.0, "onnx"), (16, 1.0, "torch"), (16, 1.0, "onnx"),
             (16, 1.0, "openvino"), (16, 1.0, "openvino_bf16"), (10, 1.0, "onnx"), (10, 1.0, "compile")]
@@ -87,19 +85,13 @@ def main() -> None:
               "best-of-10 sequential (ms)": f"{r['best_of_10_sequential_ms']:.1f}",
               "raw segment validity": f"{r['raw_segment_validity']:.3f}"} for r in rows]
     lines.append(markdown_table(shown, list(shown[0])).rstrip("\n"))
-    lines += ["", "## Hand-written kernels against the best library backend (DDPM-64)", ""]
+    lines += ["", "## Best backend per model (DDPM-64, the paper's guidance)", ""]
     for model in SAMPLERS:
         ddpm = [r for r in rows if r["model"] == model and r["sampler"] == "DDPM-64" and r["guidance"] == "paper"]
-        lib = min((r for r in ddpm if r["backend"] in LIBRARY), key=lambda r: r["best_of_10_batched_ms"])
-        fused = next((r for r in ddpm if r["backend"] == "fused"), None)
-        misses = lib["one_proposal_ms"] > TARGET_ONE_MS or lib["best_of_10_batched_ms"] > TARGET_BATCHED_MS
-        line = (f"- {model}: best library backend {lib['backend']} ({lib['one_proposal_ms']:.1f} ms one, "
-                f"{lib['best_of_10_batched_ms']:.1f} ms batched; {'misses' if misses else 'meets'} the targets)")
-        if fused is not None:
-            ratio = lib["best_of_10_batched_ms"] / fused["best_of_10_batched_ms"]
-            line += (f"; fused {fused['best_of_10_batched_ms']:.1f} ms batched, {ratio:.1f}x faster: "
-                     f"{'kept' if ratio >= 2 and misses else 'not justified'}")
-        lines.append(line + ".")
+        best = min(ddpm, key=lambda r: r["best_of_10_batched_ms"])
+        misses = best["one_proposal_ms"] > TARGET_ONE_MS or best["best_of_10_batched_ms"] > TARGET_BATCHED_MS
+        lines.append(f"- {model}: {best['backend']} ({best['one_proposal_ms']:.1f} ms one, "
+                     f"{best['best_of_10_batched_ms']:.1f} ms batched; {'misses' if misses else 'meets'} the targets).")
     planner = instantiate(config)
     row = next(r for r in rows if r["guidance"] == "deployed" and (r["model"], r["sampler"], r["backend"])
                == (planner.model, planner.sampler, planner.backend))

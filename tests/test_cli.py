@@ -61,7 +61,7 @@ def test_plan_diffusion_with_either_backend(capsys):
     from smelldiff.world import PlanningMaps, load_room, path_valid
 
     routes = {}
-    for backend in ("fused", "torch"):
+    for backend in ("openvino", "torch"):
         code = main(["plan", "--world", "planning_map", "--start", "1", "1", "--goal", "9", "5", "--planner",
                      "diffusion", "--model", "v3", "--samples", "3", "--seed", "2", "--backend", backend,
                      "--guidance-config", "paper", "--json"])
@@ -69,9 +69,9 @@ def test_plan_diffusion_with_either_backend(capsys):
         assert code == 0 and result["success"], result
         routes[backend] = result
     maps = PlanningMaps(load_room("planning_map"))
-    assert path_valid(maps.inflated, maps.grid.resolution, np.array(routes["fused"]["path"]))
+    assert path_valid(maps.inflated, maps.grid.resolution, np.array(routes["openvino"]["path"]))
     raw = {k: r["raw_path"] for k, r in routes.items()}
-    assert np.abs(np.array(raw["fused"]) - np.array(raw["torch"])).max() < 0.01  # m
+    assert np.abs(np.array(raw["openvino"]) - np.array(raw["torch"])).max() < 0.01  # m
 
 
 def test_bad_diffusion_planner_input_is_a_named_error(capsys):

@@ -25,7 +25,7 @@ Options beyond the paper, all off in its configuration (``conf/guidance/paper.ya
 
 :class:`Guidance` is the configuration (``conf/guidance/*.yaml``); :meth:`Guidance.for_map` gives
 the per-request ``guide(mean, t)`` function the sampler calls. The step runs as one numba kernel
-per call (final iterations included), shared with the fused sampler's paper-form step.
+per call, final iterations included.
 """
 
 from __future__ import annotations
@@ -80,12 +80,6 @@ class Guidance:
             raise ValueError(f"guidance last_steps must be >= 1 or null, got {self.last_steps}")
         if self.final_iterations < 0:
             raise ValueError(f"guidance final_iterations must be >= 0, got {self.final_iterations}")
-
-    @property
-    def paper_form(self) -> bool:
-        """True when these settings are the paper's form (waypoints only, every step)."""
-        return (self.segment_points == 0 and self.last_steps is None and not self.ramp
-                and self.final_iterations == 0)
 
     def for_map(self, clearance: np.ndarray, grid: Grid, n_steps: int) -> ClearanceGuidance | None:
         """The guide function for one map (None when the scale is 0)."""
@@ -236,3 +230,9 @@ def _guide(x, fields, s, scale, activation, to_normalised, iterations):
         x[:, h - 1] = goal
         active = _displace(x, fields, s, scale, activation, to_normalised, step, cap)
     return active
+
+
+def warm_up_guidance() -> None:
+    """Compile the guidance kernel (or load it from numba's cache) on a one-point request."""
+    _guide(np.zeros((1, 2, 2), dtype=np.float32), np.zeros((3, 1, 1), dtype=np.float32), np.zeros(1), 1.0, 1.0,
+           np.ones(2), 1)

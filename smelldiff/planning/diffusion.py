@@ -15,8 +15,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from smelldiff.diffusion.fused import FusedSampler
-from smelldiff.diffusion.guidance import ClearanceGuidance, Guidance
+from smelldiff.diffusion.guidance import ClearanceGuidance, Guidance, warm_up_guidance
 from smelldiff.diffusion.inputs import PAPER_INPUTS, map_tensor
 from smelldiff.diffusion.release import load_release
 from smelldiff.diffusion.sampling import apply_step, ddim_coefficients, ddpm_coefficients, sample_loop, timesteps
@@ -33,7 +32,7 @@ from smelldiff.world.segments import path_segment_validity
 
 RULES = ("max_exposure", "first", "shortest")
 MAX_SAMPLES = 1000  # proposals per request: beyond this a request takes minutes and gigabytes
-BACKENDS = ("auto", "fused", *STEP_BACKENDS)
+BACKENDS = tuple(STEP_BACKENDS)
 
 
 RELEASES = Path(__file__).resolve().parents[1] / "checkpoints"  # shipped with the package
@@ -64,15 +63,13 @@ class DiffusionPlanner:
     :attr:`sampler` names the result), ``selection`` rule, ``seed``, ``repair`` (projection + A* repair),
     ``margin`` (m of keep-off room beyond the robot radius that the deployed route keeps where the
     map allows, :class:`~smelldiff.planning.repair.RouteRepairer`; 0 = the paper's repair), ``snap``,
-    ``backend``: ``fused`` (the whole loop in one numba function, one BLAS thread; v3 with the
-    paper's form of guidance), or :func:`~smelldiff.diffusion.sampling.sample_loop` with the
-    step in ``torch`` (eager, the reference), ``onnx`` (ONNX Runtime), ``compile``
-    (``torch.compile``), ``openvino`` (OpenVINO, float32) or ``openvino_bf16`` (OpenVINO with
-    bfloat16 convolutions and products, where the CPU has them), every model and guidance; ``auto``:
-    fused where it applies, else torch. All but ``openvino_bf16`` give the same samples up to float32
-    rounding (bfloat16: about a centimetre, :mod:`~smelldiff.diffusion.step_backends`); ``threads``
-    sets the thread count while sampling (and OpenVINO's inference threads, fixed when the planner
-    is built)."""
+    ``backend``: where :func:`~smelldiff.diffusion.sampling.sample_loop` runs the step: ``torch``
+    (eager, the reference), ``onnx`` (ONNX Runtime), ``compile`` (``torch.compile``), ``openvino``
+    (OpenVINO, float32) or ``openvino_bf16`` (OpenVINO with bfloat16 convolutions and products,
+    where the CPU has them), every model and guidance. All but ``openvino_bf16`` give the same
+    samples up to float32 rounding (bfloat16: about a centimetre,
+    :mod:`~smelldiff.diffusion.step_backends`); ``threads`` sets the thread count while sampling
+    (and OpenVINO's inference threads, fixed when the planner is built)."""
 
     model: str = "v1"
     samples: int = 10
@@ -86,7 +83,7 @@ class DiffusionPlanner:
     snap: bool = False
     name: str = "diffusion"
     threads: int | None = None
-    backend: str = "auto"
+    backend: str = "torch"
 
     def __post_init__(self):
         if not isinstance(self.guidance, Guidance):
@@ -103,16 +100,12 @@ class DiffusionPlanner:
         self.map_size = tuple(meta["map_size"])
         self.map_inputs = tuple(meta.get("map_inputs", PAPER_INPUTS))
         self.horizon = int(meta["network"].get("horizon", 32))
-        fusable = meta["architecture"] in FusedSampler.ARCHITECTURES and self.guidance.paper_form
-        if self.backend == "fused" and not fusable:
-            raise ValueError(f"backend 'fused' runs v3 with the paper's form of guidance; model "
-                             f"{meta['architecture']!r} with {self.guidance} needs backend 'torch' or 'auto'")
-        self.fused = FusedSampler(net) if self.backend == "fused" or (self.backend == "auto" and fusable) else None
-        self.stepper = None if self.fused else STEP_BACKENDS["torch" if self.backend == "auto" else self.backend](
-            net, self.threads)
+        self.stepper = STEP_BACKENDS[self.backend](net, self.threads)
 
     def warm_up(self) -> None:
-        """One untimed proposal batch (compiles or loads the numba kernels, fills caches)."""
+        """One untimed proposal batch (builds the backend's graphs, fills caches) and the guidance
+        kernel compiled or loaded from numba's cache."""
+        warm_up_guidance()
         z = torch.zeros(2)
         self._sample(z, z, torch.zeros(len(self.map_inputs), *self.map_size), self.samples,
                      torch.Generator().manual_seed(0), None)
@@ -120,9 +113,6 @@ class DiffusionPlanner:
     def _sample(self, start: torch.Tensor, goal: torch.Tensor, maps: torch.Tensor, n: int,
                 generator: torch.Generator, guide: ClearanceGuidance | None) -> torch.Tensor:
         """``n`` samples (n, horizon, 2), normalised frame, for start/goal (2,) and maps (3, h, w)."""
-        if self.fused is not None:
-            return self.fused.sample(self.schedule, start, goal, maps, n, self.horizon, generator, self._steps(),
-                                     self._coefficients(), guide)
         return sample_loop(self.stepper, self.schedule, start.expand(n, 2), goal.expand(n, 2), maps[None], self.horizon,
                            generator, self._steps(), self._step_fn(), guide,
                            map_index=torch.zeros(n, dtype=torch.long))

@@ -32,6 +32,19 @@ def test_paper_guidance_pushes_waypoints_away_from_obstacles(maps):
     assert Guidance(scale=0.0).for_map(maps.clearance, maps.grid, 64) is None
 
 
+def test_the_step_on_a_linear_clearance_field_is_the_capped_gradient_step(maps):
+    # D = 0.1 m per column (gradient 0.1 m per cell along +x): a waypoint 0.2 m from the wall with a
+    # 0.38 m band is short by 0.18 m, so it moves min(scale 0.1, 0.18) m along +x
+    grid = maps.grid
+    clearance = np.tile(grid.resolution * np.arange(grid.shape[1], dtype=float), (grid.shape[0], 1))
+    x = torch.tensor(to_normalised(np.array([[2.5, 30.5]]) * grid.resolution, grid.extent)[None],
+                     dtype=torch.float32)  # the centre of column 2 (D = 0.2 m), row 30
+    for scale, moved_m in ((0.5, 0.05), (5.0, 0.18)):
+        g = ClearanceGuidance(clearance, grid, Guidance(scale=scale, activation=0.38))
+        d = from_normalised(g(x, 3)[0].numpy(), grid.extent) - from_normalised(x[0].numpy(), grid.extent)
+        np.testing.assert_allclose(d[0], [moved_m, 0.0], atol=1e-5)
+
+
 def test_segment_guidance_moves_a_segment_the_waypoint_step_cannot_see(maps):
     x = corner_cut(maps)
     paper, segments = (ClearanceGuidance(maps.clearance, maps.grid, g)
@@ -81,7 +94,6 @@ def test_final_iterations_repeat_the_step_after_the_last_denoising_step_only(map
     valid = [path_segment_validity(maps.inflated, 0.1, from_normalised(p[0].numpy(), maps.grid.extent)).sum()
              for p in (one(x, 0), z)]
     assert valid == [2, 3]  # one capped step leaves the cut segment short of the band; eight free it
-    assert not Guidance(final_iterations=1).paper_form
     # stopping once no point is in the band changes nothing: a batch against all 33 steps taken
     g = ClearanceGuidance(maps.clearance, maps.grid, Guidance(scale=0.5, activation=0.38, segment_points=2,
                                                               final_iterations=32))

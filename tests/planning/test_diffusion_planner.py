@@ -92,8 +92,8 @@ def test_step_backends_give_the_same_samples(releases, model):
         np.testing.assert_allclose(runs[backend], runs["torch"], atol=1e-3)
     # bfloat16 keeps 8 mantissa bits: the samples stay close, and differ (where the CPU has bfloat16)
     np.testing.assert_allclose(runs["openvino_bf16"], runs["torch"], atol=0.15)
-    with pytest.raises(ValueError, match="backend 'fused'"):
-        DiffusionPlanner(model=str(releases / model), guidance=Guidance(segment_points=4), backend="fused")
+    with pytest.raises(ValueError, match="backend must be one of"):
+        DiffusionPlanner(model=str(releases / model), backend="fused")
 
 
 def test_openvino_rebinds_each_request(releases):

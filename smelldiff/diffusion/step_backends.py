@@ -47,11 +47,13 @@ class StepModule(nn.Module):
 
 def onnx_model(module: nn.Module, inputs: tuple, names: list[str], output: str) -> bytes:
     """``module`` exported to ONNX (opset 18, TorchScript exporter) with these example inputs, every
-    input's and the output's leading (batch) axis dynamic."""
+    input's leading (batch) axis dynamic on its own (one shared map has batch 1 beside N waypoint
+    sets) and the output's that of the first input."""
     buffer = io.BytesIO()
+    axes = {n: {0: f"{n}_batch"} for n in names} | {output: {0: f"{names[0]}_batch"}}
     with torch.no_grad():
-        torch.onnx.export(module, inputs, buffer, input_names=names, output_names=[output],
-                          dynamic_axes={n: {0: "batch"} for n in [*names, output]}, opset_version=18, dynamo=False)
+        torch.onnx.export(module, inputs, buffer, input_names=names, output_names=[output], dynamic_axes=axes,
+                          opset_version=18, dynamo=False)
     return buffer.getvalue()
 
 

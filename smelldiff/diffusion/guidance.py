@@ -114,6 +114,7 @@ class ClearanceGuidance:
         # the west edge, y_norm = -1 at row 0), clamped at the outer cell centres
         self.fields = np.ascontiguousarray(np.stack([self.clearance, gx, gy]), dtype=np.float32)
         self.to_normalised = torch.tensor(2.0 / self.extent, dtype=torch.float32)
+        self._to_normalised = self.to_normalised.numpy().astype(np.float64)  # the kernel's argument
         k = settings.segment_points
         self.s = np.arange(1, k + 1, dtype=np.float64) / (k + 1)  # (k,) positions inside a segment
 
@@ -137,8 +138,7 @@ class ClearanceGuidance:
 
     def _guide(self, mean: torch.Tensor, scale: float, iterations: int) -> tuple[torch.Tensor, bool]:
         x = np.array(mean.detach().numpy(), dtype=np.float32)  # a copy: the kernel works in place
-        active = _guide(x, self.fields, self.s, scale, self.activation, self.to_normalised.numpy().astype(np.float64),
-                        iterations)
+        active = _guide(x, self.fields, self.s, scale, self.activation, self._to_normalised, iterations)
         return torch.from_numpy(x).to(mean.dtype), active
 
 
@@ -151,7 +151,7 @@ IN_BAND = 1e-6  # m: a point counts as in the band when it is deeper than this (
 
 
 @_kernel
-def bilinear3(fields, xn, yn):
+def _bilinear3(fields, xn, yn):
     """grid_sample(fields (3, ny, nx), align_corners=False, padding border) at normalised (xn, yn):
     the three values, with one set of weights for all fields."""
     ny, nx = fields.shape[1], fields.shape[2]
@@ -167,10 +167,10 @@ def bilinear3(fields, xn, yn):
 
 
 @_kernel
-def point_step(fields, xn, yn, scale, activation):
+def _point_step(fields, xn, yn, scale, activation):
     """The capped step (m, x and y) at the normalised point (xn, yn): min(scale |g|, activation - D)
     along the clearance gradient g, and the point's shortfall max(activation - D, 0)."""
-    clearance, gx, gy = bilinear3(fields, xn, yn)
+    clearance, gx, gy = _bilinear3(fields, xn, yn)
     norm = max(np.sqrt(gx * gx + gy * gy), 1e-12)
     shortfall = max(activation - clearance, 0.0)
     length = min(scale * norm, shortfall) / norm
@@ -187,7 +187,7 @@ def _displace(x, fields, s, scale, activation, to_normalised, step, cap):
     active = False
     for i in range(b):
         for j in range(h):
-            step[j, 0], step[j, 1], cap[j] = point_step(fields, x[i, j, 0], x[i, j, 1], scale, activation)
+            step[j, 0], step[j, 1], cap[j] = _point_step(fields, x[i, j, 0], x[i, j, 1], scale, activation)
             active = active or cap[j] > IN_BAND
         if k > 0:
             for j in range(h - 1):
@@ -195,7 +195,7 @@ def _displace(x, fields, s, scale, activation, to_normalised, step, cap):
                 for q in range(k):
                     px = (1.0 - s[q]) * x[i, j, 0] + s[q] * x[i, j + 1, 0]
                     py = (1.0 - s[q]) * x[i, j, 1] + s[q] * x[i, j + 1, 1]
-                    sx, sy, short = point_step(fields, px, py, scale, activation)
+                    sx, sy, short = _point_step(fields, px, py, scale, activation)
                     step[j, 0] += (1.0 - s[q]) * sx
                     step[j, 1] += (1.0 - s[q]) * sy
                     step[j + 1, 0] += s[q] * sx

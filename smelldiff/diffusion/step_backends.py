@@ -139,7 +139,8 @@ class OpenVinoDenoiser(EagerDenoiser):
         self._ov = openvino
         self.module = StepModule(model).eval()
         self.threads = int(threads or torch.get_num_threads())
-        capabilities = openvino.Core().get_property("CPU", "OPTIMIZATION_CAPABILITIES")
+        self._core = openvino.Core()
+        capabilities = self._core.get_property("CPU", "OPTIMIZATION_CAPABILITIES")
         precision = self.PRECISION if self.PRECISION.upper() in capabilities else "f32"
         self.config = {"INFERENCE_NUM_THREADS": self.threads, "INFERENCE_PRECISION_HINT": precision,
                        "PERFORMANCE_HINT": "LATENCY", "NUM_STREAMS": 1}
@@ -155,7 +156,7 @@ class OpenVinoDenoiser(EagerDenoiser):
     def _compile(self, module: nn.Module, inputs: tuple, names: list[str], output: str):
         """``module`` through its ONNX export (:func:`onnx_model`; OpenVINO's ONNX reader keeps Mish and
         GroupNorm as single kernels, which its direct PyTorch conversion does not) onto the CPU plugin."""
-        core = self._ov.Core()
+        core = self._core
         return core.compile_model(core.read_model(onnx_model(module, inputs, names, output)), "CPU", self.config)
 
     def _encode(self, maps: torch.Tensor) -> torch.Tensor:

@@ -133,14 +133,11 @@ class DiffusionPlanner:
             return f"DDPM-{n}"
         return f"DDIM-{n}" + (f" eta {self.eta:g}" if self.eta else "")
 
-    def _coefficients(self):
-        if self.ancestral:
-            return ddpm_coefficients
-        return lambda s, t, tp: ddim_coefficients(s, t, tp, eta=self.eta)
-
     def _step_fn(self):
-        coefficients = self._coefficients()
-        return lambda s, x, eps, t, tp: apply_step(coefficients(s, t, tp), x, eps)
+        """The sampler's step: DDPM's posterior coefficients (ancestral) or DDIM's at ``eta``."""
+        if self.ancestral:
+            return lambda s, x, eps, t, tp: apply_step(ddpm_coefficients(s, t, tp), x, eps)
+        return lambda s, x, eps, t, tp: apply_step(ddim_coefficients(s, t, tp, eta=self.eta), x, eps)
 
     def propose(self, maps: PlanningMaps, start, goal, concentration=None, auxiliary=None,
                 samples: int | None = None, seed: int | None = None) -> tuple[np.ndarray, float]:

@@ -94,8 +94,8 @@ def shortcut_keeping_clearance(occ: np.ndarray, resolution: float, path: np.ndar
     """Greedy shortcutting (continuous checker on ``occ``) that never brings the path closer to an
     obstacle than the stretch it replaces, below ``floor`` m: the shortcut from the last kept
     waypoint to waypoint j + 1 holds only if its clearance (``clearance`` (ny, nx) m, read every
-    quarter cell) is at least the smallest of ``floor`` and the clearance at the
-    waypoints it skips and joins. A path of cell centres that keeps ``floor`` m of clearance is shortened as freely as
+    quarter cell) is at least the smallest of ``floor`` and the clearance at the waypoints it skips
+    and joins. A path of cell centres that keeps ``floor`` m of clearance is shortened as freely as
     on a map inflated by ``floor``; one through a passage narrower than that is shortened only
     where it keeps the clearance it had. ``path`` (K, 2) m; returns (K', 2), first and last kept."""
     path = np.ascontiguousarray(path, dtype=np.float64)

@@ -22,6 +22,16 @@ Options beyond the paper, all off in its configuration (``conf/guidance/paper.ya
   its guide steps), so near-misses converge out of the band; the endpoints are held between them,
   and they stop once no point is in the band (deeper than a micrometre). They do not evaluate
   the network.
+- ``smoothing`` lambda: the covariant step of CHOMP (Zucker et al. 2013): each proposal's step of
+  its inner waypoints is multiplied by (K^T K + lambda I)^-1, K the first differences of the route
+  with its endpoints held, and rescaled so that its largest move (normalised frame) is the raw
+  step's. A push on a few waypoints becomes a smooth bend of the stretch around them, so
+  neighbouring waypoints are not pushed to opposite sides of an obstacle (which leaves the segment
+  between them across it).
+- ``recurrence`` k: every guided step that noise follows is done k times (self-recurrence, as in
+  Universal Guidance, Bansal et al. 2023, and RePaint's resampling): the guided, noised sample at
+  t_prev is taken back to t by q(x_t | x_t_prev) and denoised and guided again, so the model
+  re-fits the route to what guidance moved. Each repeat costs one network evaluation.
 
 :class:`Guidance` is the configuration (``conf/guidance/*.yaml``); :meth:`Guidance.for_map` gives
 the per-request ``guide(mean, t)`` function the sampler calls. The step runs as one numba kernel
@@ -60,6 +70,10 @@ class Guidance:
         Weight each step's guidance by (T - t) / T over the T diffusion steps.
     final_iterations
         Extra capped steps after the last denoising step (paper: 0).
+    smoothing
+        lambda of the covariant (CHOMP) step (None: the raw step, as the paper).
+    recurrence
+        Times each guided step is done before the next (1: once, as the paper).
     """
 
     scale: float = PAPER_SCALE
@@ -68,6 +82,8 @@ class Guidance:
     last_steps: int | None = None
     ramp: bool = False
     final_iterations: int = 0
+    smoothing: float | None = None
+    recurrence: int = 1
 
     def __post_init__(self):
         if not np.isfinite(self.scale) or self.scale < 0:
@@ -80,6 +96,10 @@ class Guidance:
             raise ValueError(f"guidance last_steps must be >= 1 or null, got {self.last_steps}")
         if self.final_iterations < 0:
             raise ValueError(f"guidance final_iterations must be >= 0, got {self.final_iterations}")
+        if self.smoothing is not None and not (np.isfinite(self.smoothing) and self.smoothing > 0):
+            raise ValueError(f"guidance smoothing must be a finite lambda > 0 or null, got {self.smoothing}")
+        if self.recurrence < 1:
+            raise ValueError(f"guidance recurrence must be >= 1, got {self.recurrence}")
 
     def for_map(self, clearance: np.ndarray, grid: Grid, n_steps: int) -> ClearanceGuidance | None:
         """The guide function for one map (None when the scale is 0)."""
@@ -117,6 +137,7 @@ class ClearanceGuidance:
         self._to_normalised = self.to_normalised.numpy().astype(np.float64)  # the kernel's argument
         k = settings.segment_points
         self.s = np.arange(1, k + 1, dtype=np.float64) / (k + 1)  # (k,) positions inside a segment
+        self._smoothers: dict[int, np.ndarray] = {}  # horizon -> covariant step matrix (or (0, 0): off)
 
     def weight(self, t: int) -> float:
         """The schedule's factor at step t."""
@@ -124,6 +145,23 @@ class ClearanceGuidance:
         if s.last_steps is not None and t >= s.last_steps:
             return 0.0
         return (self.n_steps - t) / self.n_steps if s.ramp else 1.0
+
+    def repeats(self, t: int) -> int:
+        """How often the sampler does step t (``recurrence`` where step t is guided, else 1)."""
+        return self.settings.recurrence if self.scale > 0.0 and self.weight(t) > 0.0 else 1
+
+    def smoother(self, horizon: int) -> np.ndarray:
+        """(horizon - 2, horizon - 2) (K^T K + lambda I)^-1 of the inner waypoints, (0, 0) when off."""
+        if horizon not in self._smoothers:
+            lam = self.settings.smoothing
+            if lam is None:
+                m = np.zeros((0, 0))
+            else:
+                n = horizon - 2
+                ktk = 2.0 * np.eye(n) - np.eye(n, k=1) - np.eye(n, k=-1)  # K^T K with both ends held
+                m = np.linalg.inv(ktk + lam * np.eye(n))
+            self._smoothers[horizon] = np.ascontiguousarray(m)
+        return self._smoothers[horizon]
 
     def __call__(self, mean: torch.Tensor, t: int) -> torch.Tensor:
         w = self.weight(t)
@@ -138,7 +176,8 @@ class ClearanceGuidance:
 
     def _guide(self, mean: torch.Tensor, scale: float, iterations: int) -> tuple[torch.Tensor, bool]:
         x = np.array(mean.detach().numpy(), dtype=np.float32)  # a copy: the kernel works in place
-        active = _guide(x, self.fields, self.s, scale, self.activation, self._to_normalised, iterations)
+        active = _guide(x, self.fields, self.s, scale, self.activation, self._to_normalised, iterations,
+                        self.smoother(x.shape[1]))
         return torch.from_numpy(x).to(mean.dtype), active
 
 
@@ -178,11 +217,12 @@ def _point_step(fields, xn, yn, scale, activation):
 
 
 @_kernel
-def _displace(x, fields, s, scale, activation, to_normalised, step, cap):
+def _displace(x, fields, s, scale, activation, to_normalised, smooth, step, cap, bent):
     """One capped step of every waypoint of x (B, H, 2) in place, with k = len(s) points inside each
     segment at s (their steps shared by the segment's ends with weights 1 - s and s, each
-    waypoint's sum capped at the largest shortfall among its points); whether any point was in
-    the band (deeper than :data:`IN_BAND`). ``step`` (H, 2) and ``cap`` (H,) are scratch."""
+    waypoint's sum capped at the largest shortfall among its points), made covariant by
+    :func:`_bend` when ``smooth`` (H - 2, H - 2) is not empty; whether any point was in the band
+    (deeper than :data:`IN_BAND`). ``step`` (H, 2), ``cap`` (H,) and ``bent`` (H, 2) are scratch."""
     b, h, k = x.shape[0], x.shape[1], s.shape[0]
     active = False
     for i in range(b):
@@ -209,6 +249,8 @@ def _displace(x, fields, s, scale, activation, to_normalised, step, cap):
                 factor = min(cap[j] / norm, 1.0)
                 step[j, 0] *= factor
                 step[j, 1] *= factor
+        if smooth.shape[0] > 0:
+            _bend(step, smooth, to_normalised, bent)
         for j in range(h):
             x[i, j, 0] += step[j, 0] * to_normalised[0]
             x[i, j, 1] += step[j, 1] * to_normalised[1]
@@ -216,23 +258,45 @@ def _displace(x, fields, s, scale, activation, to_normalised, step, cap):
 
 
 @_kernel
-def _guide(x, fields, s, scale, activation, to_normalised, iterations):
+def _bend(step, smooth, to_normalised, bent):
+    """The covariant step in place of ``step`` (H, 2), m: its inner waypoints' steps multiplied by
+    ``smooth`` (H - 2, H - 2) and rescaled to the raw step's largest move in the normalised frame;
+    the endpoints' steps are 0 (inpainting holds them)."""
+    h = step.shape[0]
+    raw, big = 0.0, 0.0
+    for j in range(1, h - 1):
+        bx, by = 0.0, 0.0
+        for q in range(h - 2):
+            bx += smooth[j - 1, q] * step[q + 1, 0]
+            by += smooth[j - 1, q] * step[q + 1, 1]
+        bent[j, 0], bent[j, 1] = bx, by
+        raw = max(raw, (step[j, 0] * to_normalised[0]) ** 2 + (step[j, 1] * to_normalised[1]) ** 2)
+        big = max(big, (bx * to_normalised[0]) ** 2 + (by * to_normalised[1]) ** 2)
+    factor = np.sqrt(raw / big) if big > 0.0 else 0.0
+    step[0, 0] = step[0, 1] = step[h - 1, 0] = step[h - 1, 1] = 0.0
+    for j in range(1, h - 1):
+        step[j, 0] = factor * bent[j, 0]
+        step[j, 1] = factor * bent[j, 1]
+
+
+@_kernel
+def _guide(x, fields, s, scale, activation, to_normalised, iterations, smooth):
     """:func:`_displace` on x (B, H, 2) in place, then up to ``iterations`` more with the endpoints
     held at x's, stopping once no point is in the band; whether the last step found one in it."""
     h = x.shape[1]
     start, goal = x[:, 0].copy(), x[:, h - 1].copy()
-    step, cap = np.empty((h, 2)), np.empty(h)
-    active = _displace(x, fields, s, scale, activation, to_normalised, step, cap)
+    step, cap, bent = np.empty((h, 2)), np.empty(h), np.empty((h, 2))
+    active = _displace(x, fields, s, scale, activation, to_normalised, smooth, step, cap, bent)
     for _ in range(iterations):
         if not active:
             break
         x[:, 0] = start
         x[:, h - 1] = goal
-        active = _displace(x, fields, s, scale, activation, to_normalised, step, cap)
+        active = _displace(x, fields, s, scale, activation, to_normalised, smooth, step, cap, bent)
     return active
 
 
 def warm_up_guidance() -> None:
     """Compile the guidance kernel (or load it from numba's cache) on a one-point request."""
     _guide(np.zeros((1, 2, 2), dtype=np.float32), np.zeros((3, 1, 1), dtype=np.float32), np.zeros(1), 1.0, 1.0,
-           np.ones(2), 1)
+           np.ones(2), 1, np.zeros((0, 0)))

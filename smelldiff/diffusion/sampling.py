@@ -4,7 +4,9 @@
 last waypoints are overwritten with s and g before each step and after the final step), and for
 each step calls the model, then ``step_fn`` (DDPM ancestral or DDIM) for the denoised mean and
 the noise scale, then the optional ``guide_fn`` (after the denoising update, before the noise is
-added, as in the paper), then adds the scheduled noise. Steps are plain functions.
+added, as in the paper), then adds the scheduled noise. Steps are plain functions. A guide with
+``repeats(t)`` > 1 has step t done that many times, the sample taken back to t by the forward
+process between them (self-recurrence; never at the last step, which no noise follows).
 """
 
 from __future__ import annotations
@@ -97,7 +99,8 @@ def sample_loop(model, schedule: DDPMSchedule, start: torch.Tensor, goal: torch.
 
     ``model`` is a denoiser with ``condition(start, goal, maps, steps)`` (computed once) and
     ``denoise(x, t, cond)`` predicting the noise; ``guide_fn(mean, t)`` returns a displaced mean
-    (normalised frame); ``step_fn(schedule, x, eps, t, t_prev)`` returns (mean, std). ``map_index``
+    (normalised frame), and its optional ``repeats(t)`` how often step t is done;
+    ``step_fn(schedule, x, eps, t, t_prev)`` returns (mean, std). ``map_index``
     (B,) names each request's row of ``maps`` (several samples of one request share its map).
     """
     steps = list(range(schedule.n_steps - 1, -1, -1)) if steps is None else steps
@@ -106,15 +109,22 @@ def sample_loop(model, schedule: DDPMSchedule, start: torch.Tensor, goal: torch.
     t_batch = {t: torch.full((b,), t, dtype=torch.long, device=start.device) for t in steps}
     x = torch.randn((b, horizon, 2), generator=generator, dtype=start.dtype, device=start.device)
     x = conditioning(x, start, goal)
+    repeats = getattr(guide_fn, "repeats", None)
     for i, t in enumerate(steps):
         t_prev = steps[i + 1] if i + 1 < len(steps) else -1
-        eps = model.denoise(x, t_batch[t], cond)
-        mean, std = step_fn(schedule, x, eps, t, t_prev)
-        if guide_fn is not None:
-            mean = guide_fn(mean, t)
-        if isinstance(std, float) and std == 0.0:
-            x = conditioning(mean, start, goal)
-        else:
-            noise = torch.randn(mean.shape, generator=generator, dtype=mean.dtype, device=mean.device)
-            x = conditioning(mean + std * noise, start, goal)
+        n = repeats(t) if repeats is not None and t_prev >= 0 else 1
+        for r in range(n):
+            if r > 0:  # self-recurrence: x_t_prev back to t by q(x_t | x_t_prev)
+                a = float(schedule.alphas_cumprod[t] / schedule.alphas_cumprod[t_prev])
+                noise = torch.randn(x.shape, generator=generator, dtype=x.dtype, device=x.device)
+                x = conditioning(a**0.5 * x + (1.0 - a) ** 0.5 * noise, start, goal)
+            eps = model.denoise(x, t_batch[t], cond)
+            mean, std = step_fn(schedule, x, eps, t, t_prev)
+            if guide_fn is not None:
+                mean = guide_fn(mean, t)
+            if isinstance(std, float) and std == 0.0:
+                x = conditioning(mean, start, goal)
+            else:
+                noise = torch.randn(mean.shape, generator=generator, dtype=mean.dtype, device=mean.device)
+                x = conditioning(mean + std * noise, start, goal)
     return x

@@ -109,8 +109,34 @@ def test_final_iterations_repeat_the_step_after_the_last_denoising_step_only(map
     assert not any(in_band[0][8:]) and all(in_band[1])  # the corner cut leaves the band early, the batch never
 
 
+def second_differences(x):
+    return float(((x[:, 2:] - 2 * x[:, 1:-1] + x[:, :-2]) ** 2).sum())
+
+
+def test_the_covariant_step_bends_the_stretch_around_a_push(maps):
+    # 32 waypoints 0.2 m above the crate (x 6.6-7.8 m): those over it are pushed north, the rest are clear
+    xy = np.stack([np.linspace(5.6, 8.8, 32), np.full(32, 2.6)], axis=1)
+    x = torch.tensor(to_normalised(xy, maps.grid.extent)[None], dtype=torch.float32)
+    raw, bent = (ClearanceGuidance(maps.clearance, maps.grid, Guidance(scale=0.5, activation=0.38, smoothing=lam))
+                 for lam in (None, 1.0))
+    assert bent.smoother(32).shape == (30, 30) and raw.smoother(32).shape == (0, 0)
+    a, b = raw.displace(x, 0.5)[0] - x, bent.displace(x, 0.5)[0] - x
+    moved_a, moved_b = a[0].norm(dim=-1) > 1e-6, b[0].norm(dim=-1) > 1e-6
+    assert 0 < moved_a.sum() < moved_b.sum() and not moved_b[0] and not moved_b[-1]  # endpoints held
+    assert float(b[0, :, 1].min()) >= 0.0  # no waypoint pushed south, towards the crate
+    torch.testing.assert_close(b[0].norm(dim=-1).max(), a[0].norm(dim=-1).max())  # the raw step's largest move
+    assert second_differences(x + b) < second_differences(x + a)  # a bend, not a kink
+
+
+def test_recurrence_repeats_the_guided_steps_only(maps):
+    g = ClearanceGuidance(maps.clearance, maps.grid, Guidance(last_steps=4, recurrence=3), 64)
+    assert [g.repeats(t) for t in (63, 4, 3, 0)] == [1, 1, 3, 3]
+    assert ClearanceGuidance(maps.clearance, maps.grid, Guidance(scale=0.0, recurrence=3), 64).repeats(0) == 1
+
+
 @pytest.mark.parametrize("bad", [{"scale": -1.0}, {"scale": float("nan")}, {"activation": 0.0},
-                                 {"segment_points": -1}, {"last_steps": 0}, {"final_iterations": -1}])
+                                 {"segment_points": -1}, {"last_steps": 0}, {"final_iterations": -1},
+                                 {"smoothing": 0.0}, {"smoothing": float("inf")}, {"recurrence": 0}])
 def test_bad_guidance_is_named(bad):
     with pytest.raises(ValueError, match="guidance " + next(iter(bad))):
         Guidance(**bad)

@@ -45,6 +45,36 @@ def test_guidance_scale_zero_is_bit_identical(releases):
     assert not torch.equal(a, c) and torch.equal(c[:, 0], a[:, 0]) and torch.equal(c[:, -1], a[:, -1])
 
 
+class Counting:
+    """A denoiser that counts its network evaluations."""
+
+    def __init__(self, net):
+        self.net, self.calls = net, 0
+
+    def condition(self, *args, **kwargs):
+        return self.net.condition(*args, **kwargs)
+
+    def denoise(self, x, t, cond):
+        self.calls += 1
+        return self.net.denoise(x, t, cond)
+
+
+def test_recurrence_takes_guided_steps_again_and_once_is_bit_identical(releases):
+    maps = PlanningMaps(load_room("planning_map"))
+    net = Counting(DiffusionPlanner(model=str(releases / "v3")).net)
+    args = (net, DDPMSchedule(), torch.tensor([[-0.8, -0.6]]), torch.tensor([[0.8, 0.6]]),
+            torch.rand(1, 3, 64, 64, generator=torch.Generator().manual_seed(1)), 32)
+    once = ClearanceGuidance(maps.clearance, maps.grid, Guidance(last_steps=4))
+    a = sample_loop(*args, torch.Generator().manual_seed(3), guide_fn=lambda m, t: once(m, t))  # no repeats()
+    b = sample_loop(*args, torch.Generator().manual_seed(3), guide_fn=once)
+    assert torch.equal(a, b) and net.calls == 2 * 64
+    net.calls = 0
+    thrice = ClearanceGuidance(maps.clearance, maps.grid, Guidance(last_steps=4, recurrence=3))
+    c = sample_loop(*args, torch.Generator().manual_seed(3), guide_fn=thrice)
+    assert net.calls == 64 + 2 * 3  # steps 3, 2 and 1 three times; step 0 (no noise follows) once
+    assert not torch.equal(b, c) and torch.equal(c[:, 0], b[:, 0]) and torch.equal(c[:, -1], b[:, -1])
+
+
 def test_batched_best_of_n_seeded_and_rules(releases):
     maps = PlanningMaps(load_room("planning_map"))
     c = np.tile(np.linspace(0, 1, maps.grid.shape[1]), (maps.grid.shape[0], 1))

@@ -184,9 +184,11 @@ def repair_stats(diff: DiffusionPlanner, maps: PlanningMaps, start, goal, seed: 
 @dataclass
 class GuidanceAblationSuite:
     """``guidance``: name -> :class:`~smelldiff.diffusion.guidance.Guidance` (``conf/guidance/``);
-    paired draws ``seed * 1000 + k``, k < ``seeds``, shared by every guidance."""
+    paired draws ``seed * 1000 + k``, k < ``seeds``, shared by every guidance. ``scenes``: layout
+    kind -> a layout seed (the paper's one scene per kind) or a list of them (a row pools their
+    plans), one request of fixed endpoints per layout."""
 
-    scenes: dict  # layout kind: seed
+    scenes: dict  # layout kind: seed or list of seeds
     models: list
     guidance: dict
     seeds: int
@@ -199,18 +201,23 @@ class GuidanceAblationSuite:
         planners = {(model, name): DiffusionPlanner(model=model, samples=1, guidance=g)
                     for model in self.models for name, g in self.guidance.items()}
         draws = [self.seed * 1000 + k for k in range(self.seeds)]
-        for kind, layout_seed in self.scenes.items():
-            room = procedural_room(kind, layout_seed)
-            maps = PlanningMaps(room)
-            start, goal = free_pairs(maps, 1, self.min_distance, layout_seed)[0]
+        for kind, layout_seeds in self.scenes.items():
+            layouts = [int(layout_seeds)] if np.ndim(layout_seeds) == 0 else [int(v) for v in layout_seeds]
+            requests = []
+            for layout_seed in layouts:
+                maps = PlanningMaps(procedural_room(kind, layout_seed))
+                requests.append((layout_seed, maps, *free_pairs(maps, 1, self.min_distance, layout_seed)[0]))
             for model in self.models:
                 row = {"scene": kind, "model": model}
                 for name in self.guidance:
-                    st = [repair_stats(planners[model, name], maps, start, goal, s) for s in draws]
+                    st, plans = [], []
+                    for layout_seed, maps, start, goal in requests:
+                        st += [repair_stats(planners[model, name], maps, start, goal, s) for s in draws]
+                        plans += [(layout_seed, s) for s in draws]
                     # timings stay out of the per-case file: same seed, same file
-                    cases += [{"scene": kind, "model": model, "guidance": name, "seed": s,
-                               **{k: v for k, v in x.items() if k != "sample_ms"}} for s, x in zip(draws, st,
-                                                                                                   strict=True)]
+                    cases += [{"scene": kind, "layout": layout_seed, "model": model, "guidance": name, "seed": s,
+                               **{k: v for k, v in x.items() if k != "sample_ms"}}
+                              for (layout_seed, s), x in zip(plans, st, strict=True)]
                     row[f"repaired % (grid LoS), {name}"] = pm(
                         [100 * x["repaired_grid_los"] / x["segments"] for x in st])
                     row[f"repaired % (continuous), {name}"] = pm(
@@ -218,9 +225,10 @@ class GuidanceAblationSuite:
                     row[f"projected waypoints, {name}"] = pm([x["projected"] for x in st])
                     row[f"deployed valid, {name}"] = f"{sum(x['deployed_valid'] for x in st)}/{len(st)}"
                 rows.append(row)
+        per = " per layout" if any(np.ndim(v) for v in self.scenes.values()) else ""
         write_table(out_dir, rows, list(rows[0]), "Guidance ablation: original segments requiring repair (%, mean ± "
-                    f"s.d., {self.seeds} seeds) and projected waypoints; guidance settings share checkpoints and "
-                    "seeds.", "tab:guidance")
+                    f"s.d., {self.seeds} seeds{per}) and projected waypoints; guidance settings share checkpoints "
+                    "and seeds.", "tab:guidance")
         write_csv(out_dir / "per_case.csv", cases)
         paired = {"paper scale 0": next((n for n, g in self.guidance.items() if g.scale == 0.0), None),
                   "paper scale 5": next((n for n, g in self.guidance.items() if g == Guidance()), None)}

@@ -3,7 +3,8 @@
 defaults:
   - /guidance@guidance.unguided: none
   - /guidance@guidance.guided: paper
-  - /guidance@guidance.ours: segments_refined
+  - /guidance@guidance.refined: segments_refined    # ours in one pass (the deployed planner's)
+  - /guidance@guidance.ours: segments_recurrent      # ours: covariant and self-recurrent
   - _self_
 _target_: smelldiff.eval.diffusion_planning.GuidanceAblationSuite
 scenes: {scattered: 11, cluttered: 12}   # procedural layout kind: layout seed (fixed endpoints per scene)

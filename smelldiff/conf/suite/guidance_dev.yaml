@@ -1,0 +1,11 @@
+# The development split of the guidance ablation, where its guidance settings are chosen: the same
+# suite on procedural layouts the ablation's scenes (scattered 11, cluttered 12) are not, one
+# request each, 5 paired draws per layout: python eval.py suite=guidance_dev
+defaults:
+  - guidance_ablation
+  - _self_
+scenes:
+  scattered: [100, 101, 102, 103, 104, 105, 106, 107, 108, 109]
+  cluttered: [100, 101, 102, 103, 104, 105, 106, 107, 108, 109, 110, 111, 112, 113, 114, 115, 116, 117, 118, 119]
+seeds: 5
+seed: 7                   # draws 7000 + k

@@ -151,6 +151,17 @@ def test_guidance_ablation_suite(tmp_path):
     assert "ours (guided)" in (out / "paper_vs_ours.md").read_text()
 
 
+def test_guidance_dev_suite_pools_layouts(tmp_path):
+    out = tmp_path / "gd"
+    run_eval("guidance_dev", out, "suite.seeds=1", "suite.models=[v1]", "~suite.scenes.scattered",
+             "suite.scenes.cluttered=[100,101]", "~suite.guidance.guided", "~suite.guidance.ours")
+    (row,) = table_rows(out / "table.csv")
+    assert row["scene"] == "cluttered" and row["deployed valid, refined"] == "2/2"
+    cases = table_rows(out / "per_case.csv")
+    assert [(c["layout"], c["guidance"], c["seed"]) for c in cases] == [
+        ("100", "unguided", "7000"), ("101", "unguided", "7000"), ("100", "refined", "7000"), ("101", "refined", "7000")]
+
+
 def test_dispersion_agreement_suite(tmp_path):
     out = tmp_path / "da"
     run_eval("dispersion_agreement", out, "suite.gases=[ethanol]", "suite.sources=[[2.0,2.55,0.5]]")

@@ -9,13 +9,22 @@ suite:
       scale: 0.0
     guided:
       _target_: smelldiff.diffusion.guidance.Guidance
-    ours:
+    refined:
       _target_: smelldiff.diffusion.guidance.Guidance
       scale: 0.5
       activation: 0.38
       segment_points: 2
       last_steps: 16
       final_iterations: 32
+    ours:
+      _target_: smelldiff.diffusion.guidance.Guidance
+      scale: 0.5
+      activation: 0.38
+      segment_points: 4
+      last_steps: 32
+      final_iterations: 32
+      smoothing: 1.0
+      recurrence: 16
   _target_: smelldiff.eval.diffusion_planning.GuidanceAblationSuite
   scenes:
     scattered: 11

@@ -4,6 +4,7 @@
 defaults:
   - guidance_ablation
   - _self_
+_target_: smelldiff.eval.diffusion_planning.GuidanceAblationSuite
 scenes:
   scattered: [100, 101, 102, 103, 104, 105, 106, 107, 108, 109]
   cluttered: [100, 101, 102, 103, 104, 105, 106, 107, 108, 109, 110, 111, 112, 113, 114, 115, 116, 117, 118, 119]

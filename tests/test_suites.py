@@ -113,7 +113,7 @@ def test_diffusion_heldout_suite_on_a_tiny_split(tmp_path):
     assert float(expert["raw length / expert (median)"]) == 1.0
     assert float(line["raw segment-valid rate"]) < 1.0
     for key in [("one proposal", "v3", g) for g in ("unguided", "paper", "segments", "segments_tight",
-                                                     "segments_refined")] + [
+                                                     "segments_refined", "segments_recurrent")] + [
             ("one proposal, map withheld", "v3", "unguided"), ("best of 3", "v3", "segments_refined"),
             ("one proposal, DDIM-8", "v3", "segments_refined"), ("best of 3, DDPM-16", "v3", "segments_refined"),
             ("one proposal, DDPM-10", "v3", "segments_refined")]:

@@ -51,6 +51,15 @@ suite:
       segment_points: 2
       last_steps: 16
       final_iterations: 32
+    segments_recurrent:
+      _target_: smelldiff.diffusion.guidance.Guidance
+      scale: 0.5
+      activation: 0.38
+      segment_points: 4
+      last_steps: 32
+      final_iterations: 32
+      smoothing: 1.0
+      recurrence: 16
   _target_: smelldiff.eval.diffusion_heldout.DiffusionHeldOutSuite
   models:
   - v1

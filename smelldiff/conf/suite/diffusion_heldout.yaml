@@ -7,6 +7,7 @@ defaults:
   - /guidance@guidance.segments: segments
   - /guidance@guidance.segments_tight: segments_tight
   - /guidance@guidance.segments_refined: segments_refined
+  - /guidance@guidance.segments_recurrent: segments_recurrent
   - _self_
 _target_: smelldiff.eval.diffusion_heldout.DiffusionHeldOutSuite
 models: [v1, v3, v3_large, v4, v4_c128]

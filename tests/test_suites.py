@@ -159,7 +159,8 @@ def test_guidance_dev_suite_pools_layouts(tmp_path):
     assert row["scene"] == "cluttered" and row["deployed valid, refined"] == "2/2"
     cases = table_rows(out / "per_case.csv")
     assert [(c["layout"], c["guidance"], c["seed"]) for c in cases] == [
-        ("100", "unguided", "7000"), ("101", "unguided", "7000"), ("100", "refined", "7000"), ("101", "refined", "7000")]
+        ("100", "unguided", "7000"), ("101", "unguided", "7000"),
+        ("100", "refined", "7000"), ("101", "refined", "7000")]
 
 
 def test_dispersion_agreement_suite(tmp_path):

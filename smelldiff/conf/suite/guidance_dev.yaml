@@ -1,5 +1,5 @@
 # The development split of the guidance ablation, where its guidance settings are chosen: the same
-# suite on procedural layouts the ablation's scenes (scattered 11, cluttered 12) are not, one
+# suite on procedural layouts other than the ablation's scenes (scattered 11, cluttered 12), one
 # request each, 5 paired draws per layout: python eval.py suite=guidance_dev
 defaults:
   - guidance_ablation

@@ -14,6 +14,8 @@ SUITES = {
     "language": ("Table \"Language evaluation\"", "python eval.py suite=language"),
     "planner_comparison": ("Table \"Controlled planner comparison\"", "python eval.py suite=planner_comparison"),
     "guidance_ablation": ("Table \"Guidance ablation\"", "python eval.py suite=guidance_ablation"),
+    "guidance_dev": ("ours: the guidance ablation on development layouts, where its settings are chosen",
+                     "python eval.py suite=guidance_dev"),
     "execution": ("Table \"Matched Gazebo execution results\" (MuJoCo)", "python eval.py suite=execution"),
     "diffusion_heldout": ("ours: raw proposals on held-out layouts", "python eval.py suite=diffusion_heldout"),
     "learning_curve": ("ours: v4 held-out validity against training steps",

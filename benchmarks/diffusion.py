@@ -21,7 +21,7 @@ from smelldiff.diffusion.datamodule import ProceduralDataModule
 from smelldiff.diffusion.guidance import Guidance
 from smelldiff.eval.diffusion_heldout import held_out_requests
 from smelldiff.eval.tables import markdown_table
-from smelldiff.planning.diffusion import DiffusionPlanner
+from smelldiff.planning.diffusion import BACKENDS, DiffusionPlanner
 from smelldiff.planning.requests import planner_config
 from smelldiff.world.occupancy import PlanningMaps
 from smelldiff.world.room import load_room
@@ -30,7 +30,7 @@ from smelldiff.world.segments import path_segment_validity
 REPEATS = 20
 VALIDITY_REQUESTS = 50
 TARGET_ONE_MS, TARGET_BATCHED_MS = 41.7, 40.8
-LIBRARY = ("torch", "onnx", "compile", "openvino", "openvino_bf16")  # every sampling backend
+LIBRARY = BACKENDS  # every sampling backend
 # with the paper's guidance: DDPM-64 on every backend, and DDIM on 16 and 8 steps: (steps, backend)
 SAMPLERS = {"v1": [(None, b) for b in LIBRARY],
             "v3": [*((None, b) for b in LIBRARY), (16, "onnx"), (8, "onnx")],

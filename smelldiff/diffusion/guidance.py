@@ -40,6 +40,7 @@ per call, final iterations included.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numba as nb
@@ -137,7 +138,6 @@ class ClearanceGuidance:
         self._to_normalised = self.to_normalised.numpy().astype(np.float64)  # the kernel's argument
         k = settings.segment_points
         self.s = np.arange(1, k + 1, dtype=np.float64) / (k + 1)  # (k,) positions inside a segment
-        self._smoothers: dict[int, np.ndarray] = {}  # horizon -> covariant step matrix (or (0, 0): off)
 
     def weight(self, t: int) -> float:
         """The schedule's factor at step t."""
@@ -152,16 +152,7 @@ class ClearanceGuidance:
 
     def smoother(self, horizon: int) -> np.ndarray:
         """(horizon - 2, horizon - 2) (K^T K + lambda I)^-1 of the inner waypoints, (0, 0) when off."""
-        if horizon not in self._smoothers:
-            lam = self.settings.smoothing
-            if lam is None:
-                m = np.zeros((0, 0))
-            else:
-                n = horizon - 2
-                ktk = 2.0 * np.eye(n) - np.eye(n, k=1) - np.eye(n, k=-1)  # K^T K with both ends held
-                m = np.linalg.inv(ktk + lam * np.eye(n))
-            self._smoothers[horizon] = np.ascontiguousarray(m)
-        return self._smoothers[horizon]
+        return _covariant_matrix(self.settings.smoothing, horizon)
 
     def __call__(self, mean: torch.Tensor, t: int) -> torch.Tensor:
         w = self.weight(t)
@@ -179,6 +170,20 @@ class ClearanceGuidance:
         active = _guide(x, self.fields, self.s, scale, self.activation, self._to_normalised, iterations,
                         self.smoother(x.shape[1]))
         return torch.from_numpy(x).to(mean.dtype), active
+
+
+@functools.cache
+def _covariant_matrix(lam: float | None, horizon: int) -> np.ndarray:
+    """(K^T K + lambda I)^-1 over the horizon - 2 inner waypoints, K the first differences with both
+    endpoints held; (0, 0) for lambda None. One per setting, shared by every request (read-only)."""
+    if lam is None:
+        m = np.zeros((0, 0))
+    else:
+        n = horizon - 2
+        m = np.linalg.inv(2.0 * np.eye(n) - np.eye(n, k=1) - np.eye(n, k=-1) + lam * np.eye(n))
+    m = np.ascontiguousarray(m)
+    m.flags.writeable = False
+    return m
 
 
 # ---------------------------------------------------------------------------- numba kernels
@@ -299,4 +304,4 @@ def _guide(x, fields, s, scale, activation, to_normalised, iterations, smooth):
 def warm_up_guidance() -> None:
     """Compile the guidance kernel (or load it from numba's cache) on a one-point request."""
     _guide(np.zeros((1, 2, 2), dtype=np.float32), np.zeros((3, 1, 1), dtype=np.float32), np.zeros(1), 1.0, 1.0,
-           np.ones(2), 1, np.zeros((0, 0)))
+           np.ones(2), 1, _covariant_matrix(None, 2))  # read-only, as every request's

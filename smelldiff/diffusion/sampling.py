@@ -113,9 +113,10 @@ def sample_loop(model, schedule: DDPMSchedule, start: torch.Tensor, goal: torch.
     for i, t in enumerate(steps):
         t_prev = steps[i + 1] if i + 1 < len(steps) else -1
         n = repeats(t) if repeats is not None and t_prev >= 0 else 1
+        if n > 1:
+            a = schedule.floats["alphas_cumprod"][t] / schedule.floats["alphas_cumprod"][t_prev]
         for r in range(n):
             if r > 0:  # self-recurrence: x_t_prev back to t by q(x_t | x_t_prev)
-                a = float(schedule.alphas_cumprod[t] / schedule.alphas_cumprod[t_prev])
                 noise = torch.randn(x.shape, generator=generator, dtype=x.dtype, device=x.device)
                 x = conditioning(a**0.5 * x + (1.0 - a) ** 0.5 * noise, start, goal)
             eps = model.denoise(x, t_batch[t], cond)

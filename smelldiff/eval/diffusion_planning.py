@@ -210,14 +210,13 @@ class GuidanceAblationSuite:
             for model in self.models:
                 row = {"scene": kind, "model": model}
                 for name in self.guidance:
-                    st, plans = [], []
+                    st = []
                     for layout_seed, maps, start, goal in requests:
-                        st += [repair_stats(planners[model, name], maps, start, goal, s) for s in draws]
-                        plans += [(layout_seed, s) for s in draws]
-                    # timings stay out of the per-case file: same seed, same file
-                    cases += [{"scene": kind, "layout": layout_seed, "model": model, "guidance": name, "seed": s,
-                               **{k: v for k, v in x.items() if k != "sample_ms"}}
-                              for (layout_seed, s), x in zip(plans, st, strict=True)]
+                        for s in draws:
+                            st.append(x := repair_stats(planners[model, name], maps, start, goal, s))
+                            # timings stay out of the per-case file: same seed, same file
+                            cases.append({"scene": kind, "layout": layout_seed, "model": model, "guidance": name,
+                                          "seed": s, **{k: v for k, v in x.items() if k != "sample_ms"}})
                     row[f"repaired % (grid LoS), {name}"] = pm(
                         [100 * x["repaired_grid_los"] / x["segments"] for x in st])
                     row[f"repaired % (continuous), {name}"] = pm(

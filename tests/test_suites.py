@@ -105,8 +105,9 @@ def test_diffusion_heldout_suite_on_a_tiny_split(tmp_path):
     generate(data, n_layouts=6, seed=0, expert={"trajectories_per_layout": 20}, shard_size=3, workers=1,
              progress=False)
     out = tmp_path / "ho"
-    run_eval("diffusion_heldout", out, f"suite.data.out_dir={data}", "suite.data.val_fraction=0.34",
-             "suite.requests=6", "suite.models=[v3]", "suite.best_of=3")
+    heldout = (f"suite.data.out_dir={data}", "suite.data.val_fraction=0.34", "suite.requests=6", "suite.models=[v3]",
+               "suite.best_of=3", "suite.guidance.segments_recurrent.recurrence=4")  # the row, at a test's cost
+    run_eval("diffusion_heldout", out, *heldout)
     rows = {(r["proposal"], r["model"], r["guidance"]): r for r in table_rows(out / "table.csv")}
     expert, line = rows["expert (A*)", "-", "-"], rows["straight line", "-", "-"]
     assert float(expert["raw segment-valid rate"]) == 1.0 and expert["raw valid routes"] == "6/6"
@@ -121,8 +122,7 @@ def test_diffusion_heldout_suite_on_a_tiny_split(tmp_path):
     assert rows["best of 3", "v3", "segments_refined"]["any of N valid"].endswith("/6")
     cases = (out / "per_case.csv").read_text()
     assert "sample_ms" not in cases and (out / "timings.csv").exists()  # per-case results are timing-free
-    run_eval("diffusion_heldout", tmp_path / "again", f"suite.data.out_dir={data}", "suite.data.val_fraction=0.34",
-             "suite.requests=6", "suite.models=[v3]", "suite.best_of=3")
+    run_eval("diffusion_heldout", tmp_path / "again", *heldout)
     assert (tmp_path / "again" / "per_case.csv").read_text() == cases  # same config and seed, same file
 
 
@@ -141,7 +141,7 @@ def test_planner_comparison_suite(tmp_path):
 
 def test_guidance_ablation_suite(tmp_path):
     out = tmp_path / "ga"
-    run_eval("guidance_ablation", out, "suite.seeds=2", "suite.models=[v3]")
+    run_eval("guidance_ablation", out, "suite.seeds=2", "suite.models=[v3]", "suite.guidance.ours.recurrence=4")
     rows = table_rows(out / "table.csv")
     assert [(r["scene"], r["model"]) for r in rows] == [("scattered", "v3"), ("cluttered", "v3")]
     for r in rows:

@@ -22,11 +22,14 @@ $(STAMP): $(REQS)
 demo: $(STAMP)
 	$(VENV)/bin/smelldiff demo --out results/demo
 
+# one pytest worker per core (pytest-xdist), each test file on one worker so that its fixtures are made once
+PYTEST := $(PY) -m pytest -q -n auto --dist loadfile --durations=15
+
 test: $(STAMP)
-	$(PY) -m pytest -m "not slow" -q
+	$(PYTEST) -m "not slow"
 
 test-all: $(STAMP)
-	$(PY) -m pytest -q
+	$(PYTEST)
 
 bench: $(STAMP)
 	$(PY) -m benchmarks

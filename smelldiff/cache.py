@@ -30,21 +30,22 @@ def cached(kind: str, key: str, compute: Callable[[], T], load: Callable[[Path],
     """Return the entry ``<cache>/<kind>/<key><suffix>`` via ``load``, or ``compute()`` it and save
     it with its ``save(path)`` method. ``load`` must raise ValueError on a corrupt file. The key is
     stored in the entry's ``meta`` and compared on load: an entry of another setting copied under
-    this name is removed and recomputed, as is a damaged one."""
+    this name is removed and recomputed, as is a damaged one. Processes may share the cache: each
+    writes its own temporary file and renames it into place."""
     path = cache_dir() / kind / f"{key}{suffix}"
     if enabled and path.exists():
         try:
             obj = load(path)
             if getattr(obj, "meta", {}).get("cache_key") == key:
                 return obj
-        except ValueError:
+        except (ValueError, FileNotFoundError):
             pass
-        path.unlink()
+        path.unlink(missing_ok=True)  # another process may have removed it first
     obj = compute()
     if hasattr(obj, "meta"):
         obj.meta["cache_key"] = key
     if enabled:
-        tmp = path.with_name(f"{path.stem}.tmp{suffix}")
+        tmp = path.with_name(f"{path.stem}.tmp{os.getpid()}{suffix}")  # one per process: writers may race
         obj.save(tmp)
         tmp.replace(path)
     return obj

@@ -59,7 +59,7 @@ suite:
       last_steps: 32
       final_iterations: 32
       smoothing: 1.0
-      recurrence: 16
+      recurrence: 64
   _target_: smelldiff.eval.diffusion_heldout.DiffusionHeldOutSuite
   models:
   - v1

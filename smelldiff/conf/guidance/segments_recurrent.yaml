@@ -4,7 +4,8 @@
 # stretch around it instead of splitting neighbours across an obstacle), and every guided step done
 # 64 times (self-recurrence: the model re-fits the route to what guidance moved). Dev split, v3,
 # cluttered, repaired %: 3.32 with 8 repeats, 2.94 with 16, 2.45 with 32, 2.10 with 64 (python eval.py
-# suite=guidance_dev suite.guidance.ours.recurrence=...). 32 + 64 x 31 + 1 = 2017 network
+# suite=guidance_dev suite.guidance.ours.recurrence=...; results/guidance_dev/recurrence/). Still
+# falling at 64; it stops there for cost: 32 + 64 x 31 + 1 = 2017 network
 # evaluations a proposal against 64 (step 0 is not repeated): a quality arm, so the deployed
 # planner keeps segments_refined.
 _target_: smelldiff.diffusion.guidance.Guidance

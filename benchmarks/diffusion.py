@@ -30,12 +30,11 @@ from smelldiff.world.segments import path_segment_validity
 REPEATS = 20
 VALIDITY_REQUESTS = 50
 TARGET_ONE_MS, TARGET_BATCHED_MS = 41.7, 40.8
-LIBRARY = BACKENDS  # every sampling backend
-# with the paper's guidance: DDPM-64 on every backend, and DDIM on 16 and 8 steps: (steps, backend)
-SAMPLERS = {"v1": [(None, b) for b in LIBRARY],
-            "v3": [*((None, b) for b in LIBRARY), (16, "onnx"), (8, "onnx")],
-            "v4": [*((None, b) for b in LIBRARY), (16, "torch"), (16, "onnx"), (8, "torch"), (8, "onnx")],
-            "v4_c128": [*((None, b) for b in LIBRARY), (16, "onnx"), (8, "onnx")]}
+# with the paper's guidance: DDPM-64 on every sampling backend (BACKENDS), and DDIM on 16 and 8 steps: (steps, backend)
+SAMPLERS = {"v1": [(None, b) for b in BACKENDS],
+            "v3": [*((None, b) for b in BACKENDS), (16, "onnx"), (8, "onnx")],
+            "v4": [*((None, b) for b in BACKENDS), (16, "torch"), (16, "onnx"), (8, "torch"), (8, "onnx")],
+            "v4_c128": [*((None, b) for b in BACKENDS), (16, "onnx"), (8, "onnx")]}
 # with the planner's default guidance: (steps, eta, backend)
 DEPLOYED = [(None, 0.0, "compile"), (None, 0.0, "onnx"), (8, 0.0, "onnx"), (16, 1.0, "torch"), (16, 1.0, "onnx"),
             (16, 1.0, "openvino"), (16, 1.0, "openvino_bf16"), (10, 1.0, "onnx"), (10, 1.0, "compile")]

@@ -170,6 +170,19 @@ class MeanFieldSolver:
         c[self.kind == FREE] = self._lu.solve(rhs)
         return c
 
+    def unit_responses(self, cells: np.ndarray) -> np.ndarray:
+        """Steady fields (K, nz', ny', nx') of a unit release (1 ppm m^3/s) in each of the free solver
+        cells ``cells`` (K, ndim) index: the columns of the operator's inverse, one back-substitution
+        each (the source-receptor functions of :mod:`smelldiff.mapping.source_term`)."""
+        k = self.index[tuple(np.asarray(cells).T)]
+        if np.any(k < 0):
+            raise ValueError(f"unit responses need free solver cells; {int((k < 0).sum())} of {len(k)} are not")
+        rhs = np.zeros((self.matrix.shape[0], len(k)))
+        rhs[k, np.arange(len(k))] = 1.0
+        out = np.zeros((len(k),) + self.kind.shape)
+        out[:, self.kind == FREE] = self._lu.solve(rhs).T
+        return out
+
     def plane(self, c: np.ndarray, z: float) -> np.ndarray:
         """Trilinear resample of a solver-grid field to the room's 2-D cell centres at height z, (ny, nx)
         (operators made by :meth:`for_domain`)."""

@@ -1,9 +1,11 @@
 """Flow backends, each building a :class:`FlowField` on a room's 2-D grid.
 
 ``BuiltinFlow`` (the embedded default, steady Navier-Stokes with Newton's method),
-``OpenFOAMFlow`` (simpleFoam k-epsilon reference) and ``UniformFlow`` (uniform wind for the
-planning and execution arenas). Solved fields are cached on disk by a hash of (room, inlet
-speed, backend config).
+``OpenFOAMFlow`` (simpleFoam k-epsilon reference), ``PotentialFlow`` (the inlet-to-outlet wind
+of an open arena, turning around walls: zero normal velocity on every wall and obstacle face)
+and ``UniformFlow`` (one wind vector over the free cells, for rooms without openings: it blows
+through walls, so no gas simulation of a walled room should use it). Solved fields are cached on
+disk by a hash of (room, inlet speed, backend config).
 """
 
 from __future__ import annotations
@@ -15,8 +17,9 @@ import numpy as np
 from smelldiff.cache import cached, config_key
 from smelldiff.flow.field import FlowField, load_flow
 from smelldiff.flow.openfoam import OpenFOAMSettings, solve_openfoam
-from smelldiff.flow.room_flow import TurbulenceClosure, solve_room_flow
-from smelldiff.world.occupancy import occupancy_2d
+from smelldiff.flow.potential import solve_potential_flow
+from smelldiff.flow.room_flow import TurbulenceClosure, average_to_room, room_domain, solve_room_flow
+from smelldiff.world.occupancy import occupancy_2d, rasterize_boxes
 from smelldiff.world.room import Room
 
 CACHE_VERSION = 2
@@ -66,6 +69,26 @@ class OpenFOAMFlow:
         def compute() -> FlowField:
             velocity, info = solve_openfoam(room, self.speed, s)
             meta = {**settings, "room": room.name, "room_hash": room.content_hash(), **info}
+            return FlowField(velocity, room.grid2d, _fluid(room), meta)
+
+        return cached("flow", config_key(room.to_dict(), settings), compute, load_flow, self.cache)
+
+
+@dataclass
+class PotentialFlow:
+    """Potential flow from the room's inlets (``speed`` m/s) to its outlets (``smelldiff.flow.potential``)."""
+
+    speed: float = 0.5  # m/s at every inlet
+    cache: bool = True  # reuse a cached solve of the same room and settings
+
+    def solve(self, room: Room) -> FlowField:
+        settings = {"backend": "potential", "speed": self.speed, "version": CACHE_VERSION}
+
+        def compute() -> FlowField:
+            domain = room_domain(room, self.speed)
+            velocity = average_to_room(solve_potential_flow(domain, self.speed), domain, 1)
+            velocity[rasterize_boxes(room.boxes(planar=True), room.grid2d)] = 0.0
+            meta = {**settings, "room": room.name, "room_hash": room.content_hash()}
             return FlowField(velocity, room.grid2d, _fluid(room), meta)
 
         return cached("flow", config_key(room.to_dict(), settings), compute, load_flow, self.cache)

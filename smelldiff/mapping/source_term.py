@@ -1,0 +1,288 @@
+"""Source-term estimation from every reading of a sweep: a posterior over the leak's position.
+
+Forward model (Keats, Yee and Lien, 2007, forward tabulation): the room's steady mean field
+(:mod:`smelldiff.dispersion.mean_field`) is linear in the release rate q, so the time-averaged
+concentration at a receptor r is c(r) = q G(r | s). G is tabulated by one back-substitution of
+the factorised operator per candidate cell of the mean-field grid at the source height, and
+sampled at the room's 2-D cell centres at the sensor height: :class:`SourceReceptorModel`, a
+(candidates, ny, nx) table, computed from the room's own flow at mission time and cached. A
+source between candidate cells is, by linearity, the bilinear blend of its neighbours' columns,
+so the posterior lives on the room's finer 2-D cells.
+
+Likelihood: the readings y_j are the sweep map's mean per visited cell. One sweep sees a
+turbulent plume (zeros inside it, spikes outside the mean), and the mean field is not the
+filament model, so the error is multiplicative: log(y_j + f) = log(q G_j(s) + f) + e_j with e_j ~
+N(0, sigma^2) and f a detection floor (``floor`` x the largest reading). ``sigma`` is the spread
+of that residual at the true source, measured on simulations (the ``source_inference`` suite's
+training split), not guessed. q is profiled out on a log grid around each candidate's own scale.
+Readings along a lane are correlated over a plume's puff length, so the log-likelihood is divided
+by ``temperature`` (calibrated so that the ``credible`` region covers the true source at its
+nominal rate on the training split). The posterior (uniform prior over free cells) gives the
+mode, the mean, the covariance and the credible region (the smallest set of cells holding
+``credible`` of the mass).
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+from scipy import sparse
+
+from smelldiff.cache import cached, config_key
+from smelldiff.dispersion.domain import FREE, DispersionDomain
+from smelldiff.dispersion.filaments import FilamentConfig
+from smelldiff.dispersion.gases import get_gas
+from smelldiff.dispersion.mean_field import MeanFieldSolver, matched_diffusivity, representative_drift
+from smelldiff.sensing.sweep_map import SweepMap
+from smelldiff.versioned_files import read_npz, write_npz
+from smelldiff.world.grid import Grid
+from smelldiff.world.interpolation import sample_linear
+
+MODEL_FORMAT = "smelldiff.source_receptor_model"
+MODEL_VERSION = 1
+CACHE_VERSION = 1
+
+
+class SourceModelFileError(ValueError):
+    """A source-receptor model file that is missing, corrupt or of another format."""
+
+
+class NoEvidenceError(ValueError):
+    """A sweep with no reading above zero: nothing to infer a source from."""
+
+
+@dataclass(frozen=True)
+class SourceTermConfig:
+    """Settings of the forward model and the likelihood (conf/mission/ holds the deployed ones)."""
+
+    height: float = 0.5  # m, height of the candidate sources
+    sensor_height: float = 0.5  # m, the sweep's sensor height
+    coarsen: int = 2  # mean-field cells are this many room cells wide
+    drift_age: float = 30.0  # s, filament age of the mean field's buoyant drift
+    sigma: float = 1.0  # sd of log(reading + f) - log(prediction + f) at the true source (measured)
+    floor: float = 0.05  # f as a fraction of the sweep's largest reading
+    temperature: float = 1.0  # log-likelihood divisor for correlated readings (calibrated coverage)
+    credible: float = 0.9  # mass of the credible region
+    rate_decades: tuple[float, float] = (-1.0, 2.0)  # q grid around each candidate's scale, log10
+    rate_steps: int = 46
+
+    def __post_init__(self):
+        if self.sigma <= 0 or self.temperature <= 0 or not 0 < self.credible < 1 or self.floor <= 0:
+            raise ValueError(f"source-term settings need sigma > 0, temperature > 0, floor > 0 and credible in "
+                             f"(0, 1), got {self.sigma}, {self.temperature}, {self.floor}, {self.credible}")
+        if int(self.coarsen) != self.coarsen or self.coarsen < 1 or self.rate_steps < 2:
+            raise ValueError(f"coarsen must be a whole number >= 1 and rate_steps >= 2, got {self.coarsen}, "
+                             f"{self.rate_steps}")
+
+    def forward_key(self) -> dict:
+        """The settings that change the forward model (the rest only change the likelihood)."""
+        return {k: getattr(self, k) for k in ("height", "sensor_height", "coarsen", "drift_age")}
+
+
+@dataclass
+class SourceReceptorModel:
+    """G for one (room, flow, gas): ``table`` (M, ny, nx) float32, ppm at the room's 2-D cell centres
+    at the sensor height per unit release (1 ppm m^3/s) in candidate cell m; ``cells`` (M, 2)
+    [iy, ix] of the candidates on ``solver_grid`` (the mean field's planar grid); ``free`` (ny, nx)
+    room cells a source may occupy (free at the source height)."""
+
+    grid: Grid
+    solver_grid: Grid
+    cells: np.ndarray
+    table: np.ndarray
+    free: np.ndarray
+    meta: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        self.row = -np.ones(self.solver_grid.shape, dtype=np.int64)
+        self.row[tuple(self.cells.T)] = np.arange(len(self.cells))
+
+    def blend(self, positions: np.ndarray) -> tuple[sparse.csr_matrix, np.ndarray]:
+        """Bilinear weights (C, M) over candidate cells for sources at ``positions`` (C, 2) m, renormalised
+        over the neighbours that are candidates, and which positions have any (C,) bool."""
+        g = self.solver_grid
+        u = np.clip(g.continuous_index(positions), 0.0, np.asarray(g.shape, dtype=float) - 1.0)
+        base = np.minimum(np.floor(u).astype(np.int64), np.maximum(np.asarray(g.shape) - 2, 0))
+        frac = u - base
+        rows, cols, vals = [], [], []
+        for dy in (0, 1):
+            for dx in (0, 1):
+                iy = np.minimum(base[:, 0] + dy, g.shape[0] - 1)
+                ix = np.minimum(base[:, 1] + dx, g.shape[1] - 1)
+                w = (frac[:, 0] if dy else 1 - frac[:, 0]) * (frac[:, 1] if dx else 1 - frac[:, 1])
+                r = self.row[iy, ix]
+                ok = (r >= 0) & (w > 0)
+                rows.append(np.flatnonzero(ok))
+                cols.append(r[ok])
+                vals.append(w[ok])
+        w = sparse.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+                              shape=(len(positions), len(self.cells)))
+        w.sum_duplicates()
+        total = np.asarray(w.sum(axis=1)).ravel()
+        ok = total > 1e-9
+        w = sparse.diags(np.where(ok, 1.0 / np.where(ok, total, 1.0), 0.0)) @ w
+        return w.tocsr(), ok
+
+    def responses(self, positions: np.ndarray, observed: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """G (C, N) at the ``observed`` (ny, nx) cells for unit sources at ``positions`` (C, 2) m, and
+        which positions the model covers (C,) bool."""
+        w, ok = self.blend(positions)
+        return np.asarray(w @ self.table[:, observed].astype(np.float64)), ok
+
+    def save(self, path) -> object:
+        header = {"format": MODEL_FORMAT, "version": MODEL_VERSION, "resolution": self.grid.resolution,
+                  "shape": list(self.grid.shape), "solver_resolution": self.solver_grid.resolution,
+                  "solver_shape": list(self.solver_grid.shape), "meta": self.meta}
+        return write_npz(path, {"cells": self.cells, "table": self.table, "free": self.free}, header)
+
+
+def load_source_model(path) -> SourceReceptorModel:
+    header, a = read_npz(path, MODEL_FORMAT, MODEL_VERSION, ("cells", "table", "free"), SourceModelFileError,
+                         "source-receptor model")
+    try:
+        grid = Grid(float(header["resolution"]), tuple(int(n) for n in header["shape"]))
+        solver = Grid(float(header["solver_resolution"]), tuple(int(n) for n in header["solver_shape"]))
+    except (KeyError, TypeError, ValueError) as err:
+        raise SourceModelFileError(f"{path}: bad header ({err})") from None
+    cells, table, free = a["cells"], a["table"], a["free"]
+    if (table.ndim != 3 or table.shape[1:] != grid.shape or free.shape != grid.shape or cells.ndim != 2
+            or cells.shape != (len(table), 2) or len(cells) and (cells.min() < 0 or np.any(cells.max(0) >= solver.shape))):
+        raise SourceModelFileError(f"{path}: arrays do not match the header grids {grid.shape} / {solver.shape}")
+    return SourceReceptorModel(grid, solver, cells.astype(np.int64), table, free.astype(bool), header.get("meta", {}))
+
+
+def source_receptor_model(domain: DispersionDomain, gas: str, filament: FilamentConfig = FilamentConfig(),
+                          config: SourceTermConfig = SourceTermConfig(), region: np.ndarray | None = None,
+                          cache: bool = True, progress: bool = False) -> SourceReceptorModel:
+    """The forward model of ``gas`` in ``domain``'s room and flow, its candidates the free mean-field
+    cells at the source height (within ``region``, a (ny, nx) bool mask of room cells, if given);
+    cached on disk by (room, flow, gas, filament, forward settings, region)."""
+    g = get_gas(gas)
+    grid2 = domain.grid.planar()
+    if region is not None and np.shape(region) != grid2.shape:
+        raise ValueError(f"source region must be a {grid2.shape} mask of room cells, got shape {np.shape(region)}")
+    settings = {"gas": gas, "filament": asdict(filament), **config.forward_key(), "version": CACHE_VERSION,
+                "region": None if region is None else config_key(np.flatnonzero(region).tolist())}
+
+    def compute() -> SourceReceptorModel:
+        from tqdm import tqdm
+
+        solver = MeanFieldSolver.for_domain(domain, matched_diffusivity(filament),
+                                            representative_drift(filament, g.specific_gravity, config.drift_age),
+                                            config.coarsen)
+        sg = solver.grid
+        iz = min(int(config.height / sg.resolution), sg.shape[0] - 1)
+        free = solver.kind[iz] == FREE
+        if region is not None:
+            c = config.coarsen
+            free &= np.asarray(region, dtype=bool).reshape(sg.shape[1], c, sg.shape[2], c).any(axis=(1, 3))
+        cells = np.argwhere(free)
+        xy = grid2.cell_centres()
+        points = np.concatenate([xy, np.full(xy.shape[:-1] + (1,), float(config.sensor_height))], axis=-1)
+        table = np.zeros((len(cells),) + grid2.shape, dtype=np.float32)
+        chunk = 64
+        for start in tqdm(range(0, len(cells), chunk), desc=f"forward model {gas}", disable=not progress):
+            block = cells[start : start + chunk]
+            unit = solver.unit_responses(np.column_stack([np.full(len(block), iz), block]))
+            table[start : start + len(block)] = np.moveaxis(sample_linear(np.moveaxis(unit, 0, -1), sg, points), -1, 0)
+        fiz = min(int(config.height / domain.grid.resolution), domain.grid.shape[0] - 1)
+        meta = {**settings, "room": domain.room.name, "room_hash": domain.room.content_hash(),
+                "candidates": int(len(cells))}
+        return SourceReceptorModel(grid2, sg.planar(), cells, table, domain.kind[fiz] == FREE, meta)
+
+    return cached("source_model", config_key(domain.content_hash(), settings), compute, load_source_model, cache)
+
+
+@dataclass
+class SourcePosterior:
+    """Posterior over candidate positions (C, 2) m with ``probability`` (C,); ``mode`` and ``mean``
+    (2,) m, ``covariance`` (2, 2) m^2, ``rate`` the profiled release at the mode (ppm m^3/s),
+    ``region`` the credible region's cells (K, 2) m and ``radius`` the distance from the mode
+    within which ``credible`` of the mass lies (m)."""
+
+    gas: str
+    candidates: np.ndarray
+    probability: np.ndarray
+    mode: np.ndarray
+    mean: np.ndarray
+    covariance: np.ndarray
+    rate: float
+    region: np.ndarray
+    radius: float
+    credible: float
+    readings: int
+
+    def spread(self) -> float:
+        """sqrt of the covariance's largest eigenvalue, m."""
+        return float(np.sqrt(max(np.linalg.eigvalsh(self.covariance).max(), 0.0)))
+
+    def summary(self) -> dict:
+        """JSON-ready: mode, mean, covariance, spread, credible radius and region area."""
+        area = len(self.region) * float(np.prod(self._cell()))
+        return {"gas": self.gas, "mode": self.mode.tolist(), "mean": self.mean.tolist(),
+                "covariance": self.covariance.tolist(), "spread_m": self.spread(), "rate": self.rate,
+                "credible": self.credible, "credible_radius_m": self.radius, "credible_area_m2": area,
+                "readings": self.readings}
+
+    def _cell(self) -> np.ndarray:
+        d = np.diff(np.unique(self.candidates[:, 0]))
+        r = float(d.min()) if len(d) else 0.0
+        return np.array([r, r])
+
+
+def _log_likelihood(y: np.ndarray, g: np.ndarray, config: SourceTermConfig) -> tuple[np.ndarray, np.ndarray]:
+    """Profiled log-likelihood (C,) of readings ``y`` (N,) under unit responses ``g`` (C, N), and the
+    maximising rate (C,)."""
+    f = config.floor * float(y.max())
+    ly = np.log(y + f)
+    steps = 10.0 ** np.linspace(*config.rate_decades, config.rate_steps)
+    out, rate = np.empty(len(g)), np.empty(len(g))
+    for start in range(0, len(g), 64):  # blocks keep the (B, Q, N) work array small
+        gb = g[start : start + 64]
+        scale = float(y.max()) / np.maximum(gb.max(axis=1), 1e-300)
+        q = scale[:, None] * steps[None, :]
+        sse = np.empty(q.shape)
+        for k in range(q.shape[1]):
+            sse[:, k] = ((ly[None, :] - np.log(q[:, k, None] * gb + f)) ** 2).sum(axis=1)
+        best = np.argmin(sse, axis=1)
+        out[start : start + 64] = -0.5 * sse[np.arange(len(gb)), best] / config.sigma**2
+        rate[start : start + 64] = q[np.arange(len(gb)), best]
+    return out, rate
+
+
+def infer_source(sweep: SweepMap, model: SourceReceptorModel, config: SourceTermConfig = SourceTermConfig(),
+                 candidates: np.ndarray | None = None) -> SourcePosterior:
+    """The posterior over the leak of ``sweep.gas`` from every visited cell of ``sweep``.
+
+    ``candidates`` (ny, nx) bool restricts the source to those room cells (default: every free cell
+    the model covers). Raises :class:`NoEvidenceError` when no reading is above zero."""
+    if sweep.grid.shape != model.grid.shape or abs(sweep.grid.resolution - model.grid.resolution) > 1e-12:
+        raise ValueError(f"sweep grid {sweep.grid.shape} at {sweep.grid.resolution} m does not match the source "
+                         f"model's {model.grid.shape} at {model.grid.resolution} m")
+    observed = sweep.observed
+    y = np.maximum(sweep.mean[observed], 0.0)
+    if not len(y) or float(y.max()) <= 0:
+        raise NoEvidenceError(f"the {sweep.gas} sweep has no reading above 0 ppm: no source to infer")
+    allowed = model.free if candidates is None else model.free & np.asarray(candidates, dtype=bool)
+    cells = np.argwhere(allowed)
+    positions = model.grid.centre_of(cells)
+    g, ok = model.responses(positions, observed)
+    positions, g = positions[ok], g[ok]
+    if not len(positions):
+        raise ValueError("no candidate source cell lies where the source model has candidates")
+    log_l, rate = _log_likelihood(y, g, config)
+    log_p = log_l / config.temperature
+    p = np.exp(log_p - log_p.max())
+    p /= p.sum()
+    best = int(np.argmax(p))
+    mean = p @ positions
+    d = positions - mean
+    cov = (p[:, None] * d).T @ d
+    order = np.argsort(-p)
+    inside = order[: int(np.searchsorted(np.cumsum(p[order]), config.credible)) + 1]
+    dist = np.linalg.norm(positions - positions[best], axis=1)
+    by_dist = np.argsort(dist)
+    radius = float(dist[by_dist[min(int(np.searchsorted(np.cumsum(p[by_dist]), config.credible)), len(p) - 1)]])
+    return SourcePosterior(sweep.gas, positions, p, positions[best].copy(), mean, cov, float(rate[best]),
+                           positions[inside], radius, config.credible, int(len(y)))

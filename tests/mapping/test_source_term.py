@@ -1,0 +1,100 @@
+"""Source-term estimation: exact recovery from its own noise-free forward model, a stated error under
+sensor noise, and bad input."""
+
+import numpy as np
+import pytest
+
+from smelldiff.dispersion.domain import DispersionDomain
+from smelldiff.dispersion.filaments import FilamentConfig
+from smelldiff.flow.backends import PotentialFlow
+from smelldiff.mapping.source_term import (
+    NoEvidenceError,
+    SourceModelFileError,
+    SourceTermConfig,
+    infer_source,
+    load_source_model,
+    source_receptor_model,
+)
+from smelldiff.sensing.sweep_map import SweepMap
+from smelldiff.world import load_room
+
+WORLD = """name: ste_box
+size: [4.0, 3.0, 1.2]
+resolution: 0.1
+obstacles:
+  - {min: [1.8, 1.2, 0.0], max: [2.2, 1.8, 1.0]}
+inlets:
+  - {wall: west, span: [0.5, 2.5], z: [0.0, 1.2]}
+outlets:
+  - {wall: east, span: [0.5, 2.5], z: [0.0, 1.2]}
+robot_radius: 0.2
+spawn: [0.5, 0.5, 0.0]
+"""
+
+
+@pytest.fixture(scope="module")
+def model(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("ste")
+    (folder / "ste_box.yaml").write_text(WORLD)
+    room = load_room(str(folder / "ste_box.yaml"))
+    domain = DispersionDomain.build(room, PotentialFlow(speed=0.3, cache=False).solve(room))
+    return source_receptor_model(domain, "ethanol", FilamentConfig(), SourceTermConfig(), cache=False)
+
+
+def lanes(grid) -> np.ndarray:
+    """Observed mask of a serpentine sweep: every fifth row of cells."""
+    observed = np.zeros(grid.shape, dtype=bool)
+    observed[2::5, 1:-1] = True
+    return observed
+
+
+def readings(model, source, observed, rate=50.0) -> SweepMap:
+    g, ok = model.responses(np.asarray(source, dtype=float)[None], observed)
+    assert ok[0]
+    mean = np.zeros(model.grid.shape)
+    mean[observed] = rate * g[0]
+    return SweepMap("ethanol", model.grid, mean, observed.astype(np.int64))
+
+
+@pytest.mark.parametrize("source", [[0.85, 0.75], [3.05, 2.15], [1.45, 1.55]])
+def test_noise_free_readings_of_the_forward_model_give_the_source_exactly(model, source):
+    sweep = readings(model, source, lanes(model.grid))
+    post = infer_source(sweep, model)
+    np.testing.assert_allclose(post.mode, source, atol=1e-9)
+    assert post.probability.sum() == pytest.approx(1.0)
+    assert post.radius >= 0 and len(post.region) >= 1
+
+
+def test_multiplicative_sensor_noise_keeps_the_estimate_within_a_cell_and_a_half(model):
+    """Log-normal noise of sd 0.3 on every reading: over 20 draws the mode stays within 0.15 m
+    (1.5 room cells) of the source in at least 18, and the credible region holds the source in at
+    least 15 (nominal 90 %, tempered likelihood)."""
+    source = np.array([0.85, 1.95])
+    observed = lanes(model.grid)
+    clean = readings(model, source, observed)
+    rng = np.random.default_rng(0)
+    close = covered = 0
+    for _ in range(20):
+        noisy = clean.mean * np.exp(rng.normal(0.0, 0.3, clean.mean.shape))
+        post = infer_source(SweepMap("ethanol", model.grid, noisy, clean.count), model,
+                            SourceTermConfig(sigma=0.3))
+        close += np.linalg.norm(post.mode - source) <= 0.15
+        covered += np.min(np.linalg.norm(post.region - source, axis=1)) < 1e-9
+    assert close >= 18 and covered >= 15
+
+
+def test_a_sweep_with_no_reading_is_no_evidence(model):
+    empty = SweepMap("ethanol", model.grid, np.zeros(model.grid.shape), lanes(model.grid).astype(np.int64))
+    with pytest.raises(NoEvidenceError, match="no reading above 0"):
+        infer_source(empty, model)
+
+
+def test_saved_model_round_trips_and_a_damaged_file_is_named(model, tmp_path):
+    path = model.save(tmp_path / "model.npz")
+    again = load_source_model(path)
+    np.testing.assert_array_equal(again.table, model.table)
+    np.testing.assert_array_equal(again.cells, model.cells)
+    bad = tmp_path / "bad.npz"
+    bad.write_bytes(b"not a zip")
+    with pytest.raises(SourceModelFileError, match="bad.npz"):
+        load_source_model(bad)

@@ -47,6 +47,53 @@ def _plan(args: argparse.Namespace) -> int:
     return 0 if result.success else 1
 
 
+def _mission(args: argparse.Namespace) -> int:
+    import hydra
+
+    from smelldiff.config_files import compose_entry
+
+    overrides = [f"world={args.world}", f"flow.speed={args.speed}", f"seed={args.seed}"] + list(args.override)
+    if args.planner is not None:
+        overrides.append(f"planner={args.planner}")
+    mission = hydra.utils.instantiate(compose_entry("mission", args.config, overrides))
+    leaks = [{"gas": gas, "position": [float(v) for v in rest]} for gas, *rest in args.leak]
+    result = mission.run(leaks, args.request, execute=args.execute, progress=not args.json)
+    out = result.to_json()
+    if args.json:
+        print(json.dumps(out, default=float))
+    else:
+        state = "no goal" if out["goal"] is None else f"goal {[round(v, 2) for v in out['goal']]}"
+        print(f"{args.request!r} -> {out['gas']} ({out['reason']}); {state}"
+              + ("" if out["source_error_m"] is None else f", {out['source_error_m']:.2f} m from the leak")
+              + ("" if "execution" not in out else f"; arrival error {out['execution']['arrival_error_m']:.2f} m"))
+    return 0
+
+
+def _locate(args: argparse.Namespace) -> int:
+    from smelldiff.dispersion.domain import DispersionDomain
+    from smelldiff.flow.field import load_flow
+    from smelldiff.mission.mission import locate
+    from smelldiff.sensing.sweep_map import load_sweep_map
+    from smelldiff.world.room import load_room
+
+    room = load_room(args.world)
+    sweep, flow = load_sweep_map(args.sweep), load_flow(args.flow)
+    for name, grid in (("sweep map", sweep.grid), ("flow field", flow.grid.planar() if flow.ndim == 3 else flow.grid)):
+        if grid.shape != room.grid2d.shape or abs(grid.resolution - room.resolution) > 1e-12:
+            raise ValueError(f"{name} grid {grid.shape} at {grid.resolution} m does not match world {room.name!r} "
+                             f"({room.grid2d.shape} at {room.resolution} m)")
+    posteriors = locate(sweep, DispersionDomain.build(room, flow))
+    out = {"gas": sweep.gas, "sources": [p.summary() for p in posteriors]}
+    if args.json:
+        print(json.dumps(out))
+    else:
+        for p in out["sources"] or [{"mode": None}]:
+            print(f"{sweep.gas}: " + ("no zone above the detection floor" if p["mode"] is None else
+                                      f"source at {[round(v, 2) for v in p['mode']]} m, {p['credible']:.0%} "
+                                      f"within {p['credible_radius_m']:.2f} m"))
+    return 0
+
+
 def _validate(args: argparse.Namespace) -> int:
     if args.case == "cavity":
         from smelldiff.flow.cavity import cavity_centreline
@@ -148,6 +195,26 @@ def build_parser() -> argparse.ArgumentParser:
     ground.add_argument("--grounding", default="default", help="grounding config in conf/grounding (default, paper)")
     ground.add_argument("--json", action="store_true")
     ground.set_defaults(func=_ground)
+    mission = sub.add_parser("mission", help="send the robot to the leak a request names, sweep to arrival")
+    mission.add_argument("--world", required=True, help="committed world name or world YAML path (inlets, outlets)")
+    mission.add_argument("--leak", nargs="+", action="append", required=True, metavar="GAS X Y [Z]",
+                         help="a leak: gas name and position in m (z defaults to 0.5 m); repeat for more")
+    mission.add_argument("--speed", type=float, default=0.5, help="inlet speed, m/s")
+    mission.add_argument("--request", required=True, help="what to find, e.g. 'the swimming-pool smell'")
+    mission.add_argument("--planner", default=None, help="conf/planner/ entry (astar, gas_astar, diffusion)")
+    mission.add_argument("--seed", type=int, default=0)
+    mission.add_argument("--execute", action="store_true", help="follow the route in MuJoCo")
+    mission.add_argument("--config", default="default", help="conf/mission/ entry")
+    mission.add_argument("--override", nargs="*", default=[], metavar="KEY=VALUE",
+                         help="mission config overrides, e.g. flow=potential localise.estimator=smoothed_peak")
+    mission.add_argument("--json", action="store_true")
+    mission.set_defaults(func=_mission)
+    locate = sub.add_parser("locate", help="the source posterior of every zone of a saved sweep map")
+    locate.add_argument("--world", required=True, help="committed world name or world YAML path")
+    locate.add_argument("--sweep", required=True, help="saved sweep map (.npz)")
+    locate.add_argument("--flow", required=True, help="saved flow field (.npz), ours or another tool's converted")
+    locate.add_argument("--json", action="store_true")
+    locate.set_defaults(func=_locate)
     validate = sub.add_parser("validate", help="validation against published or analytical references")
     vsub = validate.add_subparsers(dest="case", required=True)
     cavity = vsub.add_parser("cavity", help="lid-driven cavity vs Ghia, Ghia & Shin (1982)")

@@ -34,3 +34,37 @@ def settings(group: str, name: str, cls, overrides: dict, error: type[ValueError
     if unknown:
         raise error(f"unknown {group} settings {sorted(unknown)}; known: {sorted(data)}")
     return cls(**(data | overrides))
+
+
+def compose_entry(group: str, name: str, overrides: list[str] | None = None, error: type[ValueError] = ValueError):
+    """``conf/<group>/<name>.yaml`` composed by Hydra (its defaults list included) with command-line
+    style ``overrides`` relative to the entry (``["flow.speed=1.0", "planner=diffusion"]``), as a
+    resolved plain dict ready for ``hydra.utils.instantiate``; an unknown name or a bad override is
+    ``error`` naming it."""
+    from hydra import compose, initialize_config_dir
+    from hydra.errors import HydraException
+    from omegaconf import OmegaConf
+    from omegaconf.errors import OmegaConfBaseException
+
+    if "/" in name or "\\" in name or name.startswith(".") or not (conf_dir() / group / f"{name}.yaml").exists():
+        raise error(f"unknown {group} config {name!r}; known: {config_names(group)}")
+    # a choice of the entry's defaults list ("planner=diffusion" for "/planner@planner: astar") is
+    # spelled as Hydra addresses it from the primary config: planner@<group>.planner=diffusion
+    choices = {}
+    for item in config_entry(group, name, error).get("defaults", []):
+        if isinstance(item, dict):
+            (key,) = item
+            target, _, alias = key.lstrip("/").partition("@")
+            choices[alias or target] = target
+    spelled = []
+    for o in overrides or []:
+        key, eq, value = o.partition("=")
+        bare = key.lstrip("+~")
+        spelled.append(f"{choices[bare]}@{group}.{bare}={value}" if eq and bare in choices and key == bare
+                       else f"{key[:len(key) - len(bare)]}{group}.{bare}{eq}{value}")
+    try:
+        with initialize_config_dir(config_dir=str(conf_dir().resolve()), version_base="1.3"):
+            cfg = compose(config_name=f"{group}/{name}", overrides=spelled)[group]
+    except (HydraException, OmegaConfBaseException) as err:
+        raise error(f"{group} config {name!r} with overrides {overrides}: {err}") from None
+    return OmegaConf.to_container(cfg, resolve=True)

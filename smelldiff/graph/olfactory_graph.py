@@ -1,8 +1,12 @@
 """OlfactoryGraph: Environment -> Zone -> Source nodes with text embeddings, saved as versioned JSON.
 
 Zones keep their gas, cells, area, peak, description and its embedding; each zone's Source node
-keeps the estimate, the method, whether a correction was applied, and provenance. Embeddings are
-stored with the encoder's name and dimension; querying a graph with another encoder is an error.
+keeps the estimate, the method, whether a correction was applied, the estimate's posterior
+summary (source-term estimation: mode, covariance, credible region) and provenance. A gas may
+have several zones (several leaks); a request for that gas is answered with all of them and the
+goal of the strongest (the highest smoothed peak; the robot goes to the clearest evidence
+first). Embeddings are stored with the encoder's name and dimension; querying a graph with
+another encoder is an error.
 """
 
 from __future__ import annotations
@@ -43,6 +47,7 @@ class SourceNode:
     provenance: dict = field(default_factory=dict)
     raw: list[float] | None = None
     gate: dict | None = None
+    posterior: dict | None = None  # SourcePosterior.summary() of a source-term estimate
 
 
 @dataclass
@@ -66,23 +71,25 @@ class OlfactoryGraph:
     zones: list[ZoneNode] = field(default_factory=list)
 
     @classmethod
-    def build(cls, room: Room, zones: dict[str, list[Zone]], estimates: dict[str, SourceEstimate],
+    def build(cls, room: Room, zones: dict[str, list[Zone]], estimates: dict[str, list[SourceEstimate]],
               encoder: TextEncoder, provenance: dict | None = None,
               corrections: dict[str, dict] | None = None) -> OlfactoryGraph:
-        """One ZoneNode per gas's strongest zone with its estimate (gases without a zone are left out).
-        ``corrections``: {gas: CorrectionModel.correct output}; the goal becomes its corrected
-        estimate, and the raw estimate and the gate's inputs are kept beside it."""
+        """One ZoneNode per estimate ({gas: [one per zone, ``zone`` its index]}; zones without one
+        are left out). ``corrections``: {zone id "gas/index": CorrectionModel.correct output}; that
+        zone's goal becomes its corrected estimate, and the raw estimate and the gate's inputs are
+        kept beside it."""
         graph = cls({"name": room.name, "size": [float(v) for v in room.size], "resolution": room.resolution,
                      "room_hash": room.content_hash()}, {"name": encoder.name, "dim": int(encoder.dim)})
-        for gas, gas_zones in zones.items():
-            if not gas_zones or gas not in estimates:
-                continue
-            z, est = gas_zones[0], estimates[gas]
+        for gas, gas_estimates in estimates.items():
             description = get_gas(gas).description
-            graph.zones.append(ZoneNode(
-                f"{gas}/{z.index}", gas, z.cells.tolist(), float(z.area), float(z.peak), z.peak_position.tolist(),
-                float(z.mean), description, encoder.encode([description])[0].astype(float).tolist(),
-                source_node(est, provenance, (corrections or {}).get(gas))))
+            embedding = encoder.encode([description])[0].astype(float).tolist()
+            by_index = {z.index: z for z in zones.get(gas, [])}
+            for est in gas_estimates:
+                z = by_index[est.zone]
+                zid = f"{gas}/{z.index}"
+                graph.zones.append(ZoneNode(
+                    zid, gas, z.cells.tolist(), float(z.area), float(z.peak), z.peak_position.tolist(),
+                    float(z.mean), description, embedding, source_node(est, provenance, (corrections or {}).get(zid))))
         return graph
 
     def gases(self) -> list[str]:
@@ -94,7 +101,7 @@ class OlfactoryGraph:
                                                   "description", "embedding")},
                     "source": {"estimate": z.source.estimate, "method": z.source.method,
                                "corrected": z.source.corrected, "provenance": z.source.provenance,
-                               "raw": z.source.raw, "gate": z.source.gate}}
+                               "raw": z.source.raw, "gate": z.source.gate, "posterior": z.source.posterior}}
 
         return {"schema": GRAPH_SCHEMA, "version": GRAPH_VERSION, "environment": self.environment,
                 "encoder": self.encoder, "zones": [zone(z) for z in self.zones]}
@@ -116,17 +123,18 @@ class OlfactoryGraph:
         """Ground ``text`` to one zone's source.
 
         Returns {"gas", "zone", "goal": [x, y] or None, "score", "absent", "accepted", "reason",
-        "candidates"}. The request is grounded over the whole catalogue (``grounder``), then:
-        a gas the graph holds gives its zone's corrected source as the goal; a catalogue gas the
-        graph lacks gives ``absent`` with that gas named; air, or no confident match, gives no goal
-        and the top candidates.
+        "candidates", "zones"}. The request is grounded over the whole catalogue (``grounder``),
+        then: a gas the graph holds gives its zone's corrected source as the goal (with several
+        zones of that gas, "zones" lists every one with its goal and peak, and the goal is the
+        strongest's); a catalogue gas the graph lacks gives ``absent`` with that gas named; air, or
+        no confident match, gives no goal and the top candidates.
         """
         self.check_encoder(grounder.encoder)
         answer = grounder.ground(text)
         held = self.gases()
         candidates = [{"gas": g, "score": s} for g, s in answer.ranking[:3]]
         out = {"gas": answer.gas, "zone": None, "goal": None, "score": None, "absent": False, "accepted": False,
-               "reason": answer.reason, "candidates": candidates}
+               "reason": answer.reason, "candidates": candidates, "zones": []}
         if answer.named:
             present = [g for g in answer.named if g in held]
             if not present:
@@ -140,16 +148,18 @@ class OlfactoryGraph:
                                                     f"graph holds no {answer.gas} zone (holds: {sorted(held)})"}
         else:
             gas = answer.gas
-        zone = next(z for z in self.zones if z.gas == gas)
+        matching = sorted((z for z in self.zones if z.gas == gas), key=lambda z: -z.peak)
+        zone = matching[0]
         score = dict(answer.ranking).get(gas)
+        listed = [{"zone": z.id, "goal": z.source.estimate[:2], "peak": z.peak} for z in matching]
         return out | {"gas": gas, "zone": zone.id, "goal": zone.source.estimate[:2], "score": score,
-                      "accepted": True, "reason": answer.reason}
+                      "accepted": True, "reason": answer.reason, "zones": listed}
 
 
 def source_node(est: SourceEstimate, provenance: dict | None, correction: dict | None) -> SourceNode:
     raw = [float(v) for v in est.position]
     if correction is None:
-        return SourceNode(raw, est.method, False, dict(provenance or {}))
+        return SourceNode(raw, est.method, False, dict(provenance or {}), posterior=est.info.get("posterior"))
     return SourceNode([float(v) for v in correction["corrected"]], f"{est.method} + gated forward matching",
                       bool(correction["fires"]), dict(provenance or {}), raw,
                       {k: v for k, v in correction.items() if k not in ("raw", "corrected")})
@@ -194,5 +204,6 @@ def load_graph(path: str | Path) -> OlfactoryGraph:
                  f"zones[{i}].source.estimate {est[:2]} lies outside the room {size[:2]} m")
         zones.append(ZoneNode(z["id"], z["gas"], z["cells"], z["area"], z["peak"], z["peak_position"], z["mean"],
                               z["description"], emb, SourceNode(s["estimate"], s["method"], s.get("corrected", False),
-                                                                s.get("provenance", {}), s.get("raw"), s.get("gate"))))
+                                                                s.get("provenance", {}), s.get("raw"), s.get("gate"),
+                                                                s.get("posterior"))))
     return OlfactoryGraph(data["environment"], enc, zones)

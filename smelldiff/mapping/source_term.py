@@ -3,11 +3,19 @@
 Forward model (Keats, Yee and Lien, 2007, forward tabulation): the room's steady mean field
 (:mod:`smelldiff.dispersion.mean_field`) is linear in the release rate q, so the time-averaged
 concentration at a receptor r is c(r) = q G(r | s). G is tabulated by one back-substitution of
-the factorised operator per candidate cell of the mean-field grid at the source height, and
-sampled at the room's 2-D cell centres at the sensor height: :class:`SourceReceptorModel`, a
-(candidates, ny, nx) table, computed from the room's own flow at mission time and cached. A
-source between candidate cells is, by linearity, the bilinear blend of its neighbours' columns,
-so the posterior lives on the room's finer 2-D cells.
+the factorised operator per candidate cell of the mean-field grid at each candidate source height,
+and sampled at the room's 2-D cell centres at the sensor height: :class:`SourceReceptorModel`, a
+(candidates, ny, nx) table, computed from the room's own flow at mission time and cached. The
+domain may end at a ``lid`` below the ceiling: over the distances a sweep reads, a plume spreads
+vertically by about sqrt(2 K x / U) (0.4 m after 10 m at 0.5 m/s), so the air above carries
+little of what the sensor sees, and each solve costs far less. A source between candidate cells
+is, by linearity, the bilinear blend of its neighbours' columns, so the posterior lives on the
+room's finer 2-D cells.
+
+The leak's height is unknown, and the mean field's constant buoyant drift cannot follow a heavy
+gas that slumps to the floor within a second of its release and then spreads along it: such a
+plume looks, from the sensor, like a release near the floor. So the candidates stand at several
+``heights`` and the posterior is marginalised over them (a uniform prior over heights).
 
 Likelihood: the readings y_j are the sweep map's mean per visited cell. One sweep sees a
 turbulent plume (zeros inside it, spikes outside the mean), and the mean field is not the
@@ -56,10 +64,11 @@ class NoEvidenceError(ValueError):
 class SourceTermConfig:
     """Settings of the forward model and the likelihood (conf/mission/ holds the deployed ones)."""
 
-    height: float = 0.5  # m, height of the candidate sources
+    heights: tuple[float, ...] = (0.3, 0.5, 0.7)  # m, candidate source heights (marginalised)
     sensor_height: float = 0.5  # m, the sweep's sensor height
     coarsen: int = 2  # mean-field cells are this many room cells wide
     drift_age: float = 30.0  # s, filament age of the mean field's buoyant drift
+    lid: float | None = None  # m: the forward model's domain ends here (no-flux lid); None: the ceiling
     sigma: float = 1.0  # sd of log(reading + f) - log(prediction + f) at the true source (measured)
     floor: float = 0.05  # f as a fraction of the sweep's largest reading
     temperature: float = 1.0  # log-likelihood divisor for correlated readings (calibrated coverage)
@@ -77,15 +86,15 @@ class SourceTermConfig:
 
     def forward_key(self) -> dict:
         """The settings that change the forward model (the rest only change the likelihood)."""
-        return {k: getattr(self, k) for k in ("height", "sensor_height", "coarsen", "drift_age")}
+        return {k: getattr(self, k) for k in ("heights", "sensor_height", "coarsen", "drift_age", "lid")}
 
 
 @dataclass
 class SourceReceptorModel:
     """G for one (room, flow, gas): ``table`` (M, ny, nx) float32, ppm at the room's 2-D cell centres
-    at the sensor height per unit release (1 ppm m^3/s) in candidate cell m; ``cells`` (M, 2)
-    [iy, ix] of the candidates on ``solver_grid`` (the mean field's planar grid); ``free`` (ny, nx)
-    room cells a source may occupy (free at the source height)."""
+    at the sensor height per unit release (1 ppm m^3/s) in candidate cell m; ``cells`` (M, 3)
+    [iz, iy, ix] of the candidates on ``solver_grid`` (the mean field's 3-D grid; one layer per
+    candidate height); ``free`` (ny, nx) room cells a source may occupy (free at the sensor height)."""
 
     grid: Grid
     solver_grid: Grid
@@ -97,11 +106,13 @@ class SourceReceptorModel:
     def __post_init__(self):
         self.row = -np.ones(self.solver_grid.shape, dtype=np.int64)
         self.row[tuple(self.cells.T)] = np.arange(len(self.cells))
+        self.layers = np.unique(self.cells[:, 0])
 
-    def blend(self, positions: np.ndarray) -> tuple[sparse.csr_matrix, np.ndarray]:
-        """Bilinear weights (C, M) over candidate cells for sources at ``positions`` (C, 2) m, renormalised
-        over the neighbours that are candidates, and which positions have any (C,) bool."""
-        g = self.solver_grid
+    def blend(self, positions: np.ndarray, layer: int) -> tuple[sparse.csr_matrix, np.ndarray]:
+        """Bilinear weights (C, M) over the candidate cells of solver layer ``layer`` for sources at
+        ``positions`` (C, 2) m, renormalised over the neighbours that are candidates, and which
+        positions have any (C,) bool."""
+        g = self.solver_grid.planar()
         u = np.clip(g.continuous_index(positions), 0.0, np.asarray(g.shape, dtype=float) - 1.0)
         base = np.minimum(np.floor(u).astype(np.int64), np.maximum(np.asarray(g.shape) - 2, 0))
         frac = u - base
@@ -111,7 +122,7 @@ class SourceReceptorModel:
                 iy = np.minimum(base[:, 0] + dy, g.shape[0] - 1)
                 ix = np.minimum(base[:, 1] + dx, g.shape[1] - 1)
                 w = (frac[:, 0] if dy else 1 - frac[:, 0]) * (frac[:, 1] if dx else 1 - frac[:, 1])
-                r = self.row[iy, ix]
+                r = self.row[layer, iy, ix]
                 ok = (r >= 0) & (w > 0)
                 rows.append(np.flatnonzero(ok))
                 cols.append(r[ok])
@@ -125,10 +136,11 @@ class SourceReceptorModel:
         return w.tocsr(), ok
 
     def responses(self, positions: np.ndarray, observed: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """G (C, N) at the ``observed`` (ny, nx) cells for unit sources at ``positions`` (C, 2) m, and
-        which positions the model covers (C,) bool."""
-        w, ok = self.blend(positions)
-        return np.asarray(w @ self.table[:, observed].astype(np.float64)), ok
+        """G (H, C, N) at the ``observed`` (ny, nx) cells for unit sources at ``positions`` (C, 2) m at
+        each candidate height, and which of them the model covers (H, C) bool."""
+        table = self.table[:, observed].astype(np.float64)
+        out = [self.blend(positions, int(k)) for k in self.layers]
+        return np.stack([np.asarray(w @ table) for w, _ in out]), np.stack([ok for _, ok in out])
 
     def save(self, path) -> object:
         header = {"format": MODEL_FORMAT, "version": MODEL_VERSION, "resolution": self.grid.resolution,
@@ -146,8 +158,10 @@ def load_source_model(path) -> SourceReceptorModel:
     except (KeyError, TypeError, ValueError) as err:
         raise SourceModelFileError(f"{path}: bad header ({err})") from None
     cells, table, free = a["cells"], a["table"], a["free"]
-    if (table.ndim != 3 or table.shape[1:] != grid.shape or free.shape != grid.shape or cells.ndim != 2
-            or cells.shape != (len(table), 2) or len(cells) and (cells.min() < 0 or np.any(cells.max(0) >= solver.shape))):
+    shapes_ok = table.ndim == 3 and table.shape[1:] == grid.shape and free.shape == grid.shape
+    cells_ok = cells.shape == (len(table), 3) and (not len(cells) or (cells.min() >= 0 and
+                                                                      np.all(cells.max(0) < solver.shape)))
+    if not (shapes_ok and cells_ok):
         raise SourceModelFileError(f"{path}: arrays do not match the header grids {grid.shape} / {solver.shape}")
     return SourceReceptorModel(grid, solver, cells.astype(np.int64), table, free.astype(bool), header.get("meta", {}))
 
@@ -156,7 +170,7 @@ def source_receptor_model(domain: DispersionDomain, gas: str, filament: Filament
                           config: SourceTermConfig = SourceTermConfig(), region: np.ndarray | None = None,
                           cache: bool = True, progress: bool = False) -> SourceReceptorModel:
     """The forward model of ``gas`` in ``domain``'s room and flow, its candidates the free mean-field
-    cells at the source height (within ``region``, a (ny, nx) bool mask of room cells, if given);
+    cells at each candidate height (within ``region``, a (ny, nx) bool mask of room cells, if given);
     cached on disk by (room, flow, gas, filament, forward settings, region)."""
     g = get_gas(gas)
     grid2 = domain.grid.planar()
@@ -168,30 +182,47 @@ def source_receptor_model(domain: DispersionDomain, gas: str, filament: Filament
     def compute() -> SourceReceptorModel:
         from tqdm import tqdm
 
-        solver = MeanFieldSolver.for_domain(domain, matched_diffusivity(filament),
+        solver = MeanFieldSolver.for_domain(_below_lid(domain, config), matched_diffusivity(filament),
                                             representative_drift(filament, g.specific_gravity, config.drift_age),
                                             config.coarsen)
         sg = solver.grid
-        iz = min(int(config.height / sg.resolution), sg.shape[0] - 1)
-        free = solver.kind[iz] == FREE
+        layers = sorted({min(int(h / sg.resolution), sg.shape[0] - 1) for h in config.heights})
+        free = solver.kind[layers] == FREE
         if region is not None:
             c = config.coarsen
             free &= np.asarray(region, dtype=bool).reshape(sg.shape[1], c, sg.shape[2], c).any(axis=(1, 3))
         cells = np.argwhere(free)
+        if not len(cells):
+            raise ValueError(f"no free mean-field cell at the candidate heights {list(config.heights)} m"
+                             + ("" if region is None else " within the search region"))
+        cells[:, 0] = np.asarray(layers)[cells[:, 0]]
         xy = grid2.cell_centres()
         points = np.concatenate([xy, np.full(xy.shape[:-1] + (1,), float(config.sensor_height))], axis=-1)
         table = np.zeros((len(cells),) + grid2.shape, dtype=np.float32)
         chunk = 64
         for start in tqdm(range(0, len(cells), chunk), desc=f"forward model {gas}", disable=not progress):
             block = cells[start : start + chunk]
-            unit = solver.unit_responses(np.column_stack([np.full(len(block), iz), block]))
+            unit = solver.unit_responses(block)
             table[start : start + len(block)] = np.moveaxis(sample_linear(np.moveaxis(unit, 0, -1), sg, points), -1, 0)
-        fiz = min(int(config.height / domain.grid.resolution), domain.grid.shape[0] - 1)
+        fiz = min(int(config.sensor_height / domain.grid.resolution), domain.grid.shape[0] - 1)
         meta = {**settings, "room": domain.room.name, "room_hash": domain.room.content_hash(),
                 "candidates": int(len(cells))}
-        return SourceReceptorModel(grid2, sg.planar(), cells, table, domain.kind[fiz] == FREE, meta)
+        return SourceReceptorModel(grid2, sg, cells, table, domain.kind[fiz] == FREE, meta)
 
     return cached("source_model", config_key(domain.content_hash(), settings), compute, load_source_model, cache)
+
+
+def _below_lid(domain: DispersionDomain, config: SourceTermConfig) -> DispersionDomain:
+    """``domain`` cut at ``config.lid`` (rounded up to whole mean-field cells), or itself."""
+    if config.lid is None:
+        return domain
+    step = domain.grid.resolution * config.coarsen
+    layers = int(np.ceil(config.lid / step - 1e-9)) * config.coarsen
+    if not max(config.heights) < layers * domain.grid.resolution <= domain.grid.shape[0] * domain.grid.resolution:
+        raise ValueError(f"source-model lid {config.lid} m must lie above the source heights {list(config.heights)} m "
+                         f"and within the room's {domain.grid.shape[0] * domain.grid.resolution} m")
+    grid = Grid(domain.grid.resolution, (layers,) + domain.grid.shape[1:])
+    return DispersionDomain(domain.room, grid, domain.kind[:layers], domain.wind[:layers])
 
 
 @dataclass
@@ -268,12 +299,16 @@ def infer_source(sweep: SweepMap, model: SourceReceptorModel, config: SourceTerm
     cells = np.argwhere(allowed)
     positions = model.grid.centre_of(cells)
     g, ok = model.responses(positions, observed)
-    positions, g = positions[ok], g[ok]
-    if not len(positions):
+    keep = ok.any(axis=0)
+    if not keep.any():
         raise ValueError("no candidate source cell lies where the source model has candidates")
-    log_l, rate = _log_likelihood(y, g, config)
+    positions, g, ok = positions[keep], g[:, keep], ok[:, keep]
+    fits = [_log_likelihood(y, gh, config) for gh in g]
+    log_l = np.where(ok, np.stack([f[0] for f in fits]), -np.inf)  # (H, C)
+    rates = np.stack([f[1] for f in fits])
     log_p = log_l / config.temperature
-    p = np.exp(log_p - log_p.max())
+    joint = np.exp(log_p - log_p.max())
+    p = joint.sum(axis=0)  # marginal over the heights
     p /= p.sum()
     best = int(np.argmax(p))
     mean = p @ positions
@@ -284,5 +319,6 @@ def infer_source(sweep: SweepMap, model: SourceReceptorModel, config: SourceTerm
     dist = np.linalg.norm(positions - positions[best], axis=1)
     by_dist = np.argsort(dist)
     radius = float(dist[by_dist[min(int(np.searchsorted(np.cumsum(p[by_dist]), config.credible)), len(p) - 1)]])
-    return SourcePosterior(sweep.gas, positions, p, positions[best].copy(), mean, cov, float(rate[best]),
+    return SourcePosterior(sweep.gas, positions, p, positions[best].copy(), mean, cov,
+                           float(rates[int(np.argmax(joint[:, best])), best]),
                            positions[inside], radius, config.credible, int(len(y)))

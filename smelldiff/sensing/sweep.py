@@ -152,7 +152,8 @@ def run_sweep(domain: DispersionDomain, sources: dict[str, np.ndarray], path: np
 
     Returns the maps and a record {"times", "positions", "true_ppm": {gas: (T,)}, "readings": ...}.
     With ``look``, the robot then takes a second look (:mod:`smelldiff.sensing.local_look`) around
-    ``centre(maps)`` (2,) m in the same plume; the record's "looked" holds the maps of the sweep's
+    ``centre(maps)`` (2,) m in the same plume (``centre`` may return None: no look is taken, and
+    the record is the sweep's alone); the record's "looked" holds the maps of the sweep's
     and the dwelling readings together and "stations" the (S, 2) m stations. The returned maps stay
     the sweep's alone, identical to a sweep without the look.
     """
@@ -169,7 +170,10 @@ def run_sweep(domain: DispersionDomain, sources: dict[str, np.ndarray], path: np
     record = {"times": times, "positions": positions, "true_ppm": true_ppm, "readings": readings}
     if look is None:
         return out, record
-    stations = look_stations(centre(out), maps, look)
+    where = centre(out)
+    if where is None:  # the caller saw enough in the sweep: no second look
+        return out, record
+    stations = look_stations(where, maps, look)
     more, dwelling = look_trajectory(positions[-1], stations, config.speed, config.sample_rate, look.dwell)
     more_ppm = sampler.sample(more)
     true_ppm = {gas: np.concatenate([v, more_ppm[gas]]) for gas, v in true_ppm.items()}

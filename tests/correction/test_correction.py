@@ -334,11 +334,11 @@ def test_graph_keeps_the_raw_estimate_and_the_gate_beside_the_corrected_goal(tmp
     room = load_room("reference_room")
     zones = {"chlorine": [Zone("chlorine", 0, np.array([[30, 34], [30, 35]]), 0.02, 5.0, np.array([3.4, 3.0]), 3.0,
                                1.5)]}
-    est = {"chlorine": SourceEstimate("chlorine", "smoothed_peak", np.array([3.4, 3.0]), 0)}
+    est = {"chlorine": [SourceEstimate("chlorine", "smoothed_peak", np.array([3.4, 3.0]), 0)]}
     gate = {"raw": [3.4, 3.0], "corrected": [2.2, 3.1], "fires": True, "l_p": 0.6, "u_p": 1.0, "l_max": 1.0,
             "u_min": 0.35, "inlet": 1.0, "ties": 2}
     encoder = MiniLMEncoder()
-    graph = OlfactoryGraph.build(room, zones, est, encoder, {}, {"chlorine": gate})
+    graph = OlfactoryGraph.build(room, zones, est, encoder, {}, {"chlorine/0": gate})
     loaded = load_graph(graph.save(tmp_path / "g.json"))
     src = loaded.zones[0].source
     assert src.estimate == [2.2, 3.1] and src.raw == [3.4, 3.0] and src.corrected and src.gate["l_p"] == 0.6

@@ -150,7 +150,7 @@ def small_graph(encoder):
     for k, (gas, pos) in enumerate({"methane": (7.0, 1.2), "chlorine": (2.0, 4.8)}.items()):
         cells = np.array([[12 + k, 70], [12 + k, 71]])
         zones[gas] = [Zone(gas, 0, cells, 0.02, 5.0, np.array(pos), 3.0, 1.5)]
-        estimates[gas] = SourceEstimate(gas, "smoothed_peak", np.array(pos), 0)
+        estimates[gas] = [SourceEstimate(gas, "smoothed_peak", np.array(pos), 0)]
     return OlfactoryGraph.build(room, zones, estimates, encoder, {"test": True})
 
 

@@ -48,17 +48,18 @@ def lanes(grid) -> np.ndarray:
     return observed
 
 
-def readings(model, source, observed, rate=50.0) -> SweepMap:
+def readings(model, source, observed, rate=50.0, layer=1) -> SweepMap:
+    """Noise-free readings of a release at ``source`` (2,) m at the model's candidate height ``layer``."""
     g, ok = model.responses(np.asarray(source, dtype=float)[None], observed)
-    assert ok[0]
+    assert ok[layer, 0]
     mean = np.zeros(model.grid.shape)
-    mean[observed] = rate * g[0]
+    mean[observed] = rate * g[layer, 0]
     return SweepMap("ethanol", model.grid, mean, observed.astype(np.int64))
 
 
-@pytest.mark.parametrize("source", [[0.85, 0.75], [3.05, 2.15], [1.45, 1.55]])
-def test_noise_free_readings_of_the_forward_model_give_the_source_exactly(model, source):
-    sweep = readings(model, source, lanes(model.grid))
+@pytest.mark.parametrize("source, layer", [([0.85, 0.75], 1), ([3.05, 2.15], 0), ([1.45, 1.55], 2)])
+def test_noise_free_readings_of_the_forward_model_give_the_source_exactly(model, source, layer):
+    sweep = readings(model, source, lanes(model.grid), layer=layer)
     post = infer_source(sweep, model)
     np.testing.assert_allclose(post.mode, source, atol=1e-9)
     assert post.probability.sum() == pytest.approx(1.0)

@@ -1,0 +1,209 @@
+"""One mission end to end, every stage timed (conf/mission/default.yaml holds the deployed settings).
+
+Stages: flow (the room's solved flow, cached), grounding (the request against the gas catalogue,
+so the robot knows which gas to look at twice), sweep (the e-nose on the serpentine path while
+the leaks' filament plumes evolve; when the requested gas's posterior is wide, a second look
+around its mode in the same plume, :mod:`smelldiff.sensing.local_look`), inference (zones and a
+source per zone, :mod:`smelldiff.mission.localise`), graph, query (the request grounded to one
+zone's source; ``absent`` and no goal when nothing matches), plan (the configured planner from
+the spawn to that goal, projected out of obstacles) and execute (MuJoCo, optional).
+"""
+
+from __future__ import annotations
+
+import time
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from smelldiff.dispersion.domain import DispersionDomain
+from smelldiff.dispersion.filaments import FilamentConfig, as_filament_config
+from smelldiff.graph.olfactory_graph import OlfactoryGraph
+from smelldiff.mapping.source_term import SourceTermConfig
+from smelldiff.mapping.zones import ZoneConfig, extract_zones
+from smelldiff.mission.leaks import Leak, by_gas, parse_leaks
+from smelldiff.mission.localise import LocaliseConfig, locate_zones, zone_model
+from smelldiff.sensing.local_look import LocalLookConfig
+from smelldiff.sensing.sweep import SweepConfig, run_sweep
+from smelldiff.world.coverage import serpentine_path
+from smelldiff.world.occupancy import PlanningMaps
+from smelldiff.world.room import Room, load_room
+
+
+@dataclass(frozen=True)
+class SecondLook:
+    """When and how the robot looks twice: if the requested gas's credible radius exceeds ``when``
+    m, it dwells ``dwell`` s at stations ``spacing`` m apart within ``radius`` m of the mode."""
+
+    when: float = 0.3  # m
+    radius: float = 0.8  # m
+    spacing: float = 0.2  # m
+    dwell: float = 3.0  # s
+
+    def look(self) -> LocalLookConfig:
+        return LocalLookConfig(self.radius, self.spacing, self.dwell)
+
+
+@dataclass
+class MissionResult:
+    """What a mission produced; ``times`` {stage: s}; ``execution`` None when not executed."""
+
+    leaks: list[Leak]
+    request: str
+    answer: dict
+    graph: OlfactoryGraph
+    sweeps: dict  # {gas: SweepMap}, the requested gas's with the second look's readings
+    goal: np.ndarray | None
+    plan: object | None  # PlanResult
+    execution: object | None  # ExecutionRecord
+    looked: bool
+    times: dict = field(default_factory=dict)
+
+    def truth(self) -> np.ndarray | None:
+        """The true leak of the answered zone: the nearest leak of its gas to the goal (m)."""
+        if self.goal is None:
+            return None
+        same = [np.asarray(leak.position[:2]) for leak in self.leaks if leak.gas == self.answer["gas"]]
+        return min(same, key=lambda p: np.linalg.norm(p - self.goal)) if same else None
+
+    def to_json(self) -> dict:
+        out = {"request": self.request, "gas": self.answer["gas"], "accepted": self.answer["accepted"],
+               "absent": self.answer["absent"], "reason": self.answer["reason"], "zone": self.answer["zone"],
+               "zones": self.answer["zones"], "goal": None if self.goal is None else self.goal.tolist(),
+               "looked_twice": self.looked, "times_s": self.times,
+               "leaks": [{"gas": k.gas, "position": list(k.position)} for k in self.leaks]}
+        zone = next((z for z in self.graph.zones if z.id == self.answer["zone"]), None)
+        out["estimate"] = None if zone is None else {"position": zone.source.estimate, "method": zone.source.method,
+                                                     "posterior": zone.source.posterior}
+        truth = self.truth()
+        out["source_error_m"] = None if truth is None else float(np.linalg.norm(self.goal - truth))
+        if self.plan is not None:
+            out["route"] = self.plan.to_json()
+        if self.execution is not None:
+            rec = self.execution
+            out["execution"] = rec.summary() | {
+                "arrival_error_m": None if truth is None else float(np.linalg.norm(rec.final_pose[:2] - truth))}
+        return out
+
+
+@contextmanager
+def _timed(times: dict, name: str, progress: bool):
+    if progress:
+        print(f"[mission] {name} ...", flush=True)
+    t0 = time.perf_counter()
+    yield
+    times[name] = times.get(name, 0.0) + time.perf_counter() - t0
+
+
+@dataclass
+class Mission:
+    """A mission's settings (conf/mission/); :meth:`run` takes the leaks and the request."""
+
+    world: str | Room
+    flow: object  # a flow backend (conf/flow/), composed by the mission config
+    planner: object  # a planner (conf/planner/)
+    sweep: dict  # SweepConfig fields
+    filament: object  # FilamentConfig or its fields
+    zones: dict  # ZoneConfig fields
+    localise: dict  # LocaliseConfig fields
+    source_term: dict  # SourceTermConfig fields
+    second_look: dict | None  # SecondLook fields; None: never
+    follower: dict | None  # FollowerConfig fields; None: plan only
+    lane_spacing: float = 0.5  # m
+    grounding: str = "default"  # conf/grounding/
+    seed: int = 0
+
+    def __post_init__(self):
+        self.sweep_config = SweepConfig(**self.sweep)
+        self.filament_config = as_filament_config(self.filament)
+        self.zone_config = ZoneConfig(**self.zones)
+        self.localise_config = LocaliseConfig(**self.localise)
+        self.term = SourceTermConfig(**{k: tuple(v) if isinstance(v, list) else v for k, v in self.source_term.items()})
+        self.look = None if self.second_look is None else SecondLook(**self.second_look)
+        self._grounder = None
+
+    def grounder(self):
+        if self._grounder is None:
+            from smelldiff.graph.grounding import default_grounder
+
+            self._grounder = default_grounder(self.grounding)
+        return self._grounder
+
+    def run(self, leaks, request: str, execute: bool = True, progress: bool = False) -> MissionResult:
+        """Send the robot to the leak that ``request`` names among ``leaks`` ([{gas, position}, ...])."""
+        times: dict = {}
+        with _timed(times, "flow", progress):
+            room = self.world if isinstance(self.world, Room) else load_room(self.world)
+            flow = self.flow.solve(room)
+            domain = DispersionDomain.build(room, flow)
+        leaks = parse_leaks(leaks, domain)
+        with _timed(times, "grounding", progress):
+            wanted = self.grounder().ground(request)
+        target = wanted.named[0] if wanted.named else (wanted.gas if wanted.accepted else None)
+        models: dict = {}
+
+        def inferred(gas: str, sweep):
+            zones, smooth = extract_zones(sweep, self.zone_config)
+            if not zones:
+                return zones, []
+            if self.localise_config.estimator == "source_term" and gas not in models:
+                models[gas] = zone_model(domain, gas, zones, self.filament_config, self.term, self.localise_config)
+            return zones, locate_zones(sweep, zones, smooth, self.localise_config, models.get(gas), self.term)
+
+        def second_look_centre(sweeps):
+            if self.look is None or target not in sweeps or self.localise_config.estimator != "source_term":
+                return None
+            with _timed(times, "inference", progress):
+                _, found = inferred(target, sweeps[target])
+            if not found:
+                return None
+            strongest = found[0][1]  # zones come strongest first
+            return strongest.mode if strongest.radius > self.look.when else None
+
+        with _timed(times, "sweep", progress):
+            path = serpentine_path(room, lane_spacing=self.lane_spacing)
+            sweeps, record = run_sweep(domain, by_gas(leaks), path, self.sweep_config, self.filament_config,
+                                       self.seed, None if self.look is None else self.look.look(),
+                                       None if self.look is None else second_look_centre)
+        times["sweep"] -= times.get("inference", 0.0)
+        looked = "looked" in record
+        if looked:
+            sweeps = sweeps | {target: record["looked"][target]}
+        with _timed(times, "inference", progress):
+            zones, estimates = {}, {}
+            for gas, sweep in sweeps.items():
+                zones[gas], found = inferred(gas, sweep)
+                if found:
+                    estimates[gas] = [est for est, _ in found]
+        with _timed(times, "graph", progress):
+            provenance = {"world": room.name, "flow": flow.meta.get("backend"), "seed": self.seed,
+                          "estimator": self.localise_config.estimator, "looked_twice": looked}
+            graph = OlfactoryGraph.build(room, zones, estimates, self.grounder().encoder, provenance)
+        with _timed(times, "query", progress):
+            answer = graph.query(request, self.grounder())
+        goal = None if answer["goal"] is None else np.asarray(answer["goal"], dtype=float)
+        plan = executed = None
+        if goal is not None:
+            maps = PlanningMaps(room)
+            with _timed(times, "plan", progress):
+                field_ = sweeps[answer["gas"]].mean
+                plan = self.planner.plan(maps, room.spawn[:2], goal, field_ / max(float(field_.max()), 1e-12))
+            if execute and self.follower is not None and plan.success:
+                from smelldiff.execution.follower import FollowerConfig, execute_route
+
+                with _timed(times, "execute", progress):
+                    executed = execute_route(room, plan.path, np.asarray(room.spawn, dtype=float),
+                                            FollowerConfig(**self.follower))
+        return MissionResult(leaks, request, answer, graph, sweeps, goal, plan, executed, looked, times)
+
+
+def locate(sweep, domain: DispersionDomain, filament: FilamentConfig = FilamentConfig(),
+           term: SourceTermConfig = SourceTermConfig(), localise: LocaliseConfig = LocaliseConfig(),
+           zones: ZoneConfig = ZoneConfig()) -> list:
+    """Posteriors of every zone of one saved sweep map in ``domain`` (``smelldiff locate``)."""
+    found, smooth = extract_zones(sweep, zones)
+    if not found:
+        return []
+    model = zone_model(domain, sweep.gas, found, filament, term, localise)
+    return [post for _, post in locate_zones(sweep, found, smooth, localise, model, term)]

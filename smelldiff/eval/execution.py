@@ -1,9 +1,12 @@
-"""``execution`` (paper Table "Matched Gazebo execution results"): the assembled pipeline per gas in
-the execution arena, then the route followed by a quadruped-sized base in MuJoCo.
+"""``execution`` (paper Table "Matched Gazebo execution results"): the mission per gas in the
+execution arena, then the route followed by a quadruped-sized base in MuJoCo.
 
-Per gas: sweep (uniform-wind arena, as the paper's), olfactory graph, the gas's query, goal (the
-zone's source estimate; the planners snap a goal inside an inflated obstacle to the nearest free
-cell: the goal projection), one route per planner from the nominal spawn, then ``runs``
+Per gas, one mission (:class:`smelldiff.mission.mission.Mission`, conf/mission/ with the suite's
+overrides): the arena's flow (potential flow from its inlet to its outlet: the wind turns around
+the walls instead of blowing through them), the e-nose sweep with a second look where the
+requested gas's posterior is wide, source-term estimation per zone, the olfactory graph, the
+gas's query and its goal. Then one route per planner from the nominal spawn (the planners snap a
+goal inside an inflated obstacle to the nearest free cell: the goal projection), and ``runs``
 executions with spawn-noise seeds. Per run: arrival error |x_f - s*| from the final pose to the
 true source, and its triangle-inequality decomposition into following |x_f - g|, goal projection
 |g - s_hat| and estimation |s_hat - s*| (checked on every run). A run that touches an obstacle is a
@@ -19,7 +22,6 @@ from pathlib import Path
 import numpy as np
 from scipy import stats
 
-from smelldiff.eval.language import build_scene_graph
 from smelldiff.eval.tables import markdown_table, write_csv, write_table
 from smelldiff.execution.arena import arena_model
 from smelldiff.execution.follower import FollowerConfig, execute_route, spawn_pose
@@ -49,41 +51,34 @@ def paired_interval(a, b, level: float = 0.95) -> tuple[float, float, float]:
 
 @dataclass
 class ExecutionSuite:
-    world: str
-    flow: object  # a flow backend (conf/flow/), composed by the suite config
+    mission: object  # a Mission (conf/mission/), composed by the suite config with the arena's settings
     sources: dict  # gas -> [x, y, z] m
     queries: dict  # gas -> request text
     planners: dict  # label -> planner (conf/planner/)
-    sweep: dict
-    filament: object  # FilamentConfig (conf/dispersion/) or its fields
-    lane_spacing: float
     follower: dict
     runs: int
     video: bool
-    seed: int
 
     def run(self, out_dir):
-        from smelldiff.graph.grounding import default_grounder
-
         out_dir = Path(out_dir)
         out_dir.mkdir(parents=True, exist_ok=True)
-        room = load_room(self.world)
+        room = load_room(self.mission.world)
         maps = PlanningMaps(room)
-        grounder = default_grounder()
-        encoder = grounder.encoder
-        graph, sweeps = build_scene_graph(self.world, 0.0, self.sources, encoder, self.seed, self.sweep,
-                                          self.filament, lane_spacing=self.lane_spacing, flow=self.flow,
-                                          return_maps=True)
-        graph.save(out_dir / "olfactory_graph.json")
+        leaks = [{"gas": g, "position": p} for g, p in self.sources.items()]
         config = FollowerConfig(**self.follower)
         model = arena_model(room, config.base, config.timestep)
         self.planners = {p.name: p for p in self.planners.values()}  # tables say the planners' own names
         for planner in self.planners.values():
             planner.warm_up()
-        runs, routes, goals, executed = [], {}, {}, {}
+        runs, routes, goals, executed, sweeps, missions = [], {}, {}, {}, {}, {}
         for gas, text in self.queries.items():
             truth = np.asarray(self.sources[gas], dtype=float)[:2]
-            answer = graph.query(text, grounder)
+            result = self.mission.run(leaks, text, execute=False)
+            missions[gas] = result.to_json() | {"route": None}
+            sweeps[gas] = result.sweeps[gas] if gas in result.sweeps else None
+            if gas == next(iter(self.queries)):
+                result.graph.save(out_dir / "olfactory_graph.json")
+            answer = result.answer
             if answer["goal"] is None or answer["gas"] != gas:
                 runs.append({"gas": gas, "planner": "-", "seed": None, "status": f"query grounded to "
                              f"{answer['gas']!r} ({answer['reason']})"})
@@ -99,7 +94,7 @@ class ExecutionSuite:
                 routes[gas, label] = plan.path
                 goal = plan.path[-1]  # the (projected) planning goal
                 for k in range(self.runs):
-                    pose = spawn_pose(room.spawn, config, self.seed * 1000 + k)
+                    pose = spawn_pose(room.spawn, config, self.mission.seed * 1000 + k)
                     rec = execute_route(room, plan.path, pose, config, model)
                     executed.setdefault((gas, label), rec)
                     xf = rec.final_pose[:2]
@@ -107,7 +102,7 @@ class ExecutionSuite:
                              "projection_m": float(np.linalg.norm(goal - estimate)),
                              "estimation_m": float(np.linalg.norm(estimate - truth))}
                     arrival = float(np.linalg.norm(xf - truth))
-                    runs.append({"gas": gas, "planner": label, "seed": self.seed * 1000 + k, **rec.summary(),
+                    runs.append({"gas": gas, "planner": label, "seed": self.mission.seed * 1000 + k, **rec.summary(),
                                  "arrival_m": arrival, **parts, "route_length_m": plan.metrics.length,
                                  "decomposition_holds": bool(arrival <= sum(parts.values()) + 1e-9),
                                  "wall_s": rec.wall_s})
@@ -115,8 +110,14 @@ class ExecutionSuite:
         write_csv(out_dir / "per_run.csv", [{k: v for k, v in r.items() if k != "wall_s"} for r in runs])
         write_csv(out_dir / "timings.csv", [{"gas": r["gas"], "planner": r["planner"], "seed": r["seed"],
                                              "wall_s": r["wall_s"], "sim_s": r["time_s"]} for r in done])
+        write_csv(out_dir / "missions.csv", [
+            {"gas": g, "looked_twice": m["looked_twice"], "estimate": m["estimate"]["position"] if m["estimate"] else None,
+             "source_error_m": m["source_error_m"],
+             "credible_radius_m": (m["estimate"] or {}).get("posterior", {}).get("credible_radius_m"),
+             **{f"{k}_s": round(v, 2) for k, v in m["times_s"].items()}} for g, m in missions.items()])
         self._tables(out_dir, done, goals, runs)
-        self._figure(out_dir / "top_view.png", maps, sweeps, routes, executed, goals)
+        self._figure(out_dir / "top_view.png", maps, {g: s for g, s in sweeps.items() if s is not None}, routes,
+                     executed, goals)
         if self.video and executed:
             self._video(out_dir / "run.gif", room, config, next(iter(executed.items())))
         return {"runs": len(done), "collisions": sum(r["collided"] for r in done)}

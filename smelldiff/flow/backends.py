@@ -76,19 +76,30 @@ class OpenFOAMFlow:
 
 @dataclass
 class PotentialFlow:
-    """Potential flow from the room's inlets (``speed`` m/s) to its outlets (``smelldiff.flow.potential``)."""
+    """Potential flow from the room's inlets (``speed`` m/s) to its outlets (``smelldiff.flow.potential``),
+    its cell-centre speeds capped at ``speed_cap`` x ``speed`` (the share of fluid cells capped is in
+    the field's meta)."""
 
     speed: float = 0.5  # m/s at every inlet
+    speed_cap: float = 2.0  # cell-centre speeds are capped at this multiple of the inlet speed
     cache: bool = True  # reuse a cached solve of the same room and settings
 
     def solve(self, room: Room) -> FlowField:
-        settings = {"backend": "potential", "speed": self.speed, "version": CACHE_VERSION}
+        settings = {"backend": "potential", "speed": self.speed, "speed_cap": self.speed_cap,
+                    "version": CACHE_VERSION}
 
         def compute() -> FlowField:
             domain = room_domain(room, self.speed)
             velocity = average_to_room(solve_potential_flow(domain, self.speed), domain, 1)
             velocity[rasterize_boxes(room.boxes(planar=True), room.grid2d)] = 0.0
-            meta = {**settings, "room": room.name, "room_hash": room.content_hash()}
+            # inviscid flow is singular at convex corners (a wall's end): a real flow separates there
+            # at finite speed, so the cell-centre field is capped (the faces keep zero wall flux)
+            speed = np.linalg.norm(velocity, axis=-1)
+            cap = self.speed_cap * self.speed
+            over = speed > cap
+            velocity[over] *= (cap / speed[over])[:, None]
+            meta = {**settings, "room": room.name, "room_hash": room.content_hash(),
+                    "capped_share": float(over.sum() / max(int(_fluid(room).sum()), 1))}
             return FlowField(velocity, room.grid2d, _fluid(room), meta)
 
         return cached("flow", config_key(room.to_dict(), settings), compute, load_flow, self.cache)

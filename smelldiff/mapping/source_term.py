@@ -282,9 +282,10 @@ def _log_likelihood(y: np.ndarray, g: np.ndarray, config: SourceTermConfig) -> t
     return out, rate
 
 
-def infer_source(sweep: SweepMap, model: SourceReceptorModel, config: SourceTermConfig = SourceTermConfig(),
-                 candidates: np.ndarray | None = None) -> SourcePosterior:
-    """The posterior over the leak of ``sweep.gas`` from every visited cell of ``sweep``.
+def log_likelihood_map(sweep: SweepMap, model: SourceReceptorModel, config: SourceTermConfig = SourceTermConfig(),
+                       candidates: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+    """Candidate positions (C, 2) m, the profiled log-likelihood (H, C) at each candidate height
+    (-inf where the model has no candidate), the maximising rates (H, C) and the number of readings.
 
     ``candidates`` (ny, nx) bool restricts the source to those room cells (default: every free cell
     the model covers). Raises :class:`NoEvidenceError` when no reading is above zero."""
@@ -296,19 +297,23 @@ def infer_source(sweep: SweepMap, model: SourceReceptorModel, config: SourceTerm
     if not len(y) or float(y.max()) <= 0:
         raise NoEvidenceError(f"the {sweep.gas} sweep has no reading above 0 ppm: no source to infer")
     allowed = model.free if candidates is None else model.free & np.asarray(candidates, dtype=bool)
-    cells = np.argwhere(allowed)
-    positions = model.grid.centre_of(cells)
+    positions = model.grid.centre_of(np.argwhere(allowed))
     g, ok = model.responses(positions, observed)
     keep = ok.any(axis=0)
     if not keep.any():
         raise ValueError("no candidate source cell lies where the source model has candidates")
     positions, g, ok = positions[keep], g[:, keep], ok[:, keep]
     fits = [_log_likelihood(y, gh, config) for gh in g]
-    log_l = np.where(ok, np.stack([f[0] for f in fits]), -np.inf)  # (H, C)
-    rates = np.stack([f[1] for f in fits])
+    log_l = np.where(ok, np.stack([f[0] for f in fits]), -np.inf)
+    return positions, log_l, np.stack([f[1] for f in fits]), int(len(y))
+
+
+def posterior(gas: str, positions: np.ndarray, log_l: np.ndarray, rates: np.ndarray, readings: int,
+              config: SourceTermConfig = SourceTermConfig()) -> SourcePosterior:
+    """The tempered posterior of :func:`log_likelihood_map`'s output, marginalised over the heights."""
     log_p = log_l / config.temperature
     joint = np.exp(log_p - log_p.max())
-    p = joint.sum(axis=0)  # marginal over the heights
+    p = joint.sum(axis=0)
     p /= p.sum()
     best = int(np.argmax(p))
     mean = p @ positions
@@ -319,6 +324,13 @@ def infer_source(sweep: SweepMap, model: SourceReceptorModel, config: SourceTerm
     dist = np.linalg.norm(positions - positions[best], axis=1)
     by_dist = np.argsort(dist)
     radius = float(dist[by_dist[min(int(np.searchsorted(np.cumsum(p[by_dist]), config.credible)), len(p) - 1)]])
-    return SourcePosterior(sweep.gas, positions, p, positions[best].copy(), mean, cov,
-                           float(rates[int(np.argmax(joint[:, best])), best]),
-                           positions[inside], radius, config.credible, int(len(y)))
+    return SourcePosterior(gas, positions, p, positions[best].copy(), mean, cov,
+                           float(rates[int(np.argmax(joint[:, best])), best]), positions[inside], radius,
+                           config.credible, readings)
+
+
+def infer_source(sweep: SweepMap, model: SourceReceptorModel, config: SourceTermConfig = SourceTermConfig(),
+                 candidates: np.ndarray | None = None) -> SourcePosterior:
+    """The posterior over the leak of ``sweep.gas`` from every visited cell of ``sweep`` (``candidates``
+    as :func:`log_likelihood_map`)."""
+    return posterior(sweep.gas, *log_likelihood_map(sweep, model, config, candidates), config)

@@ -14,7 +14,7 @@ planner: {snap: true}
 sweep: {speed: 0.5, sample_rate: 2.0, spin_up: 60.0}
 zones: {}
 localise: {estimator: source_term, search_radius: 1.5}
-source_term: {floor: 0.2}
+source_term: {}
 second_look: {when: 0.3, radius: 0.8, spacing: 0.2, dwell: 3.0}
 follower: {}
 lane_spacing: 0.5

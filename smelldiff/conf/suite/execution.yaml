@@ -1,14 +1,21 @@
 # Paper Table "Matched Gazebo execution results", in MuJoCo: python eval.py suite=execution
-# The arena (conf/world/arena.yaml) in uniform wind, one leak per gas; the straight path from the
-# spawn (2, 2) to each source is blocked by the arena's walls. Ten spawn-noise runs per gas and planner.
+# The arena (conf/world/arena.yaml), one leak per gas; the straight path from the spawn (2, 2) to
+# each source is blocked by the arena's walls. Each gas is one mission (conf/mission/default.yaml
+# with the arena's settings below), then ten spawn-noise runs per planner.
 defaults:
-  - /flow@flow: uniform
+  - /mission@mission: default
   - /planner@planners.astar: astar
   - /planner@planners.diffusion: diffusion
-  - /dispersion@filament: filament
   - _self_
+  - override /flow@mission.flow: potential
 _target_: smelldiff.eval.execution.ExecutionSuite
-world: arena
+mission:
+  world: arena
+  flow: {speed: 0.5}        # m/s at the arena's inlet; the wind turns around its walls
+  sweep: {speed: 1.0}       # m/s robot speed over the 24 m x 16 m arena
+  filament: {obstacle_mode: slide}
+  source_term: {lid: 1.2}   # the forward model's domain up to 1.2 m (the crates are 1 m tall)
+  seed: ${seed}
 sources:                    # m; z = 0.5 m (the sensor height), methane 0.2 m (a floor-level pipe)
   chlorine: [19.5, 10.0, 0.5]
   ethanol: [14.0, 14.0, 0.5]
@@ -20,10 +27,6 @@ queries:
 planners:
   astar: {name: "A*", snap: true}
   diffusion: {snap: true}
-sweep: {speed: 1.0, sample_rate: 2.0, spin_up: 60.0}
-filament: {obstacle_mode: slide}   # filaments slide along walls rather than piling up in uniform wind
-lane_spacing: 0.5
 follower: {}                # smelldiff.execution.follower.FollowerConfig (timeout 60 s, tolerance 0.30 m, ...)
 runs: 10
 video: true
-seed: ${seed}

@@ -1,0 +1,109 @@
+"""The mission end to end on a tiny room: the robot reaches the named leak; several leaks of one gas
+give several zones; bad leaks and requests for what is not there are answered as such."""
+
+import json
+
+import hydra
+import numpy as np
+import pytest
+
+from smelldiff.cli import main
+from smelldiff.config_files import compose_entry
+
+WORLD = """name: mission_box
+size: [4.0, 3.0, 1.2]
+resolution: 0.1
+obstacles:
+  - {min: [1.8, 1.2, 0.0], max: [2.2, 1.8, 1.0]}
+inlets:
+  - {wall: west, span: [0.5, 2.5], z: [0.0, 1.2]}
+outlets:
+  - {wall: east, span: [0.5, 2.5], z: [0.0, 1.2]}
+robot_radius: 0.2
+spawn: [0.4, 0.4, 0.0]
+"""
+OVERRIDES = ["flow=potential", "flow.speed=0.3", "sweep.spin_up=20.0", "+follower.timeout=40.0"]
+
+
+@pytest.fixture(scope="module")
+def world(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("mission")
+    path = folder / "mission_box.yaml"
+    path.write_text(WORLD)
+    return str(path)
+
+
+@pytest.fixture(scope="module")
+def mission(world, tmp_path_factory):
+    import os
+
+    os.environ["SMELLDIFF_CACHE"] = str(tmp_path_factory.mktemp("cache"))
+    return hydra.utils.instantiate(compose_entry("mission", "default", [f"world={world}", *OVERRIDES]))
+
+
+def test_a_tiny_mission_reaches_the_named_leak(mission):
+    leaks = [{"gas": "chlorine", "position": [0.9, 2.2]}, {"gas": "methane", "position": [3.0, 0.8]}]
+    result = mission.run(leaks, "the swimming-pool smell")
+    out = result.to_json()
+    assert out["gas"] == "chlorine" and out["accepted"] and not out["absent"]
+    assert out["source_error_m"] <= 0.3
+    assert out["estimate"]["method"] == "source_term" and out["estimate"]["posterior"]["credible_radius_m"] >= 0
+    ex = out["execution"]
+    assert ex["reached"] and not ex["collided"] and ex["arrival_error_m"] <= 0.5
+    assert {"flow", "grounding", "sweep", "inference", "graph", "query", "plan", "execute"} <= set(out["times_s"])
+
+
+def test_two_leaks_of_one_gas_give_two_zones_and_the_answer_lists_both(mission):
+    leaks = [{"gas": "methane", "position": [0.8, 0.8]}, {"gas": "methane", "position": [3.0, 2.3]}]
+    result = mission.run(leaks, "a natural gas leak", execute=False)
+    zones = [z for z in result.graph.zones if z.gas == "methane"]
+    assert len(zones) == 2
+    listed = result.answer["zones"]
+    assert len(listed) == 2 and listed[0]["peak"] >= listed[1]["peak"]
+    for truth in ([0.8, 0.8], [3.0, 2.3]):  # each leak has a zone whose source is near it
+        assert min(np.linalg.norm(np.asarray(z["goal"]) - truth) for z in listed) <= 0.4
+
+
+def test_a_request_for_a_gas_that_is_not_there_is_absent_with_no_goal(mission):
+    result = mission.run([{"gas": "chlorine", "position": [0.9, 2.2]}], "the rotten-egg smell", execute=False)
+    assert result.answer["absent"] and result.goal is None and result.plan is None
+    assert result.to_json()["goal"] is None
+
+
+@pytest.mark.parametrize("leak, message", [
+    ({"gas": "chlorine", "position": [2.0, 1.5]}, "leaks\\[0\\] \\(chlorine\\) position .* inside an obstacle"),
+    ({"gas": "chlorine", "position": [5.0, 1.5]}, "leaks\\[0\\] \\(chlorine\\) position .* outside the room"),
+    ({"gas": "chlorine", "position": [1.0]}, "leaks\\[0\\] \\(chlorine\\) position must be 2 or 3"),
+    ({"gas": "acetone", "position": [1.0, 1.0]}, "unknown gas 'acetone'"),
+])
+def test_bad_leaks_are_refused_before_any_simulation(mission, leak, message):
+    with pytest.raises((ValueError, KeyError), match=message):
+        mission.run([leak], "the swimming-pool smell", execute=False)
+
+
+def test_mission_and_locate_commands(world, tmp_path, capsys, monkeypatch):
+    monkeypatch.setenv("SMELLDIFF_CACHE", str(tmp_path / "cache"))
+    code = main(["mission", "--world", world, "--leak", "methane", "3.0", "0.8", "--speed", "0.3",
+                 "--request", "a natural gas leak", "--override", *OVERRIDES[2:], "flow=potential", "--json"])
+    out = json.loads(capsys.readouterr().out)
+    assert code == 0 and out["gas"] == "methane" and out["source_error_m"] <= 0.3
+    assert main(["mission", "--world", world, "--leak", "methane", "9", "9", "--request", "gas", "--json"]) == 2
+    assert "outside the room" in capsys.readouterr().err
+    # locate: a saved sweep and flow, read back from files
+    from smelldiff.dispersion.domain import DispersionDomain
+    from smelldiff.dispersion.filaments import FilamentConfig
+    from smelldiff.flow.backends import PotentialFlow
+    from smelldiff.sensing.sweep import SweepConfig, run_sweep
+    from smelldiff.world.coverage import serpentine_path
+    from smelldiff.world.room import load_room
+
+    room = load_room(world)
+    flow = PotentialFlow(speed=0.3, cache=False).solve(room)
+    maps, _ = run_sweep(DispersionDomain.build(room, flow), {"ethanol": np.array([[1.0, 2.0, 0.5]])},
+                        serpentine_path(room, lane_spacing=0.5), SweepConfig(spin_up=20.0), FilamentConfig(), 3)
+    sweep_path, flow_path = maps["ethanol"].save(tmp_path / "sweep.npz"), flow.save(tmp_path / "flow.npz")
+    assert main(["locate", "--world", world, "--sweep", str(sweep_path), "--flow", str(flow_path), "--json"]) == 0
+    located = json.loads(capsys.readouterr().out)
+    assert located["gas"] == "ethanol" and np.linalg.norm(np.asarray(located["sources"][0]["mode"]) - [1.0, 2.0]) <= 0.3
+    assert main(["locate", "--world", world, "--sweep", str(flow_path), "--flow", str(flow_path)]) == 2
+    assert "flow.npz" in capsys.readouterr().err

@@ -111,8 +111,8 @@ class ExecutionSuite:
         write_csv(out_dir / "timings.csv", [{"gas": r["gas"], "planner": r["planner"], "seed": r["seed"],
                                              "wall_s": r["wall_s"], "sim_s": r["time_s"]} for r in done])
         write_csv(out_dir / "missions.csv", [
-            {"gas": g, "looked_twice": m["looked_twice"], "estimate": m["estimate"]["position"] if m["estimate"] else None,
-             "source_error_m": m["source_error_m"],
+            {"gas": g, "looked_twice": m["looked_twice"], "source_error_m": m["source_error_m"],
+             "estimate": m["estimate"]["position"] if m["estimate"] else None,
              "credible_radius_m": (m["estimate"] or {}).get("posterior", {}).get("credible_radius_m"),
              **{f"{k}_s": round(v, 2) for k, v in m["times_s"].items()}} for g, m in missions.items()])
         self._tables(out_dir, done, goals, runs)

@@ -3,7 +3,8 @@
 import importlib
 import sys
 
-BENCHMARKS = ["astar", "flow", "dispersion", "language", "dataset", "diffusion", "execution", "source_correction"]
+BENCHMARKS = ["astar", "flow", "dispersion", "language", "dataset", "diffusion", "execution", "source_correction",
+              "mission"]
 
 
 def main(names: list[str]) -> None:

@@ -20,10 +20,33 @@ def time_ms(fn) -> float:
     return (time.perf_counter() - t0) * 1e3
 
 
+def cpu() -> dict:
+    """The CPU's model, its vector and matrix extensions, and the core count (Linux /proc/cpuinfo)."""
+    import os
+
+    model, flags = platform.processor() or platform.machine(), set()
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            key, _, value = line.partition(":")
+            if key.strip() == "model name":
+                model = value.strip()
+            elif key.strip() == "flags":
+                flags = set(value.split())
+    except OSError:
+        pass
+    wanted = {"avx2": "AVX2", "avx512f": "AVX-512", "avx512_bf16": "AVX-512 BF16", "amx_bf16": "AMX"}
+    return {"model": model, "extensions": [name for flag, name in wanted.items() if flag in flags],
+            "cores": os.cpu_count()}
+
+
 def write(name: str, rows: list[dict], markdown: str) -> None:
     OUT.mkdir(parents=True, exist_ok=True)
-    meta = {"machine": platform.machine(), "processor": platform.processor(), "python": platform.python_version()}
+    c = cpu()
+    meta = {"machine": platform.machine(), "processor": platform.processor(), "python": platform.python_version(),
+            "cpu": c}
     (OUT / f"{name}.json").write_text(json.dumps({"meta": meta, "rows": rows}, indent=2))
+    markdown = (f"CPU: {c['model']} ({', '.join(c['extensions']) or 'no AVX2 / AVX-512 / AMX'}), {c['cores']} cores; "
+                f"Python {platform.python_version()}\n\n" + markdown)
     (OUT / f"{name}.md").write_text(markdown)
     print(markdown)
     print(f"written: {OUT / name}.json, {OUT / name}.md")

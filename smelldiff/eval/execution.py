@@ -55,7 +55,6 @@ class ExecutionSuite:
     sources: dict  # gas -> [x, y, z] m
     queries: dict  # gas -> request text
     planners: dict  # label -> planner (conf/planner/)
-    follower: dict
     runs: int
     video: bool
 
@@ -65,7 +64,7 @@ class ExecutionSuite:
         room = load_room(self.mission.world)
         maps = PlanningMaps(room)
         leaks = [{"gas": g, "position": p} for g, p in self.sources.items()]
-        config = FollowerConfig(**self.follower)
+        config = FollowerConfig(**(self.mission.follower or {}))  # the deployed follower
         model = arena_model(room, config.base, config.timestep)
         self.planners = {p.name: p for p in self.planners.values()}  # tables say the planners' own names
         for planner in self.planners.values():
@@ -133,7 +132,8 @@ class ExecutionSuite:
                                   for g in gases}})
         write_table(out_dir, paper_rows, ["quantity", *gases], f"Matched execution results in MuJoCo: arrival "
                     f"error from the final pose to the true source, mean ± s.d. over {self.runs} spawn-noise runs "
-                    "per gas and planner.", "tab:runs")
+                    f"per gas and planner; the follower stops within "
+                    f"{FollowerConfig(**(self.mission.follower or {})).tolerance} m of the goal.", "tab:runs")
         detail = []
         for g in gases:
             for label in self.planners:

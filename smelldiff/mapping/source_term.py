@@ -68,9 +68,9 @@ class SourceTermConfig:
     sensor_height: float = 0.5  # m, the sweep's sensor height
     coarsen: int = 2  # mean-field cells are this many room cells wide
     drift_age: float = 30.0  # s, filament age of the mean field's buoyant drift
-    lid: float | None = None  # m: the forward model's domain ends here (no-flux lid); None: the ceiling
+    lid: float | None = 1.6  # m: the forward model's domain ends here (no-flux lid); None: the ceiling
     sigma: float = 1.0  # sd of log(reading + f) - log(prediction + f) at the true source (measured)
-    floor: float = 0.05  # f as a fraction of the sweep's largest reading
+    floor: float = 0.35  # f as a fraction of the sweep's largest reading
     temperature: float = 1.0  # log-likelihood divisor for correlated readings (calibrated coverage)
     credible: float = 0.9  # mass of the credible region
     rate_decades: tuple[float, float] = (-1.0, 2.0)  # q grid around each candidate's scale, log10

@@ -14,6 +14,7 @@ from __future__ import annotations
 import time
 from contextlib import contextmanager
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import numpy as np
 
@@ -87,6 +88,14 @@ class MissionResult:
         return out
 
 
+@lru_cache(maxsize=4)
+def _grounder(name: str):
+    """One grounder (and its text encoder) per conf/grounding/ entry and process."""
+    from smelldiff.graph.grounding import default_grounder
+
+    return default_grounder(name)
+
+
 @contextmanager
 def _timed(times: dict, name: str, progress: bool):
     if progress:
@@ -121,14 +130,9 @@ class Mission:
         self.localise_config = LocaliseConfig(**self.localise)
         self.term = SourceTermConfig(**{k: tuple(v) if isinstance(v, list) else v for k, v in self.source_term.items()})
         self.look = None if self.second_look is None else SecondLook(**self.second_look)
-        self._grounder = None
 
     def grounder(self):
-        if self._grounder is None:
-            from smelldiff.graph.grounding import default_grounder
-
-            self._grounder = default_grounder(self.grounding)
-        return self._grounder
+        return _grounder(self.grounding)
 
     def run(self, leaks, request: str, execute: bool = True, progress: bool = False) -> MissionResult:
         """Send the robot to the leak that ``request`` names among ``leaks`` ([{gas, position}, ...])."""

@@ -16,7 +16,7 @@ zones: {}
 localise: {estimator: source_term, search_radius: 1.5}
 source_term: {}
 second_look: {when: 0.3, radius: 0.8, spacing: 0.2, dwell: 3.0}
-follower: {}
+follower: {tolerance: 0.1}   # m: the robot stops within 0.1 m of the goal (paper: 0.30 m)
 lane_spacing: 0.5
 grounding: default
 seed: 0

@@ -27,6 +27,5 @@ queries:
 planners:
   astar: {name: "A*", snap: true}
   diffusion: {snap: true}
-follower: {}                # smelldiff.execution.follower.FollowerConfig (timeout 60 s, tolerance 0.30 m, ...)
 runs: 10
 video: true

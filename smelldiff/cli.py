@@ -207,7 +207,7 @@ def build_parser() -> argparse.ArgumentParser:
     mission.add_argument("--config", default="default", help="conf/mission/ entry")
     mission.add_argument("--override", nargs="*", default=[], metavar="KEY=VALUE",
                          help="mission config overrides, e.g. flow=potential localise.estimator=smoothed_peak "
-                              "(+key=value for a setting the config file leaves at its default)")
+                              "follower.timeout=90")
     mission.add_argument("--json", action="store_true")
     mission.set_defaults(func=_mission)
     locate = sub.add_parser("locate", help="the source posterior of every zone of a saved sweep map")

@@ -38,9 +38,12 @@ def settings(group: str, name: str, cls, overrides: dict, error: type[ValueError
 
 def compose_entry(group: str, name: str, overrides: list[str] | None = None, error: type[ValueError] = ValueError):
     """``conf/<group>/<name>.yaml`` composed by Hydra (its defaults list included) with command-line
-    style ``overrides`` relative to the entry (``["flow.speed=1.0", "planner=diffusion"]``), as a
-    resolved plain dict ready for ``hydra.utils.instantiate``; an unknown name or a bad override is
-    ``error`` naming it."""
+    style ``overrides`` relative to the entry, as a resolved plain dict ready for
+    ``hydra.utils.instantiate``. An override either picks an option of the entry's defaults list
+    (``planner=diffusion``) or sets a value (``flow.speed=1.0``, YAML-typed; a leading ``+`` is
+    accepted, ``~key`` removes one), also one that the file leaves at its target's default: the
+    target's signature then checks the name when it is built. An unknown entry or a malformed
+    override is ``error`` naming it."""
     from hydra import compose, initialize_config_dir
     from hydra.errors import HydraException
     from omegaconf import OmegaConf
@@ -56,15 +59,29 @@ def compose_entry(group: str, name: str, overrides: list[str] | None = None, err
             (key,) = item
             target, _, alias = key.lstrip("/").partition("@")
             choices[alias or target] = target
-    spelled = []
+    picks, values = [], []
     for o in overrides or []:
         key, eq, value = o.partition("=")
         bare = key.lstrip("+~")
-        spelled.append(f"{choices[bare]}@{group}.{bare}={value}" if eq and bare in choices and key == bare
-                       else f"{key[:len(key) - len(bare)]}{group}.{bare}{eq}{value}")
+        if not bare or (not eq and not key.startswith("~")):
+            raise error(f"{group} override {o!r} is not KEY=VALUE or ~KEY")
+        if eq and bare in choices and key == bare:
+            picks.append(f"{choices[bare]}@{group}.{bare}={value}")
+        else:
+            values.append((bare, key.startswith("~"), value))
     try:
         with initialize_config_dir(config_dir=str(conf_dir().resolve()), version_base="1.3"):
-            cfg = compose(config_name=f"{group}/{name}", overrides=spelled)[group]
-    except (HydraException, OmegaConfBaseException) as err:
+            cfg = compose(config_name=f"{group}/{name}", overrides=picks)[group]
+        OmegaConf.set_struct(cfg, False)
+        for key, remove, value in values:
+            if remove:
+                parent, _, leaf = key.rpartition(".")
+                node = OmegaConf.select(cfg, parent) if parent else cfg
+                if node is None or leaf not in node:
+                    raise error(f"{group} override ~{key}: no such setting")
+                del node[leaf]
+            else:
+                OmegaConf.update(cfg, key, yaml.safe_load(value) if value else value, merge=True)
+    except (HydraException, OmegaConfBaseException, yaml.YAMLError) as err:
         raise error(f"{group} config {name!r} with overrides {overrides}: {err}") from None
     return OmegaConf.to_container(cfg, resolve=True)

@@ -67,12 +67,12 @@ def build_scene_graph(world: str, speed: float, sources: dict, encoder, seed: in
         zs, smooth = extract_zones(m, zcfg)
         found[gas] = zs
         if zs:
-            estimates[gas] = smoothed_peak(zs[0], smooth)
+            estimates[gas] = [smoothed_peak(zs[0], smooth)]
     provenance = {"world": world, "inlet_speed": speed, "sources": sources, "seed": seed, "sweep": sweep or {}}
     corrections = None
     if correction is not None:
-        corrections = {gas: correction.correct(est.position, speed, flow_field, room.boxes(planar=True))
-                       for gas, est in estimates.items()}
+        corrections = {f"{gas}/{est.zone}": correction.correct(est.position, speed, flow_field, room.boxes(planar=True))
+                       for gas, (est,) in estimates.items()}
     graph = OlfactoryGraph.build(room, found, estimates, encoder, provenance, corrections)
     return (graph, maps) if return_maps else graph
 

@@ -213,14 +213,14 @@ def source_receptor_model(domain: DispersionDomain, gas: str, filament: Filament
 
 
 def _below_lid(domain: DispersionDomain, config: SourceTermConfig) -> DispersionDomain:
-    """``domain`` cut at ``config.lid`` (rounded up to whole mean-field cells), or itself."""
-    if config.lid is None:
-        return domain
+    """``domain`` cut at ``config.lid`` (rounded up to whole mean-field cells), or itself when there
+    is no lid or the room is no taller."""
     step = domain.grid.resolution * config.coarsen
+    if config.lid is None or config.lid >= domain.grid.shape[0] * domain.grid.resolution - 1e-9:
+        return domain
+    if config.lid <= max(config.heights):
+        raise ValueError(f"source-model lid {config.lid} m must lie above the source heights {list(config.heights)} m")
     layers = int(np.ceil(config.lid / step - 1e-9)) * config.coarsen
-    if not max(config.heights) < layers * domain.grid.resolution <= domain.grid.shape[0] * domain.grid.resolution:
-        raise ValueError(f"source-model lid {config.lid} m must lie above the source heights {list(config.heights)} m "
-                         f"and within the room's {domain.grid.shape[0] * domain.grid.resolution} m")
     grid = Grid(domain.grid.resolution, (layers,) + domain.grid.shape[1:])
     return DispersionDomain(domain.room, grid, domain.kind[:layers], domain.wind[:layers])
 

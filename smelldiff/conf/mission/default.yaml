@@ -9,7 +9,6 @@ defaults:
   - _self_
 _target_: smelldiff.mission.mission.Mission
 world: reference_room
-flow: {speed: 0.5}
 planner: {snap: true}
 sweep: {speed: 0.5, sample_rate: 2.0, spin_up: 60.0}
 zones: {}
@@ -17,6 +16,3 @@ localise: {estimator: source_term, search_radius: 1.5}
 source_term: {}
 second_look: {when: 0.3, radius: 0.8, spacing: 0.2, dwell: 3.0}
 follower: {tolerance: 0.1}   # m: the robot stops within 0.1 m of the goal (paper: 0.30 m)
-lane_spacing: 0.5
-grounding: default
-seed: 0

@@ -10,8 +10,7 @@ defaults:
   - override /flow@mission.flow: potential
 _target_: smelldiff.eval.execution.ExecutionSuite
 mission:
-  world: arena
-  flow: {speed: 0.5}        # m/s at the arena's inlet; the wind turns around its walls
+  world: arena              # potential flow (0.5 m/s at the inlet): the wind turns around the arena's walls
   sweep: {speed: 1.0}       # m/s robot speed over the 24 m x 16 m arena
   filament: {obstacle_mode: slide}
   source_term: {lid: 1.2}   # the forward model's domain up to 1.2 m (the crates are 1 m tall)

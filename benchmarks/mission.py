@@ -21,7 +21,8 @@ CASES = {  # name: (mission overrides, leaks, request)
         [{"gas": "chlorine", "position": [2.0, 4.8, 0.5]}, {"gas": "methane", "position": [7.0, 1.2, 0.5]},
          {"gas": "carbon_monoxide", "position": [2.3, 3.1, 0.5]}], "the swimming-pool smell"),
     "arena, 3 leaks, 0.5 m/s": (
-        ["world=arena", "flow=potential", "flow.speed=0.5", "sweep.speed=1.0", "+filament.obstacle_mode=slide", "+source_term.lid=1.2"],
+        ["world=arena", "flow=potential", "flow.speed=0.5", "sweep.speed=1.0", "filament.obstacle_mode=slide",
+         "source_term.lid=1.2"],
         [{"gas": "chlorine", "position": [19.5, 10.0, 0.5]}, {"gas": "ethanol", "position": [14.0, 14.0, 0.5]},
          {"gas": "methane", "position": [21.0, 6.0, 0.2]}], "the alcohol smell"),
 }

@@ -22,6 +22,7 @@ def test_demo_writes_world_pictures(tmp_path, capsys):
     assert page.count('src="data:image/png;base64,') == figures > 0  # every figure embedded
     execution = json.loads((tmp_path / "demo" / "routes" / "execution.json").read_text())
     assert execution and all(run["status"] != "collision" for run in execution.values())
+    assert "posterior mode" in (tmp_path / "demo" / "index.md").read_text()  # the mission's source estimates
 
 
 def test_eval_entry_point_runs_a_suite(tmp_path):

@@ -65,50 +65,41 @@ def run_demo(out_dir: Path) -> Path:
     return out_dir
 
 
-# Carbon monoxide leaks 1.3 m upstream of the obstacle, off the study's lattice: the wake displaces its
-# sweep peak and the released gate corrects it (the demo's corrected case).
+# Carbon monoxide leaks 1.3 m upstream of the obstacle, off the study's lattice, where the wake
+# displaces its sweep peak; the mission's source-term estimate reads past that displacement.
 DEMO_SCENE = {"methane": (7.0, 1.2, 0.5), "chlorine": (2.0, 4.8, 0.5), "carbon_monoxide": (2.3, 3.1, 0.5)}
 DEMO_QUERY = "the swimming-pool smell"
 
 
 def _query_and_route(out_dir: Path, room, domain) -> list[str]:
-    """Sweep -> zones -> graph -> query -> A*, gas-guided A* and (when released) diffusion routes."""
+    """The mission (sweep -> zones -> sources -> graph -> query), then A*, gas-guided A* and
+    diffusion routes to its goal, each followed in MuJoCo."""
     import json
 
     import hydra
 
-    from smelldiff.correction.model import CorrectionModel, released_model_path
-    from smelldiff.eval.language import build_scene_graph
+    from smelldiff.config_files import compose_entry
     from smelldiff.eval.route_figures import plot_routes
-    from smelldiff.graph.grounding import default_grounder
     from smelldiff.planning.requests import planner_config
     from smelldiff.world.occupancy import PlanningMaps
 
-    grounder = default_grounder()
-    encoder = grounder.encoder
-    model_path = released_model_path(room.name)
-    correction = CorrectionModel.load(model_path) if model_path.exists() else None
-    graph = build_scene_graph(room.name, 0.5, {g: list(p) for g, p in DEMO_SCENE.items()}, encoder, seed=0,
-                              sweep={"speed": 0.5, "sample_rate": 2.0, "spin_up": 60.0}, correction=correction)
+    mission = hydra.utils.instantiate(compose_entry("mission", "default", [f"world={room.name}", "flow.speed=0.5"]))
+    result = mission.run([{"gas": g, "position": list(p)} for g, p in DEMO_SCENE.items()], DEMO_QUERY,
+                         execute=False)
+    graph = result.graph
     graph_path = graph.save(out_dir / "graph" / "olfactory_graph.json")
-    correction_lines = ["", "## Source estimates and the correction gate", ""]
-    if correction is None:
-        correction_lines.append("- no released correction model for this room: estimates are the raw smoothed peaks")
-    else:
-        correction_lines.append(f"- gate (calibrated on the {correction.world} study): fires when the ray from the "
-                                f"peak along the local flow meets the obstacle within {correction.l_max} m and the "
-                                f"flow is at least {correction.u_min} m/s; then forward matching over "
-                                f"{len(correction.inlets)} training simulations")
-        for z in graph.zones:
-            truth = np.asarray(DEMO_SCENE[z.gas][:2])
-            raw, est, gate = np.asarray(z.source.raw), np.asarray(z.source.estimate[:2]), z.source.gate
-            ray = "no obstacle hit" if gate["l_p"] is None else f"l_p = {gate['l_p']:.2f} m"
-            correction_lines.append(
-                f"- {z.gas}: raw {np.round(raw, 2).tolist()} m ({np.linalg.norm(raw - truth):.2f} m from the true "
-                f"source), {ray}, |u_p| = {gate['u_p']:.2f} m/s, gate {'fires' if gate['fires'] else 'holds'}"
-                + (f" -> corrected {np.round(est, 2).tolist()} m ({np.linalg.norm(est - truth):.2f} m)"
-                   if gate["fires"] else ""))
-    answer = graph.query(DEMO_QUERY, grounder)
+    correction_lines = ["", "## Source estimates (source-term estimation from the whole sweep)", "",
+                        f"- second look taken for the requested gas: {'yes' if result.looked else 'no'}; "
+                        f"stage times (s): " + ", ".join(f"{k} {v:.1f}" for k, v in result.times.items())]
+    for z in graph.zones:
+        truth = np.asarray(DEMO_SCENE[z.gas][:2])
+        est, post = np.asarray(z.source.estimate[:2]), z.source.posterior
+        correction_lines.append(
+            f"- {z.gas}: smoothed sweep peak {np.round(z.peak_position, 2).tolist()} m "
+            f"({np.linalg.norm(np.asarray(z.peak_position) - truth):.2f} m from the leak); posterior mode "
+            f"{np.round(est, 2).tolist()} m ({np.linalg.norm(est - truth):.2f} m), 90 % within "
+            f"{post['credible_radius_m']:.2f} m")
+    answer = result.answer
     maps = PlanningMaps(room)
     plane = time_averaged_plane(domain, answer["gas"], DEMO_SCENE[answer["gas"]], FilamentConfig(),
                                 AveragingConfig()).values

@@ -69,7 +69,7 @@ def test_noise_free_readings_of_the_forward_model_give_the_source_exactly(model,
 def test_multiplicative_sensor_noise_keeps_the_estimate_within_a_cell_and_a_half(model):
     """Log-normal noise of sd 0.3 on every reading: over 20 draws the mode stays within 0.15 m
     (1.5 room cells) of the source in at least 18, and the credible region holds the source in at
-    least 15 (nominal 90 %, tempered likelihood)."""
+    least 15 (nominal 90 %; readings independent here, so the likelihood is not tempered)."""
     source = np.array([0.85, 1.95])
     observed = lanes(model.grid)
     clean = readings(model, source, observed)
@@ -78,7 +78,7 @@ def test_multiplicative_sensor_noise_keeps_the_estimate_within_a_cell_and_a_half
     for _ in range(20):
         noisy = clean.mean * np.exp(rng.normal(0.0, 0.3, clean.mean.shape))
         post = infer_source(SweepMap("ethanol", model.grid, noisy, clean.count), model,
-                            SourceTermConfig(sigma=0.3))
+                            SourceTermConfig(sigma=0.3, temperature=1.0))
         close += np.linalg.norm(post.mode - source) <= 0.15
         covered += np.min(np.linalg.norm(post.region - source, axis=1)) < 1e-9
     assert close >= 18 and covered >= 15

@@ -6,6 +6,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[2]
 
 
@@ -39,6 +41,7 @@ def test_source_inference_suite_on_a_small_study(tmp_path):
     assert len(list(csv.DictReader((out / "calibration.csv").open()))) == 4
 
 
+@pytest.mark.slow
 def test_missions_suite_on_two_missions(tmp_path):
     out = tmp_path / "missions"
     run_eval("missions", out, "suite.count=2", "suite.splits=[development,test]", "suite.workers=1",

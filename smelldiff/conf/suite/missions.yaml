@@ -21,7 +21,7 @@ families:
   - {name: study_offset_vents, world: study_offset_vents, flow: builtin}
   - {name: arena, world: arena, flow: potential, sweep_speed: 1.0, lid: 1.2}
   - {name: procedural, procedural: scattered, flow: potential}
-count: 145                 # missions drawn; about 30 % fall in the development split
+count: 155                 # missions drawn: 101 in the test split, 54 in the development split
 dev_percent: 30
 splits: [test]
 speeds: [0.1, 1.0]         # m/s, on a 0.05 m/s lattice

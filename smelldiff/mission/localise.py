@@ -52,11 +52,17 @@ def near(cells: np.ndarray, shape: tuple[int, int], radius_cells: float) -> np.n
     return ndimage.distance_transform_edt(~mask) <= radius_cells
 
 
+def zone_region(zones: list[Zone], grid, config: LocaliseConfig) -> np.ndarray:
+    """(ny, nx) bool: the room cells within ``search_radius`` of any of ``zones``."""
+    return near(np.concatenate([z.cells for z in zones]), grid.shape, config.search_radius / grid.resolution)
+
+
 def zone_model(domain: DispersionDomain, gas: str, zones: list[Zone], filament: FilamentConfig,
-               term: SourceTermConfig, config: LocaliseConfig) -> SourceReceptorModel:
-    """The forward model of ``gas`` with candidates near its zones (cached by that region)."""
-    grid = domain.grid.planar()
-    region = near(np.concatenate([z.cells for z in zones]), grid.shape, config.search_radius / grid.resolution)
+               term: SourceTermConfig, config: LocaliseConfig, region: np.ndarray | None = None
+               ) -> SourceReceptorModel:
+    """The forward model of ``gas`` with candidates near its zones, or in ``region`` (cached by it)."""
+    if region is None:
+        region = zone_region(zones, domain.grid.planar(), config)
     return source_receptor_model(domain, gas, filament, term, region)
 
 

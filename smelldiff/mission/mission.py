@@ -24,7 +24,7 @@ from smelldiff.graph.olfactory_graph import OlfactoryGraph
 from smelldiff.mapping.source_term import SourceTermConfig
 from smelldiff.mapping.zones import ZoneConfig, extract_zones
 from smelldiff.mission.leaks import Leak, by_gas, parse_leaks
-from smelldiff.mission.localise import LocaliseConfig, locate_zones, zone_model
+from smelldiff.mission.localise import LocaliseConfig, locate_zones, zone_model, zone_region
 from smelldiff.sensing.local_look import LocalLookConfig
 from smelldiff.sensing.sweep import SweepConfig, run_sweep
 from smelldiff.world.coverage import serpentine_path
@@ -151,9 +151,16 @@ class Mission:
             zones, smooth = extract_zones(sweep, self.zone_config)
             if not zones:
                 return zones, []
-            if self.localise_config.estimator == "source_term" and gas not in models:
-                models[gas] = zone_model(domain, gas, zones, self.filament_config, self.term, self.localise_config)
-            return zones, locate_zones(sweep, zones, smooth, self.localise_config, models.get(gas), self.term)
+            model = None
+            if self.localise_config.estimator == "source_term":
+                # one model per gas, rebuilt over the union when the second look brings zones elsewhere
+                region = zone_region(zones, domain.grid.planar(), self.localise_config)
+                if gas not in models or (region & ~models[gas][0]).any():
+                    region = region | models[gas][0] if gas in models else region
+                    models[gas] = (region, zone_model(domain, gas, zones, self.filament_config, self.term,
+                                                      self.localise_config, region))
+                model = models[gas][1]
+            return zones, locate_zones(sweep, zones, smooth, self.localise_config, model, self.term)
 
         def second_look_centre(sweeps):
             if self.look is None or target not in sweeps or self.localise_config.estimator != "source_term":

@@ -104,6 +104,20 @@ def _init(mission, planners):
 
 
 def _run_one(job: tuple) -> list[dict]:
+    """Every row (goal x planner) of one mission; a mission that raises is a failed row per goal and
+    planner with the error, so one bad draw does not stop the suite."""
+    try:
+        return _mission_rows(job)
+    except Exception as err:  # recorded and counted as a failure, never silently dropped
+        drawn, split, _ = job
+        return [{"mission": drawn["k"], "split": split, "family": drawn["family"], "world": drawn["room"].name,
+                 "speed": drawn["speed"], "leaks": len(drawn["leaks"]), "gas": drawn["leaks"][0]["gas"],
+                 "request": drawn["request"], "goal": goal, "planner": name, "correct_gas": False,
+                 "looked_twice": False, "status": f"error: {type(err).__name__}: {err}", "success": False}
+                for goal in ("smoothed peak", "ours", "oracle") for name in _STATE["planners"]]
+
+
+def _mission_rows(job: tuple) -> list[dict]:
     """Every row (goal x planner) of one mission."""
     from smelldiff.execution.follower import FollowerConfig, execute_route
     from smelldiff.world.occupancy import PlanningMaps

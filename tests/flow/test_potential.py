@@ -39,3 +39,24 @@ def test_the_field_turns_around_walls_instead_of_crossing_them():
     iy, ix = room.grid2d.cell_of(np.array([5.95, 5.0]))
     u, v = field.velocity[iy, ix]
     assert abs(u) < 0.5 * abs(v)
+
+
+def test_the_arena_plume_peaks_at_its_leak_not_against_a_wall():
+    """Ethanol at (14, 14, 0.5) m in the arena: in potential flow the time-averaged field at the
+    sensor height peaks beside the leak; a uniform wind blows the same plume through the walls and
+    piles it up against the east wall, 10 m away."""
+    from smelldiff.dispersion.domain import DispersionDomain
+    from smelldiff.dispersion.filaments import FilamentConfig
+    from smelldiff.dispersion.scene import AveragingConfig, time_averaged_plane
+    from smelldiff.flow.backends import UniformFlow
+
+    room = load_room("arena")
+    source = np.array([14.0, 14.0, 0.5])
+    peaks = {}
+    for name, flow in (("potential", PotentialFlow(speed=0.5, cache=False)), ("uniform", UniformFlow((0.5, 0.0)))):
+        domain = DispersionDomain.build(room, flow.solve(room))
+        plane = time_averaged_plane(domain, "ethanol", source, FilamentConfig(obstacle_mode="slide"),
+                                    AveragingConfig(duration=240.0, spin_up=60.0), seed=0, cache=False).values
+        peaks[name] = room.grid2d.centre_of(np.array(np.unravel_index(np.argmax(plane), plane.shape)))
+    assert np.linalg.norm(peaks["potential"] - source[:2]) <= 0.3
+    assert np.linalg.norm(peaks["uniform"] - source[:2]) >= 5.0 and peaks["uniform"][0] > 23.0

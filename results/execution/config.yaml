@@ -3,8 +3,35 @@ paths:
   output_dir: outputs
   results_dir: results
 suite:
-  flow:
-    _target_: smelldiff.flow.backends.UniformFlow
+  mission:
+    flow:
+      _target_: smelldiff.flow.backends.PotentialFlow
+    planner:
+      _target_: smelldiff.planning.astar.AStarPlanner
+      snap: true
+    filament:
+      _target_: smelldiff.dispersion.filaments.FilamentConfig
+      obstacle_mode: slide
+    _target_: smelldiff.mission.mission.Mission
+    world: arena
+    sweep:
+      speed: 1.0
+      sample_rate: 2.0
+      spin_up: 60.0
+    zones: {}
+    localise:
+      estimator: source_term
+      search_radius: 1.5
+    source_term:
+      lid: 1.2
+    second_look:
+      when: 0.3
+      radius: 0.8
+      spacing: 0.2
+      dwell: 3.0
+    follower:
+      tolerance: 0.1
+    seed: 0
   planners:
     astar:
       _target_: smelldiff.planning.astar.AStarPlanner
@@ -24,11 +51,7 @@ suite:
       eta: 1.0
       backend: openvino_bf16
       snap: true
-  filament:
-    _target_: smelldiff.dispersion.filaments.FilamentConfig
-    obstacle_mode: slide
   _target_: smelldiff.eval.execution.ExecutionSuite
-  world: arena
   sources:
     chlorine:
     - 19.5
@@ -46,14 +69,7 @@ suite:
     chlorine: the swimming-pool smell
     ethanol: the alcohol smell
     methane: a natural gas leak
-  sweep:
-    speed: 1.0
-    sample_rate: 2.0
-    spin_up: 60.0
-  lane_spacing: 0.5
-  follower: {}
   runs: 10
   video: true
-  seed: 0
 seed: 0
 out_dir: results/execution

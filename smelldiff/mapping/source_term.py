@@ -47,6 +47,7 @@ from smelldiff.versioned_files import read_npz, write_npz
 from smelldiff.world.grid import Grid
 from smelldiff.world.interpolation import sample_linear
 
+RECEPTOR_FLOOR = 1e-4  # readings below this share of the largest response and reading are left out
 MODEL_FORMAT = "smelldiff.source_receptor_model"
 MODEL_VERSION = 1
 CACHE_VERSION = 1
@@ -301,14 +302,22 @@ def log_likelihood_map(sweep: SweepMap, model: SourceReceptorModel, config: Sour
         raise NoEvidenceError(f"the {sweep.gas} sweep has no reading above 0 ppm: no source to infer")
     allowed = model.free if candidates is None else model.free & np.asarray(candidates, dtype=bool)
     positions = model.grid.centre_of(np.argwhere(allowed))
-    g, ok = model.responses(positions, observed)
-    keep = ok.any(axis=0)
+    table = model.table[:, observed]
+    # a reading that no candidate reaches and that saw (next to) nothing adds the same ~0 residual for
+    # every candidate: only the others are compared, which in a large room is a small share
+    reach = table.max(axis=0)
+    used = (reach >= RECEPTOR_FLOOR * max(float(reach.max()), 1e-300)) | (y >= RECEPTOR_FLOOR * float(y.max()))
+    table = table[:, used].astype(np.float64)
+    blends = [model.blend(positions, int(k)) for k in model.layers]
+    keep = np.any([ok for _, ok in blends], axis=0)
     if not keep.any():
         raise ValueError("no candidate source cell lies where the source model has candidates")
-    positions, g, ok = positions[keep], g[:, keep], ok[:, keep]
-    fits = [_log_likelihood(y, gh, config) for gh in g]
-    log_l = np.where(ok, np.stack([f[0] for f in fits]), -np.inf)
-    return positions, log_l, np.stack([f[1] for f in fits]), int(len(y))
+    log_l, rates = [], []
+    for w, ok in blends:  # one candidate height at a time keeps the (C, N) responses small
+        ll, rate = _log_likelihood(y[used], np.asarray(w[keep] @ table), config)
+        log_l.append(np.where(ok[keep], ll, -np.inf))
+        rates.append(rate)
+    return positions[keep], np.stack(log_l), np.stack(rates), int(len(y))
 
 
 def posterior(gas: str, positions: np.ndarray, log_l: np.ndarray, rates: np.ndarray, readings: int,

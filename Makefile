@@ -34,7 +34,7 @@ test-all: $(STAMP)
 bench: $(STAMP)
 	$(PY) -m benchmarks
 
-SUITES := source_estimation source_correction language planner_comparison guidance_ablation execution diffusion_heldout \
+SUITES := source_estimation source_correction source_inference language planner_comparison guidance_ablation execution missions diffusion_heldout \
 	flow_crosscheck dispersion_agreement
 
 encoders: $(STAMP)

@@ -1,5 +1,6 @@
 """End-to-end runs of the eval suites through eval.py on their committed configs."""
 
+import csv
 import json
 import subprocess
 import sys
@@ -183,3 +184,33 @@ def test_results_index_lists_each_suite_with_its_paper_comparison(tmp_path):
     assert "## guidance_ablation: Table \"Guidance ablation\"" in text
     assert "[table.md](guidance_ablation/table.md)" in text and "### Guidance ablation: paper vs ours" in text
     assert "## execution" in text and "not run yet: `python eval.py suite=execution`" in text
+
+
+def test_source_inference_suite_on_a_small_study(tmp_path):
+    out = tmp_path / "si"
+    run_eval("source_inference", out, "suite.study.inlets=[0.5]", "suite.study.spacing=2.0",
+             f"suite.study_dir={tmp_path / 'studies'}", "suite.floors=[0.2,0.35]", "suite.temperatures=[0.01,1]",
+             "suite.workers=1", "suite.progress=false")
+    for name in ("table.md", "table.csv", "table.tex", "per_case.csv", "calibration.csv", "chosen.md",
+                 "paper_vs_ours.md", "error_cdf.png"):
+        assert (out / name).exists(), name
+    rows = {(r["split"], r["method"]): r for r in csv.DictReader((out / "table.csv").open())}
+    peak, ours = rows["all", "smoothed sweep peak"], rows["all", "posterior mode (ours)"]
+    assert int(ours["n"]) == 8 and float(ours["mean_m"]) < float(peak["mean_m"])
+    assert len(list(csv.DictReader((out / "calibration.csv").open()))) == 4
+
+
+@pytest.mark.slow
+def test_missions_suite_on_two_missions(tmp_path):
+    out = tmp_path / "missions"
+    run_eval("missions", out, "suite.count=2", "suite.splits=[development,test]", "suite.workers=1",
+             "~suite.planners.diffusion", "suite.progress=false",
+             "suite.families=[{name: reference_room, world: reference_room, flow: potential}]",
+             "suite.mission.sweep.spin_up=30.0")
+    rows = list(csv.DictReader((out / "per_case.csv").open()))
+    assert len(rows) == 2 * 3  # two missions, three goals, one planner
+    assert {r["goal"] for r in rows} == {"smoothed peak", "ours", "oracle"}
+    for r in rows:
+        if r["goal"] == "oracle":
+            assert float(r["source_error_m"]) == 0.0 and r["success"] == "True"
+    assert (out / "table.md").exists() and (out / "arrival_cdf.png").exists() and (out / "timings.md").exists()

@@ -27,6 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
+from smelldiff.eval.error_figures import plot_error_cdfs
 from smelldiff.eval.tables import markdown_table, write_csv, write_table
 
 DT_CHOICES = (0.1, 0.05, 0.025)  # s; 1 / sample rate (0.5 s) is a whole number of each
@@ -235,26 +236,10 @@ class MissionsSuite:
                                                                                           if k.endswith("_s")})}
         (out_dir / "timings.md").write_text("Median seconds per stage of the deployed mission\n\n"
                                             + markdown_table([timing], list(timing)))
-        self._figures(out_dir, rows)
+        plot_error_cdfs(out_dir / "arrival_cdf.png", {
+            f"{goal}, {name}": [r["arrival_m"] for r in rows if r["goal"] == goal and r["planner"] == name
+                                and "arrival_m" in r]
+            for goal in ("smoothed peak", "ours", "oracle") for name in planners},
+            "arrival error to the true leak (m)", "share of missions", 3.0, mark_style=":", styles=("-", "--"),
+            figsize=(6, 4), legend_size=7)
         return {"missions": len(jobs)}
-
-    @staticmethod
-    def _figures(out_dir: Path, rows: list[dict]) -> None:
-        import matplotlib.pyplot as plt
-
-        fig, ax = plt.subplots(figsize=(6, 4))
-        for (goal, name), style in zip([(g, p) for g in ("smoothed peak", "ours", "oracle")
-                                        for p in dict.fromkeys(r["planner"] for r in rows)],
-                                       ["-", "--"] * 3, strict=False):
-            e = np.sort([r["arrival_m"] for r in rows if r["goal"] == goal and r["planner"] == name
-                         and "arrival_m" in r])
-            if len(e):
-                ax.plot(e, np.arange(1, len(e) + 1) / len(e), style, label=f"{goal}, {name}")
-        ax.axvline(0.5, color="0.6", lw=0.8, ls=":")
-        ax.set_xlim(0, 3)
-        ax.set_xlabel("arrival error to the true leak (m)")
-        ax.set_ylabel("share of missions")
-        ax.legend(fontsize=7, loc="lower right")
-        fig.tight_layout()
-        fig.savefig(out_dir / "arrival_cdf.png", dpi=130)
-        plt.close(fig)

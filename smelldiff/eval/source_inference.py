@@ -29,6 +29,7 @@ import numpy as np
 
 from smelldiff.correction.analysis import TRAIN_PERCENT
 from smelldiff.correction.study import StudyConfig, flow_backend, generate_study, load_maps, study_folder
+from smelldiff.eval.error_figures import plot_error_cdfs
 from smelldiff.eval.tables import markdown_table, write_csv, write_table
 from smelldiff.mapping.source_term import (
     SourceTermConfig,
@@ -191,23 +192,7 @@ class SourceInferenceSuite:
                 ["quantity", "target", "smoothed peak", "ours"])
             + f"\nMeasured forward-model error (log residual sd at the true source, training split): "
               f"{sigma:.3f} against the sweep, {sigma_field:.3f} against the time-averaged filament field.\n")
-        self._figure(out_dir / "error_cdf.png", per_case)
+        plot_error_cdfs(out_dir / "error_cdf.png", {label: [p[key] for p in per_case] for key, label in (
+            ("peak_m", "smoothed sweep peak"), ("mode_m", "posterior mode (ours)"), ("mean_m", "posterior mean"))},
+            "source error (m)", "share of configurations", 2.5)
         return {"mean_m": ours["mean_m"], "p90_m": ours["p90_m"], **chosen}
-
-    @staticmethod
-    def _figure(path: Path, per_case: list[dict]) -> None:
-        import matplotlib.pyplot as plt
-
-        fig, ax = plt.subplots(figsize=(5.5, 3.8))
-        for key, label in (("peak_m", "smoothed sweep peak"), ("mode_m", "posterior mode (ours)"),
-                           ("mean_m", "posterior mean")):
-            e = np.sort([p[key] for p in per_case])
-            ax.plot(e, np.arange(1, len(e) + 1) / len(e), label=label)
-        ax.axvline(0.5, color="0.6", lw=0.8, ls="--")
-        ax.set_xlim(0, 2.5)
-        ax.set_xlabel("source error (m)")
-        ax.set_ylabel("share of configurations")
-        ax.legend(loc="lower right")
-        fig.tight_layout()
-        fig.savefig(path, dpi=130)
-        plt.close(fig)

@@ -18,25 +18,10 @@ from smelldiff.mapping.source_term import (
 from smelldiff.sensing.sweep_map import SweepMap
 from smelldiff.world import load_room
 
-WORLD = """name: ste_box
-size: [4.0, 3.0, 1.2]
-resolution: 0.1
-obstacles:
-  - {min: [1.8, 1.2, 0.0], max: [2.2, 1.8, 1.0]}
-inlets:
-  - {wall: west, span: [0.5, 2.5], z: [0.0, 1.2]}
-outlets:
-  - {wall: east, span: [0.5, 2.5], z: [0.0, 1.2]}
-robot_radius: 0.2
-spawn: [0.5, 0.5, 0.0]
-"""
-
 
 @pytest.fixture(scope="module")
-def model(tmp_path_factory):
-    folder = tmp_path_factory.mktemp("ste")
-    (folder / "ste_box.yaml").write_text(WORLD)
-    room = load_room(str(folder / "ste_box.yaml"))
+def model(box_world):
+    room = load_room(box_world)
     domain = DispersionDomain.build(room, PotentialFlow(speed=0.3, cache=False).solve(room))
     return source_receptor_model(domain, "ethanol", FilamentConfig(), SourceTermConfig(), cache=False)
 

@@ -10,27 +10,12 @@ import pytest
 from smelldiff.cli import main
 from smelldiff.config_files import compose_entry
 
-WORLD = """name: mission_box
-size: [4.0, 3.0, 1.2]
-resolution: 0.1
-obstacles:
-  - {min: [1.8, 1.2, 0.0], max: [2.2, 1.8, 1.0]}
-inlets:
-  - {wall: west, span: [0.5, 2.5], z: [0.0, 1.2]}
-outlets:
-  - {wall: east, span: [0.5, 2.5], z: [0.0, 1.2]}
-robot_radius: 0.2
-spawn: [0.4, 0.4, 0.0]
-"""
 OVERRIDES = ["flow=potential", "flow.speed=0.3", "sweep.spin_up=20.0", "+follower.timeout=40.0"]
 
 
 @pytest.fixture(scope="module")
-def world(tmp_path_factory):
-    folder = tmp_path_factory.mktemp("mission")
-    path = folder / "mission_box.yaml"
-    path.write_text(WORLD)
-    return str(path)
+def world(box_world):
+    return box_world
 
 
 @pytest.fixture(scope="module")

@@ -171,6 +171,24 @@ def _mission_rows(job: tuple) -> list[dict]:
     return rows
 
 
+def _summary(sel: list[dict]) -> dict:
+    """One table row over missions ``sel``; a mission with no goal or no route counts as never
+    arriving (an infinite error)."""
+    arr = np.array([r.get("arrival_m", np.inf) for r in sel], dtype=float)
+    src = np.array([r.get("source_error_m", np.inf) for r in sel], dtype=float)
+    return {"n": len(sel), "success %": 100.0 * np.mean([r["success"] for r in sel]),
+            "right gas %": 100.0 * np.mean([r["correct_gas"] for r in sel]),
+            "source median (m)": float(np.percentile(src, 50, method="higher")),
+            "arrival median (m)": float(np.percentile(arr, 50, method="higher")),
+            "arrival P90 (m)": float(np.percentile(arr, 90, method="higher")),
+            "collisions": int(sum(bool(r.get("collided")) for r in sel)),
+            "looked twice": int(sum(r["looked_twice"] for r in sel))}
+
+
+PAPER = {"A*": 0.39, "diffusion": 0.31}  # m, the execution table's mean arrival over its three runs per planner
+TARGET = {"success %": 90.0, "arrival median (m)": 0.30, "arrival P90 (m)": 0.60}
+
+
 @dataclass
 class MissionsSuite:
     mission: object  # the deployed Mission (conf/mission/)
@@ -211,26 +229,27 @@ class MissionsSuite:
         write_csv(out_dir / "per_case.csv", rows)
         table = []
         for split in self.splits:
-            for goal in ("smoothed peak", "ours", "oracle"):
-                for name in planners:
-                    sel = [r for r in rows if r["split"] == split and r["goal"] == goal and r["planner"] == name]
-                    if not sel:
-                        continue
-                    # a mission with no goal or no route counts as never arriving (an infinite error)
-                    arr = np.array([r.get("arrival_m", np.inf) for r in sel], dtype=float)
-                    src = np.array([r.get("source_error_m", np.inf) for r in sel], dtype=float)
-                    table.append({"split": split, "goal": goal, "planner": name, "missions": len(sel),
-                                  "success %": 100.0 * np.mean([r["success"] for r in sel]),
-                                  "right gas %": 100.0 * np.mean([r["correct_gas"] for r in sel]),
-                                  "source median (m)": float(np.percentile(src, 50, method="higher")),
-                                  "arrival median (m)": float(np.percentile(arr, 50, method="higher")),
-                                  "arrival P90 (m)": float(np.percentile(arr, 90, method="higher")),
-                                  "collisions": int(sum(bool(r.get("collided")) for r in sel)),
-                                  "looked twice": int(sum(r["looked_twice"] for r in sel))})
+            for subset, keep in (("all", lambda r: True), ("right gas", lambda r: r["correct_gas"])):
+                for goal in ("smoothed peak", "ours", "oracle"):
+                    for name in planners:
+                        sel = [r for r in rows if r["split"] == split and r["goal"] == goal and r["planner"] == name
+                               and keep(r)]
+                        if sel:
+                            table.append({"split": split, "missions": subset, "goal": goal, "planner": name}
+                                         | _summary(sel))
         columns = list(table[0]) if table else ["split"]
         write_table(out_dir, table, columns, f"Missions: {len(jobs)} drawn over {len(self.families)} room "
                     f"families; success = right gas, arrival within {self.success_radius} m, no collision",
                     "tab:missions", digits=2)
+        compared = [{"quantity": q, "paper": f"{PAPER[t['planner']]:.2f} (mean of 3 hand-placed runs)"
+                     if q == "arrival median (m)" else "-", "target": TARGET[q], "ours": t[q],
+                     "smoothed peak": next(u[q] for u in table if u["goal"] == "smoothed peak"
+                                           and u["planner"] == t["planner"] and u["split"] == t["split"]
+                                           and u["missions"] == "all"), "planner": t["planner"], "split": t["split"]}
+                    for t in table if t["goal"] == "ours" and t["missions"] == "all" for q in TARGET]
+        (out_dir / "paper_vs_ours.md").write_text(
+            "# Missions against the targets (the paper ran three hand-placed missions per planner)\n\n"
+            + markdown_table(compared, ["split", "planner", "quantity", "target", "ours", "smoothed peak", "paper"], 2))
         ours = [r for r in rows if r["goal"] == "ours"]
         timing = {k: float(np.median([r[k] for r in ours if k in r])) for k in sorted({k for r in ours for k in r
                                                                                           if k.endswith("_s")})}

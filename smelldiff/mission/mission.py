@@ -146,8 +146,11 @@ class Mission:
             wanted = self.grounder().ground(request)
         target = wanted.named[0] if wanted.named else (wanted.gas if wanted.accepted else None)
         models: dict = {}
+        seen: dict = {}  # gas -> (sweep map, its zones and estimates): a map is inferred once
 
         def inferred(gas: str, sweep):
+            if gas in seen and seen[gas][0] is sweep:
+                return seen[gas][1]
             zones, smooth = extract_zones(sweep, self.zone_config)
             if not zones:
                 return zones, []
@@ -160,7 +163,8 @@ class Mission:
                     models[gas] = (region, zone_model(domain, gas, zones, self.filament_config, self.term,
                                                       self.localise_config, region))
                 model = models[gas][1]
-            return zones, locate_zones(sweep, zones, smooth, self.localise_config, model, self.term)
+            seen[gas] = (sweep, (zones, locate_zones(sweep, zones, smooth, self.localise_config, model, self.term)))
+            return seen[gas][1]
 
         def second_look_centre(sweeps):
             if self.look is None or target not in sweeps or self.localise_config.estimator != "source_term":

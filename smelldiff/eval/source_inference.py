@@ -64,8 +64,9 @@ def _models(study: StudyConfig, term: SourceTermConfig) -> dict:
 def _residual_sd(y: np.ndarray, g_true: np.ndarray, term: SourceTermConfig) -> float:
     """sd of the log residual at the true source, rate and height fitted; ``g_true`` (H, N)."""
     f = term.floor * float(y.max())
-    best = max(range(len(g_true)), key=lambda h: _log_likelihood(y, g_true[h][None], term)[0][0])
-    q = _log_likelihood(y, g_true[best][None], term)[1][0]
+    fits = [_log_likelihood(y, g[None], term) for g in g_true]  # (log-likelihood, rate) per height
+    best = int(np.argmax([ll[0] for ll, _ in fits]))
+    q = fits[best][1][0]
     return float(np.sqrt(np.mean((np.log(y + f) - np.log(q * g_true[best] + f)) ** 2)))
 
 
@@ -83,10 +84,10 @@ def _case(job: tuple) -> dict:
     half_cell = 0.5 * model.grid.resolution * np.sqrt(2.0) + 1e-9
     for floor in floors:
         t = replace(term, floor=floor, sigma=1.0, temperature=1.0)
-        positions, log_l, rates, n = log_likelihood_map(sweep, model, t)
+        evidence = log_likelihood_map(sweep, model, t)
         rows = {}
         for temp in temperatures:
-            post = posterior(study.gas, positions, log_l, rates, n, replace(t, temperature=temp))
+            post = posterior(study.gas, *evidence, replace(t, temperature=temp))
             rows[temp] = {"mode_m": float(np.linalg.norm(post.mode - truth)),
                           "mean_m": float(np.linalg.norm(post.mean - truth)),
                           "covered": bool(np.min(np.linalg.norm(post.region - truth, axis=1)) <= half_cell),

@@ -247,6 +247,7 @@ class SourcePosterior:
     radius: float
     credible: float
     readings: int
+    cell_area: float  # m^2 of one candidate cell
 
     def spread(self) -> float:
         """sqrt of the covariance's largest eigenvalue, m."""
@@ -254,16 +255,11 @@ class SourcePosterior:
 
     def summary(self) -> dict:
         """JSON-ready: mode, mean, covariance, spread, credible radius and region area."""
-        area = len(self.region) * float(np.prod(self._cell()))
+        area = len(self.region) * self.cell_area
         return {"gas": self.gas, "mode": self.mode.tolist(), "mean": self.mean.tolist(),
                 "covariance": self.covariance.tolist(), "spread_m": self.spread(), "rate": self.rate,
                 "credible": self.credible, "credible_radius_m": self.radius, "credible_area_m2": area,
                 "readings": self.readings}
-
-    def _cell(self) -> np.ndarray:
-        d = np.diff(np.unique(self.candidates[:, 0]))
-        r = float(d.min()) if len(d) else 0.0
-        return np.array([r, r])
 
 
 def _log_likelihood(y: np.ndarray, g: np.ndarray, config: SourceTermConfig) -> tuple[np.ndarray, np.ndarray]:
@@ -287,9 +283,11 @@ def _log_likelihood(y: np.ndarray, g: np.ndarray, config: SourceTermConfig) -> t
 
 
 def log_likelihood_map(sweep: SweepMap, model: SourceReceptorModel, config: SourceTermConfig = SourceTermConfig(),
-                       candidates: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+                       candidates: np.ndarray | None = None
+                       ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, float]:
     """Candidate positions (C, 2) m, the profiled log-likelihood (H, C) at each candidate height
-    (-inf where the model has no candidate), the maximising rates (H, C) and the number of readings.
+    (-inf where the model has no candidate), the maximising rates (H, C), the number of readings
+    and the candidates' cell area (m^2).
 
     ``candidates`` (ny, nx) bool restricts the source to those room cells (default: every free cell
     the model covers). Raises :class:`NoEvidenceError` when no reading is above zero."""
@@ -317,11 +315,11 @@ def log_likelihood_map(sweep: SweepMap, model: SourceReceptorModel, config: Sour
         ll, rate = _log_likelihood(y[used], np.asarray(w[keep] @ table), config)
         log_l.append(np.where(ok[keep], ll, -np.inf))
         rates.append(rate)
-    return positions[keep], np.stack(log_l), np.stack(rates), int(len(y))
+    return positions[keep], np.stack(log_l), np.stack(rates), int(len(y)), model.grid.resolution**2
 
 
 def posterior(gas: str, positions: np.ndarray, log_l: np.ndarray, rates: np.ndarray, readings: int,
-              config: SourceTermConfig = SourceTermConfig()) -> SourcePosterior:
+              cell_area: float, config: SourceTermConfig = SourceTermConfig()) -> SourcePosterior:
     """The tempered posterior of :func:`log_likelihood_map`'s output, marginalised over the heights."""
     log_p = log_l / config.temperature
     joint = np.exp(log_p - log_p.max())
@@ -338,7 +336,7 @@ def posterior(gas: str, positions: np.ndarray, log_l: np.ndarray, rates: np.ndar
     radius = float(dist[by_dist[min(int(np.searchsorted(np.cumsum(p[by_dist]), config.credible)), len(p) - 1)]])
     return SourcePosterior(gas, positions, p, positions[best].copy(), mean, cov,
                            float(rates[int(np.argmax(joint[:, best])), best]), positions[inside], radius,
-                           config.credible, readings)
+                           config.credible, readings, cell_area)
 
 
 def infer_source(sweep: SweepMap, model: SourceReceptorModel, config: SourceTermConfig = SourceTermConfig(),

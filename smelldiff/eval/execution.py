@@ -72,7 +72,7 @@ class ExecutionSuite:
         runs, routes, goals, executed, sweeps, missions = [], {}, {}, {}, {}, {}
         for gas, text in self.queries.items():
             truth = np.asarray(self.sources[gas], dtype=float)[:2]
-            result = self.mission.run(leaks, text, execute=False)
+            result = self.mission.run(leaks, text, execute=False, route=False)
             missions[gas] = result.to_json() | {"route": None}
             sweeps[gas] = result.sweeps[gas] if gas in result.sweeps else None
             if gas == next(iter(self.queries)):

@@ -138,8 +138,8 @@ def _mission_rows(job: tuple) -> list[dict]:
     common = {"mission": drawn["k"], "split": split, "family": drawn["family"], "world": room.name,
               "speed": drawn["speed"], "leaks": len(drawn["leaks"]), "gas": drawn["leaks"][0]["gas"],
               "request": drawn["request"], "dt": dt}
-    results = {"ours": ours_m.run(drawn["leaks"], drawn["request"], execute=False),
-               "smoothed peak": peak_m.run(drawn["leaks"], drawn["request"], execute=False)}
+    results = {"ours": ours_m.run(drawn["leaks"], drawn["request"], execute=False, route=False),
+               "smoothed peak": peak_m.run(drawn["leaks"], drawn["request"], execute=False, route=False)}
     truths = [np.asarray(q["position"][:2]) for q in drawn["leaks"] if q["gas"] == common["gas"]]
     maps = PlanningMaps(room)
     config = FollowerConfig(**(base.follower or {}))  # the deployed follower

@@ -134,8 +134,10 @@ class Mission:
     def grounder(self):
         return _grounder(self.grounding)
 
-    def run(self, leaks, request: str, execute: bool = True, progress: bool = False) -> MissionResult:
-        """Send the robot to the leak that ``request`` names among ``leaks`` ([{gas, position}, ...])."""
+    def run(self, leaks, request: str, execute: bool = True, progress: bool = False,
+            route: bool = True) -> MissionResult:
+        """Send the robot to the leak that ``request`` names among ``leaks`` ([{gas, position}, ...]);
+        ``route=False`` stops at the goal (for callers that plan with planners of their own)."""
         times: dict = {}
         with _timed(times, "flow", progress):
             room = self.world if isinstance(self.world, Room) else load_room(self.world)
@@ -199,7 +201,7 @@ class Mission:
             answer = graph.query(request, self.grounder())
         goal = None if answer["goal"] is None else np.asarray(answer["goal"], dtype=float)
         plan = executed = None
-        if goal is not None:
+        if goal is not None and route:
             maps = PlanningMaps(room)
             with _timed(times, "plan", progress):
                 field_ = sweeps[answer["gas"]].mean

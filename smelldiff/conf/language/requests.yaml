@@ -297,3 +297,79 @@ requests:
   - {query: "the toaster", gas: none, style: equipment}
   - {query: "the wet towels in the gym bag", gas: none, style: symptom}
   - {query: "the stale coffee cups on the desk", gas: none, style: place}
+  # --- third batch: out-of-catalogue requests only (the grounding issue's rejection item) -------
+  # Written in one pass, before any of them was scored by anything, as a visitor or a caretaker
+  # would name a smell that is none of the 8 gases: foods, perfumes and cosmetics, solvents
+  # outside the catalogue, burning materials, animals, and everyday materials. Things whose usual
+  # smell is a catalogue gas (urine and manure: ammonia; rotten eggs and drains: hydrogen
+  # sulphide; spirits and sanitiser: ethanol; petrol: gasoline vapour) were left out on purpose.
+  # foods
+  - {query: "the fried onions at the burger van", gas: none, style: place}
+  - {query: "the banana bread cooling on the rack", gas: none, style: process}
+  - {query: "the smoked salmon in the deli fridge", gas: none, style: place}
+  - {query: "the roast chicken in the oven", gas: none, style: process}
+  - {query: "the peppermint tea in the break room", gas: none, style: place}
+  - {query: "the durian someone brought to the office", gas: none, style: symptom}
+  - {query: "the caramel sauce bubbling in the pan", gas: none, style: process}
+  - {query: "the pickled herring jar that was opened", gas: none, style: symptom}
+  - {query: "the lemon drizzle cake", gas: none, style: slang}
+  - {query: "the sizzling bacon in the canteen", gas: none, style: place}
+  - {query: "the basil and garlic pesto", gas: none, style: slang}
+  - {query: "the roasting coffee beans at the cafe", gas: none, style: process}
+  # perfumes and cosmetics
+  - {query: "the jasmine perfume on the reception desk", gas: none, style: place}
+  - {query: "the coconut sunscreen by the pool lounger", gas: none, style: equipment}
+  - {query: "the sandalwood aftershave in the lift", gas: none, style: symptom}
+  - {query: "the rose scented hand cream", gas: none, style: equipment}
+  - {query: "the patchouli oil in the hippie shop", gas: none, style: place}
+  - {query: "the strawberry lip balm", gas: none, style: slang}
+  - {query: "the baby powder on the changing table", gas: none, style: equipment}
+  - {query: "the eucalyptus oil in the sauna", gas: none, style: place}
+  - {query: "the cologne sample cards at the department store", gas: none, style: place}
+  - {query: "the shampoo smell in the hair salon", gas: none, style: place}
+  # solvents and chemicals outside the catalogue
+  - {query: "nail polish remover", gas: none, style: slang}
+  - {query: "the acetone bottle in the nail bar", gas: none, style: equipment}
+  - {query: "the turpentine jar with the paint brushes", gas: none, style: equipment}
+  - {query: "the vinegar used for descaling the kettle", gas: none, style: process}
+  - {query: "the superglue fumes on the model kit", gas: none, style: symptom}
+  - {query: "the epoxy resin curing on the workbench", gas: none, style: process}
+  - {query: "the formaldehyde jars in the biology lab", gas: none, style: place}
+  - {query: "the permanent marker pens on the whiteboard", gas: none, style: equipment}
+  - {query: "the mothballs in the wardrobe", gas: none, style: place}
+  - {query: "the linseed oil on the cricket bat", gas: none, style: equipment}
+  - {query: "the shoe polish tin", gas: none, style: equipment}
+  - {query: "the nail varnish drying on the table", gas: none, style: process}
+  # burning materials
+  - {query: "the burnt rubber from the tyre skid", gas: none, style: symptom}
+  - {query: "the melting plastic lid on the hob", gas: none, style: symptom}
+  - {query: "the garden bonfire of autumn leaves", gas: none, style: place}
+  - {query: "the singed hair at the barber", gas: none, style: symptom}
+  - {query: "the burnt popcorn in the microwave", gas: none, style: equipment}
+  - {query: "the charred steak on the barbecue grill", gas: none, style: process}
+  - {query: "the toasted marshmallows over the campfire", gas: none, style: process}
+  - {query: "the scorched wool jumper left on the radiator", gas: none, style: symptom}
+  - {query: "the blown out birthday candles", gas: none, style: symptom}
+  - {query: "the smouldering joss paper at the temple", gas: none, style: place}
+  # animals
+  - {query: "the wet sheep after the rain", gas: none, style: symptom}
+  - {query: "the fish tank that needs cleaning", gas: none, style: equipment}
+  - {query: "the sweaty horse after the ride", gas: none, style: symptom}
+  - {query: "the parrot feathers in the aviary", gas: none, style: place}
+  - {query: "the guinea pig's hay rack", gas: none, style: equipment}
+  - {query: "the dog's old chew toy", gas: none, style: slang}
+  - {query: "the cat food bowl with tuna", gas: none, style: equipment}
+  - {query: "the ferret's musky smell", gas: none, style: symptom}
+  - {query: "the reptile house at the zoo", gas: none, style: place}
+  - {query: "the mouse nest behind the skirting board", gas: none, style: place}
+  # everyday materials
+  - {query: "the freshly washed bed sheets", gas: none, style: symptom}
+  - {query: "the chalk dust in the classroom", gas: none, style: place}
+  - {query: "the rubber gym mats", gas: none, style: equipment}
+  - {query: "the pencil shavings in the sharpener", gas: none, style: equipment}
+  - {query: "the new car interior smell", gas: none, style: symptom}
+  - {query: "the play dough on the nursery table", gas: none, style: place}
+  - {query: "the cedar wood chest in the attic", gas: none, style: place}
+  - {query: "the old trainers in the locker", gas: none, style: place}
+  - {query: "the wax jacket in the cloakroom", gas: none, style: place}
+  - {query: "the hot tarmac on the new road", gas: none, style: place}

@@ -12,10 +12,12 @@ suite:
     nnn_k: 12
     nnn_alpha: 1.0
     qb_beta: 20.0
-    lexical_weight: 0.3
+    lexical_weight: 0.5
     dense: true
     fuzzy_names: true
-    accept_threshold: 0.3846
+    decision: classifier
+    classifier_c: 1.0
+    accept_threshold: 0.3562
   filament:
     _target_: smelldiff.dispersion.filaments.FilamentConfig
     dt: 0.05
@@ -35,6 +37,14 @@ suite:
   - 0.3
   - 0.5
   - 1.0
+  classifier_cs:
+  - 0.3
+  - 1.0
+  - 3.0
+  - 10.0
+  - 30.0
+  folds: 5
+  max_false_accept_rate: 0.05
   world: reference_room
   speed: 1.0
   sources:

@@ -4,14 +4,18 @@
    against a swept scene graph, and the small development / held-out probes scored by the dense
    encoder alone with bare names, enriched descriptions and enriched + NNN.
 2. Our table on the protocol-written requests (conf/language/requests.yaml; development and test
-   splits): every available encoder x representation x hubness correction x lexical weight, plus
-   the lexical-only (BM25) baseline and chance. Top-1 and top-2 over the 8 gases, air requests,
-   and, with an acceptance threshold calibrated on the development split, the false accepts on
-   requests outside the catalogue.
+   splits): every available encoder x representation x hubness correction x lexical weight with
+   the margin-over-air decision, the open-set classifier (smelldiff.graph.open_set) over its
+   regularisation grid, the lexical-only (BM25) baseline and chance. Top-1 and top-2 over the 8
+   gases, air requests, and, with an acceptance threshold calibrated on the development split (at
+   most ``max_false_accept_rate`` of its air and outside requests accepted), the accepted-correct
+   gas requests and the false accepts on air and outside requests. The classifier's development
+   numbers are cross-validated; rejection_curve.csv / .png trace the trade-off of both decisions.
 3. The selection: the configuration with the most correct development decisions (a gas request
-   accepted as its gas, an air or outside request given no goal; ties: top-1, top-2, then the
-   earlier encoder and the simpler grid entry) and its calibrated threshold, compared with
-   conf/grounding/default.yaml; latency per request and model size per encoder.
+   accepted as its gas, an air or outside request given no goal; ties: top-1, top-2, the
+   classifier's out-of-sample log loss, then the earlier encoder and the simpler grid entry) and its
+   calibrated threshold, compared with conf/grounding/default.yaml; latency per request and model
+   size per encoder.
 4. Absent gases against the graph (which holds three of the eight): requests for the other five
    must never get a goal.
 """
@@ -87,17 +91,36 @@ def outcome(request: Request, answer) -> dict:
             "false_accept": bool(answer.accepted and answer.gas != request.gas)}
 
 
-def calibrate_threshold(margins: np.ndarray, wants_accept: np.ndarray, right_gas: np.ndarray) -> float:
-    """The margin-over-air threshold that maximises correct decisions on unnamed requests.
+def acceptance_values(answers) -> np.ndarray:
+    """(N,) the value each unnamed answer's acceptance is thresholded on: the margin over air
+    (decision ``margin``) or the winner's probability (``classifier``); -inf where the winner is
+    air or (classifier) outside, which no threshold accepts."""
+    out = []
+    for a in answers:
+        if a.outside is not None:
+            best, p = a.ranking[0]
+            out.append(-np.inf if best == AIR or a.outside > p else p)
+        else:
+            out.append(-np.inf if a.ranking[0][0] == AIR else a.margin)
+    return np.array(out, dtype=np.float64)
 
-    margins: (N,) winner's margin over air; wants_accept: (N,) the request is for a gas;
-    right_gas: (N,) the ranked winner is the expected gas. Ties: fewest false accepts, then the
-    lowest threshold. Candidates lie midway between sorted margins."""
-    m = np.sort(np.unique(margins))
+
+def calibrate_threshold(values: np.ndarray, wants_accept: np.ndarray, right_gas: np.ndarray,
+                        max_false_rate: float) -> float:
+    """The acceptance threshold that maximises correct decisions on unnamed requests while
+    accepting at most ``max_false_rate`` of the air and outside ones.
+
+    values: (N,) from :func:`acceptance_values`; wants_accept: (N,) the request is for a gas;
+    right_gas: (N,) the ranked winner is the expected gas. Ties: fewest accepts of anything but
+    the right gas, then the lowest threshold. Candidates lie midway between sorted finite values."""
+    m = np.sort(np.unique(values[np.isfinite(values)]))
     candidates = np.concatenate([[m[0] - 1.0], (m[:-1] + m[1:]) / 2, [m[-1] + 1.0]]) if len(m) else np.array([0.0])
+    allowed = max_false_rate * np.sum(~wants_accept)
     best = None
     for tau in candidates:
-        accept = margins >= tau
+        accept = values >= tau
+        if np.sum(accept & ~wants_accept) > allowed + 1e-9:
+            continue
         correct = np.sum(accept & wants_accept & right_gas) + np.sum(~accept & ~wants_accept)
         false = np.sum(accept & ~(wants_accept & right_gas))
         key = (-int(correct), int(false), float(tau))
@@ -106,12 +129,54 @@ def calibrate_threshold(margins: np.ndarray, wants_accept: np.ndarray, right_gas
     return round(best[1], 4)
 
 
+def rejection_curve(values: np.ndarray, wants_accept: np.ndarray, right_gas: np.ndarray) -> list[dict]:
+    """The trade-off of one decision rule over its threshold (unnamed requests): the share of gas
+    requests accepted as their gas against the share of air and outside requests accepted."""
+    finite = np.sort(np.unique(values[np.isfinite(values)]))
+    rows = []
+    for tau in np.concatenate([finite, [np.inf]]):
+        accept = values >= tau
+        rows.append({"threshold": float(tau),
+                     "accepted correct": float(np.mean(accept[wants_accept] & right_gas[wants_accept])),
+                     "air and outside accepted": float(np.mean(accept[~wants_accept]))})
+    return rows
+
+
+def rejection_figure(curves: dict[str, list[dict]], chosen: dict[str, tuple[float, float]], path: Path) -> None:
+    """Accepted-correct share against the air / outside accept share per decision rule, with
+    each rule's calibrated point."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(5.2, 4.0))
+    for label, rows in curves.items():
+        line, = ax.step([r["air and outside accepted"] for r in rows], [r["accepted correct"] for r in rows],
+                        where="post", label=label)
+        x, y = chosen[label]
+        ax.plot([x], [y], "o", color=line.get_color())
+    ax.set_xlabel("air and outside requests accepted as a gas (share)")
+    ax.set_ylabel("gas requests accepted as their gas (share)")
+    ax.set_title("Grounding rejection, development split (out of sample)", fontsize=9)
+    ax.set_xlim(0, 1)
+    ax.set_ylim(0, 1)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="lower right")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
 @dataclass
 class LanguageSuite:
     encoders: list[dict]
     grounding: GroundingConfig  # conf/grounding/default.yaml (the grid varies it)
     corrections: list[str]
     lexical_weights: list[float]
+    classifier_cs: list[float]      # the open-set decision's inverse regularisations (grid rows)
+    folds: int                      # cross-validation folds of the development split (classifier rows)
+    max_false_accept_rate: float    # calibration: at most this share of air / outside requests accepted
     world: str
     speed: float
     sources: dict
@@ -141,19 +206,41 @@ class LanguageSuite:
             for corr in self.corrections:
                 for w in self.lexical_weights:
                     out.append(base | {"representation": rep, "aggregate": agg, "correction": corr,
-                                       "lexical_weight": float(w), "dense": True})
+                                       "lexical_weight": float(w), "dense": True, "decision": "margin"})
         out.append(base | {"representation": "ensemble", "aggregate": "max", "correction": "none",
-                           "lexical_weight": 1.0, "dense": False})
+                           "lexical_weight": 1.0, "dense": False, "decision": "margin"})
+        for w in self.lexical_weights:
+            for c in self.classifier_cs:
+                out.append(base | {"representation": "ensemble", "aggregate": "max", "correction": "none",
+                                   "lexical_weight": float(w), "dense": True, "decision": "classifier",
+                                   "classifier_c": float(c)})
+        return out
+
+    def dev_scores(self, encoder, cfg: GroundingConfig, grounder: Grounder, dev: list[Request]) -> np.ndarray:
+        """The development split's decision scores, out of sample: with the classifier, each of
+        ``folds`` folds (every folds-th request) is scored by a classifier fitted without it."""
+        queries = [r.query for r in dev]
+        if cfg.decision != "classifier":
+            return grounder.decision_scores(queries)
+        out = np.zeros((len(dev), len(grounder.names) + 1))
+        for k in range(self.folds):
+            idx = np.arange(k, len(dev), self.folds)
+            held = [queries[i] for i in idx]
+            out[idx] = Grounder(encoder, cfg, holdout=held).decision_scores(held)
         return out
 
     def evaluate(self, encoder, cfg: GroundingConfig, dev: list[Request], test: list[Request]) -> dict:
         grounder = Grounder(encoder, cfg)
-        scores = {split: grounder.scores([r.query for r in rs]) for split, rs in (("dev", dev), ("test", test))}
+        scores = {"dev": self.dev_scores(encoder, cfg, grounder, dev),
+                  "test": grounder.decision_scores([r.query for r in test])}
         dev_answers = grounder.ground_many([r.query for r in dev], scores["dev"])
-        unnamed = [(r, a) for r, a in zip(dev, dev_answers, strict=True) if not a.named and r.gas != AIR]
-        tau = calibrate_threshold(np.array([a.margin for _, a in unnamed]),
-                                  np.array([r.gas != NONE for r, _ in unnamed]),
-                                  np.array([a.ranking[0][0] == r.gas for r, a in unnamed]))
+        unnamed = [(r, a) for r, a in zip(dev, dev_answers, strict=True) if not a.named]
+        values = acceptance_values([a for _, a in unnamed])
+        wants = np.array([r.gas not in (AIR, NONE) for r, _ in unnamed])
+        right = np.array([a.ranking[0][0] == r.gas for r, a in unnamed])
+        tau = calibrate_threshold(values, wants, right, self.max_false_accept_rate)
+        if cfg.decision == "classifier":
+            tau = min(max(tau, 0.0), 1.0)  # a probability: the end candidates accept everything or nothing
         calibrated = grounder.with_threshold(tau)
         row = {"accept_threshold": tau}
         for split, rs in (("dev", dev), ("test", test)):
@@ -166,17 +253,24 @@ class LanguageSuite:
                     f"{split} top-2": f"{sum(x['top2'] for x in gas)}/{len(gas)}",
                     f"{split} air": f"{sum(x['top1'] for x in air)}/{len(air)}",
                     f"{split} accepted correct": f"{sum(x['decision'] for x in gas)}/{len(gas)}",
+                    f"{split} air false accepts": f"{sum(x['false_accept'] for x in air)}/{len(air)}",
                     f"{split} outside false accepts": f"{sum(x['false_accept'] for x in outside)}/{len(outside)}",
                     f"{split} decisions": f"{sum(x['decision'] for x in res)}/{len(res)}",
                     f"_{split}_key": (sum(x["decision"] for x in res), sum(x["top1"] for x in gas),
                                       sum(x["top2"] for x in gas)),
                     f"_{split}_answers": list(zip(rs, got, strict=True))}
+        row["_curve"] = rejection_curve(values, wants, right)
+        row["_dev_log_loss"] = -np.inf
+        if cfg.decision == "classifier":  # out-of-sample log loss over every development request
+            classes = [*grounder.names, NONE]
+            p = scores["dev"][np.arange(len(dev)), [classes.index(r.gas) for r in dev]]
+            row["_dev_log_loss"] = float(np.mean(-np.log(np.clip(p, 1e-12, 1.0))))
         return row
 
     def run(self, out_dir: str | Path) -> dict:
         out_dir = Path(out_dir)
         dev, test = requests("development"), requests("test")
-        rows, skipped, latency, best, best_any = [], [], [], None, None
+        rows, skipped, latency, best, best_any, results = [], [], [], None, None, {}
         default_encoder = None
         for e_index, (name, encoder, why) in enumerate(self._available()):
             if encoder is None:
@@ -191,10 +285,14 @@ class LanguageSuite:
                 r = self.evaluate(encoder, cfg, dev, test)
                 label = "BM25 only" if not cfg.dense else f"{cfg.representation}" + (
                     f" ({cfg.aggregate})" if cfg.representation == "ensemble" else "")
+                decision = "margin" if cfg.decision == "margin" else f"classifier (C {cfg.classifier_c:g})"
                 row = {"encoder": name, "representation": label, "correction": cfg.correction if cfg.dense else "-",
-                       "lexical weight": cfg.lexical_weight} | {k: v for k, v in r.items() if not k.startswith("_")}
+                       "lexical weight": cfg.lexical_weight, "decision": decision} | {
+                    k: v for k, v in r.items() if not k.startswith("_")}
                 rows.append(row)
-                key = (r["_dev_key"], -e_index, -g_index)
+                if name == grounding_config().encoder:
+                    results[(cfg.decision, g_index)] = (row, r)
+                key = (r["_dev_key"], -r["_dev_log_loss"], -e_index, -g_index)
                 if best_any is None or key > best_any[0]:
                     best_any = (key, row)
                 if eligible and (best is None or key > best[0]):
@@ -207,13 +305,14 @@ class LanguageSuite:
         chance = {"encoder": "chance (uniform over 8 gases)", "representation": "-", "correction": "-",
                   "lexical weight": None, "test top-1": f"{sum(r.gas not in (AIR, NONE) for r in test) / 8:.1f}"
                   f"/{sum(r.gas not in (AIR, NONE) for r in test)}"}
-        columns = ["encoder", "representation", "correction", "lexical weight", "dev decisions", "dev top-1",
-                   "test top-1", "test top-2", "test air", "accept_threshold", "test accepted correct",
-                   "test outside false accepts", "test decisions"]
+        columns = ["encoder", "representation", "correction", "lexical weight", "decision", "dev decisions",
+                   "dev top-1", "test top-1", "test top-2", "test air", "accept_threshold", "test accepted correct",
+                   "test air false accepts", "test outside false accepts", "test decisions"]
         write_table(out_dir, rows + [chance], columns,
                     "Grounding on the protocol-written requests (test split; 8 gases, air and outside requests).",
                     "tab:language_requests", name="requests_table")
         write_csv(out_dir / "latency.csv", latency)
+        self.write_curves(out_dir, results)
         self.write_cases(out_dir / "per_case_requests.csv", best_name, best_result)
         default = grounding_config()
         selection = asdict(best_cfg)
@@ -222,12 +321,15 @@ class LanguageSuite:
         (out_dir / "selection.md").write_text(
             "# Grounding selection (development split only)\n\n"
             "Rule: most correct development decisions (a gas request accepted as its gas; an air or outside "
-            "request given no goal); ties by development top-1 over the 8 gases, then top-2, then the earlier "
-            "encoder in the suite's list, then the earlier (simpler) grid entry. Only encoders of at most "
+            "request given no goal); ties by development top-1 over the 8 gases, then top-2, then the lower "
+            "out-of-sample log loss of the open-set classifier (margin rows have none and come after), then the "
+            "earlier encoder in the suite's list, then the earlier (simpler) grid entry. Classifier rows score the "
+            f"development split by {self.folds}-fold cross-validation. Only encoders of at most "
             f"{self.max_parameters_m:g} M parameters are eligible (the 50 ms-per-request budget; measured in "
             "latency.md and by `python -m benchmarks language`). "
             "The acceptance threshold is calibrated on the same split (unnamed requests: most correct "
-            "decisions, then fewest false accepts).\n\n" + markdown_table([{"setting": k, "selected": selection[k],
+            f"decisions with at most {self.max_false_accept_rate:.0%} of the air and outside requests accepted, "
+            "then fewest false accepts).\n\n" + markdown_table([{"setting": k, "selected": selection[k],
                                                      "configured (conf/grounding/default.yaml)": configured[k]}
                                                     for k in selection], ["setting", "selected",
                                                                           "configured (conf/grounding/default.yaml)"])
@@ -243,6 +345,26 @@ class LanguageSuite:
         absent = self.absent_test(default_encoder, default, out_dir) if self.integrated else []
         self.write_comparison(out_dir, paper_rows, best_row, absent, latency)
         return {"selection": selection, "agrees": agrees, "best": best_row}
+
+    @staticmethod
+    def write_curves(out_dir: Path, results: dict) -> None:
+        """rejection_curve.csv / .png: the default encoder's best margin row and best classifier row
+        (by development decisions), each with its calibrated point."""
+        curves, chosen, rows = {}, {}, []
+        for decision in ("margin", "classifier"):
+            mine = [(k, v) for k, v in results.items() if k[0] == decision]
+            if not mine:
+                continue
+            (_, g_index), (row, r) = max(mine, key=lambda kv: (kv[1][1]["_dev_key"], -kv[1][1]["_dev_log_loss"],
+                                                               -kv[0][1]))
+            label = f"{row['decision']}, lexical {row['lexical weight']:g}"
+            curves[label] = r["_curve"]
+            point = min(r["_curve"], key=lambda c: abs(c["threshold"] - row["accept_threshold"])
+                        if c["threshold"] >= row["accept_threshold"] else np.inf)
+            chosen[label] = (point["air and outside accepted"], point["accepted correct"])
+            rows += [{"decision": label} | c | {"calibrated": c is point} for c in r["_curve"]]
+        write_csv(out_dir / "rejection_curve.csv", rows)
+        rejection_figure(curves, chosen, out_dir / "rejection_curve.png")
 
     @staticmethod
     def latency(name: str, encoder, test: list[Request]) -> dict:

@@ -14,14 +14,19 @@ Order of decisions for one request (:meth:`Grounder.ground`):
    or querybank normalisation (the inverted-softmax form of QB-Norm, Bogolin et al. 2022, over the
    probe bank). Lexical: BM25 over each candidate's names, description and cues, scaled by the
    request's best BM25 score, added with ``lexical_weight`` (0: dense only).
-3. Acceptance: the winner is accepted when it is a gas and its score beats air's by
-   ``accept_threshold`` (calibrated on the development split); otherwise the answer is "no
-   confident match" with the top candidates (or "no gas" when air wins).
+3. Acceptance, by ``decision``. ``margin``: the winner is accepted when it is a gas and its score
+   beats air's by ``accept_threshold``. ``classifier``: the open-set decision of
+   :mod:`smelldiff.graph.open_set` gives probabilities of the 8 gases, air and ``none`` (outside
+   the catalogue); the most probable class wins, and a gas is accepted when its probability is at
+   least ``accept_threshold``. Both thresholds are calibrated on the development split. Otherwise
+   the answer is "no confident match" with the top candidates, "outside the catalogue", or "no
+   gas" when air wins.
 """
 
 from __future__ import annotations
 
 import re
+from collections.abc import Collection
 from dataclasses import dataclass, field, replace
 from functools import lru_cache
 
@@ -35,6 +40,7 @@ from smelldiff.graph.encoders import TextEncoder
 AIR = "air"
 REPRESENTATIONS = ("bare", "enriched", "ensemble")
 CORRECTIONS = ("none", "nnn", "nnn_bank", "qbnorm")
+DECISIONS = ("margin", "classifier")
 STOPWORDS = frozenset("a an the and or of in on at to from for with by is it its this that there here my our "
                       "your near next up down out off all some any no not be was were are has have had".split())
 
@@ -126,8 +132,10 @@ class GroundingConfig:
     correction: none | nnn (the paper's 12 reference probes) | nnn_bank (the probe bank) | qbnorm;
     nnn_k, nnn_alpha: NNN's top-k and weight; qb_beta: inverse temperature of qbnorm;
     lexical_weight: weight of the scaled BM25 score (0: dense only); dense: False scores by BM25
-    alone (the lexical baseline); fuzzy_names: misspelled names
-    count as named; accept_threshold: the winner's margin over air needed to accept it.
+    alone (the lexical baseline); fuzzy_names: misspelled names count as named;
+    decision: margin | classifier (the module docstring); classifier_c: the classifier's inverse
+    regularisation; accept_threshold: the winner's margin over air (``margin``) or its probability
+    (``classifier``) needed to accept it.
     """
 
     encoder: str
@@ -140,9 +148,16 @@ class GroundingConfig:
     lexical_weight: float
     dense: bool
     fuzzy_names: bool
+    decision: str
+    classifier_c: float
     accept_threshold: float
 
     def __post_init__(self):
+        if self.decision not in DECISIONS:
+            raise ValueError(f"grounding.decision must be one of {DECISIONS}, got {self.decision!r}")
+        if self.decision == "classifier" and not (self.classifier_c > 0 and 0 <= self.accept_threshold <= 1):
+            raise ValueError("grounding with decision: classifier needs classifier_c > 0 and accept_threshold (a "
+                             f"probability) in [0, 1], got {self.classifier_c!r} and {self.accept_threshold!r}")
         if self.representation not in REPRESENTATIONS:
             raise ValueError(f"grounding.representation must be one of {REPRESENTATIONS}, got {self.representation!r}")
         if self.aggregate not in ("max", "mean"):
@@ -172,8 +187,9 @@ def grounding_config(name: str = "default", **overrides) -> GroundingConfig:
 @dataclass
 class Grounding:
     """One request's answer over the catalogue: ``gas`` (a gas, ``air``, or None for no confident
-    match), whether it was ``named``, ``accepted``, the ``margin`` over air, the ``ranking``
-    [(candidate, score)] best first, and a ``reason``."""
+    match), whether it was ``named``, ``accepted``, the ``margin`` over air (raw scores), the
+    ``ranking`` [(candidate, score)] best first (scores, or probabilities with decision:
+    classifier), a ``reason``, and with the classifier the probability that it is ``outside``."""
 
     query: str
     gas: str | None
@@ -182,6 +198,7 @@ class Grounding:
     margin: float | None
     ranking: list[tuple[str, float]] = field(default_factory=list)
     reason: str = ""
+    outside: float | None = None  # the classifier's probability of ``none`` (decision: classifier)
 
     def top(self, k: int) -> list[str]:
         return [g for g, _ in self.ranking[:k]]
@@ -190,7 +207,8 @@ class Grounding:
 class Grounder:
     """Scores requests against the catalogue's gases plus air (see the module docstring)."""
 
-    def __init__(self, encoder: TextEncoder, config: GroundingConfig | None = None):
+    def __init__(self, encoder: TextEncoder, config: GroundingConfig | None = None, holdout: Collection[str] = ()):
+        """``holdout``: development requests the classifier must not train on (cross-validation)."""
         self.encoder = encoder
         self.config = config or grounding_config()
         texts = candidate_texts(self.config.representation)
@@ -201,6 +219,16 @@ class Grounder:
         self.text_matrix = encoder.encode([t for n in self.names for t in texts[n]])  # (T, d)
         self.bias = self._bias() if self.config.dense else np.zeros(len(self.names))
         self.bm25 = self._bm25() if self.config.lexical_weight > 0 else None
+        self.classifier = None
+        if self.config.decision == "classifier":
+            from smelldiff.graph.open_set import fit_open_set
+
+            self.classifier = fit_open_set(self.features, candidate_texts("ensemble"), language_config()["outside"],
+                                           self.config.classifier_c, holdout)
+
+    def features(self, queries: list[str]) -> np.ndarray:
+        """(Q, dim + C) the open-set classifier's input: the embedding and the candidate scores."""
+        return np.hstack([self.encoder.encode(queries).astype(np.float64), self.scores(queries)])
 
     def with_threshold(self, accept_threshold: float) -> Grounder:
         """The same grounder (shared embeddings) with another acceptance threshold."""
@@ -249,13 +277,21 @@ class Grounder:
                     out[i] += self.config.lexical_weight * lex / lex.max()
         return out
 
+    def decision_scores(self, queries: list[str]) -> np.ndarray:
+        """(Q, C) what the decision ranks by: the scores (``margin``), or (Q, C + 1) the class
+        probabilities of the candidates and ``none`` (``classifier``)."""
+        if self.classifier is None:
+            return self.scores(queries)
+        return self.classifier.probabilities(self.features(queries))
+
     def ground_many(self, queries: list[str], scores: np.ndarray | None = None) -> list[Grounding]:
-        """Answers for ``queries``; ``scores`` (from :meth:`scores`) saves recomputing them when
-        only the acceptance threshold differs."""
-        score = self.scores(queries) if scores is None else scores
+        """Answers for ``queries``; ``scores`` (from :meth:`decision_scores`) saves recomputing them
+        when only the acceptance threshold differs."""
+        score = self.decision_scores(queries) if scores is None else scores
         air = self.names.index(AIR)
         out = []
-        for q, row in zip(queries, score, strict=True):
+        for q, full in zip(queries, score, strict=True):
+            row = full[:len(self.names)]
             order = np.argsort(-row, kind="stable")
             ranking = [(self.names[i], float(row[i])) for i in order]
             named = named_gases(q, self.config.fuzzy_names)
@@ -267,7 +303,9 @@ class Grounder:
             best = ranking[0][0]
             gas_best = next(r for r in ranking if r[0] != AIR)
             margin = float(gas_best[1] - row[air])
-            if best == AIR:
+            if self.classifier is not None:
+                out.append(self._classified(q, ranking, margin, float(full[-1])))
+            elif best == AIR:
                 out.append(Grounding(q, AIR, [], False, margin, ranking, "the no-gas (air) candidate scores highest"))
             elif margin < self.config.accept_threshold:
                 top = ", ".join(f"{g} {s:.3f}" for g, s in ranking[:3])
@@ -277,6 +315,22 @@ class Grounder:
             else:
                 out.append(Grounding(q, best, [], True, margin, ranking, "highest score"))
         return out
+
+    def _classified(self, query: str, ranking: list[tuple[str, float]], margin: float, outside: float) -> Grounding:
+        """The classifier's answer: ranking holds the candidates' probabilities, best first."""
+        best, p = ranking[0]
+        top = ", ".join(f"{g} {s:.2f}" for g, s in ranking[:3])
+        if outside > p:
+            return Grounding(query, None, [], False, margin, ranking,
+                             f"outside the catalogue (P(none) {outside:.2f}); top candidates: {top}", outside)
+        if best == AIR:
+            return Grounding(query, AIR, [], False, margin, ranking, "the no-gas (air) class is the most probable",
+                             outside)
+        if p < self.config.accept_threshold:
+            return Grounding(query, None, [], False, margin, ranking,
+                             f"no confident match (P({best}) {p:.2f} < {self.config.accept_threshold:.2f}); "
+                             f"top candidates: {top}, none {outside:.2f}", outside)
+        return Grounding(query, best, [], True, margin, ranking, f"most probable (P {p:.2f})", outside)
 
     def ground(self, query: str) -> Grounding:
         return self.ground_many([query])[0]

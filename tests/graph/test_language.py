@@ -106,7 +106,7 @@ def test_bm25_alone_finds_a_cue_word_and_hybrid_adds_it(minilm):
 
 
 def test_no_confident_match_and_air_give_no_gas(minilm):
-    strict = Grounder(minilm, grounding_config(accept_threshold=5.0))
+    strict = Grounder(minilm, grounding_config(decision="margin", accept_threshold=5.0))
     answer = strict.ground("the smell of burnt toast")
     assert answer.gas is None and not answer.accepted and "no confident match" in answer.reason
     assert "top candidates" in answer.reason and len(answer.ranking) == 9
@@ -120,9 +120,42 @@ def test_threshold_calibration_counts_decisions():
     margins = np.array([0.1, 0.2, 0.5, 0.6, 0.7])
     wants = np.array([False, False, True, True, False])
     right = np.array([False, False, True, True, False])
-    tau = calibrate_threshold(margins, wants, right)
+    tau = calibrate_threshold(margins, wants, right, max_false_rate=1.0)
     assert 0.2 < tau < 0.5  # accepts both right gases, refuses both outside requests below them
-    assert calibrate_threshold(np.array([0.3]), np.array([False]), np.array([False])) > 0.3
+    assert calibrate_threshold(np.array([0.3]), np.array([False]), np.array([False]), 1.0) > 0.3
+    # the cap on accepted outside requests: 1 of 3 allowed at 0.34 (0.7 may pass), none at 0.2, which
+    # moves the threshold above 0.7 and gives up both right gases
+    assert 0.2 < calibrate_threshold(margins, wants, right, max_false_rate=0.34) < 0.5
+    assert calibrate_threshold(margins, wants, right, max_false_rate=0.2) > 0.7
+    # air or outside winners (-inf) are never accepted, whatever the threshold
+    assert calibrate_threshold(np.array([-np.inf, 0.4]), np.array([False, True]), np.array([False, True]), 0.0) < 0.4
+
+
+def test_open_set_decision_rejects_outside_smells_and_never_trains_on_the_test_split(minilm):
+    from smelldiff.graph.open_set import training_examples
+
+    texts, labels = training_examples(candidate_texts("ensemble"), language_config()["outside"])
+    test_queries = {r.query for r in requests("test")}
+    dev = requests("development")
+    assert test_queries.isdisjoint(texts) and {r.query for r in dev} <= set(texts)
+    assert "none" in labels and "air" in labels
+    held = [dev[0].query, dev[1].query]
+    texts_held, _ = training_examples(candidate_texts("ensemble"), language_config()["outside"], held)
+    assert set(held).isdisjoint(texts_held) and len(texts_held) == len(texts) - 2
+
+    grounder = Grounder(minilm)  # the deployed default: decision classifier
+    assert grounder.config.decision == "classifier"
+    probs = grounder.decision_scores(["a chocolate cake baking in the oven", "the rotten egg stink"])
+    assert probs.shape == (2, 10) and np.allclose(probs.sum(axis=1), 1.0)
+    cake = grounder.ground("a chocolate cake baking in the oven")  # not in any request set
+    assert cake.gas is None and not cake.accepted and "outside the catalogue" in cake.reason
+    assert cake.outside > max(p for _, p in cake.ranking)
+    eggs = grounder.ground("the rotten egg stink")
+    assert eggs.gas == "hydrogen_sulfide" and eggs.accepted and eggs.outside < 0.5
+    with pytest.raises(ValueError, match="decision must be one of"):
+        grounding_config(decision="vote")
+    with pytest.raises(ValueError, match="accept_threshold \\(a probability\\)"):
+        grounding_config(accept_threshold=1.5)
 
 
 def test_request_set_splits_are_fixed_by_text_and_disjoint():
@@ -170,8 +203,10 @@ def test_graph_round_trip_queries_and_errors(tmp_path, minilm, clip_random):
     assert "matches helium" in unnamed["reason"]
     named = again.query("where is the methane", grounder)
     assert named["gas"] == "methane" and named["goal"] == [7.0, 1.2]
-    refused = again.query("the smell of burnt toast", grounder.with_threshold(5.0))
+    refused = again.query("the smell of burnt toast", grounder.with_threshold(1.0))
     assert refused["goal"] is None and not refused["accepted"] and len(refused["candidates"]) == 3
+    outside = again.query("a chocolate cake baking in the oven", grounder)
+    assert outside["goal"] is None and outside["gas"] is None and "outside the catalogue" in outside["reason"]
     with pytest.raises(EncoderMismatchError, match="minilm"):
         again.query("methane", Grounder(clip_random))
     (tmp_path / "bad.json").write_text("{not json")

@@ -11,4 +11,6 @@ qb_beta: 20.0
 lexical_weight: 0.0
 dense: true
 fuzzy_names: false
+decision: margin
+classifier_c: 1.0      # unused with decision: margin
 accept_threshold: 0.0

@@ -64,3 +64,22 @@ probe_bank:
   - "the spot the alarm was about"
   - "something smells off near the back"
   - "go and sniff around the middle"
+# Texts of the outside class (`none`: a smell that is none of the 8 gases and not clean air), the
+# training examples the open-set decision (smelldiff.graph.open_set) has for it besides the
+# development split's outside requests. Written from the categories the grounding issue names
+# (foods, perfumes, solvents outside the catalogue, burning materials, animals) and everyday
+# materials and plants, one line per family, before the classifier was fitted.
+outside:
+  - "an everyday smell that is none of the hazardous gases"
+  - "food cooking in a kitchen: frying, roasting, baking bread and cakes"
+  - "coffee, tea, spices, herbs and sauces"
+  - "fruit, vegetables, cheese, fish and meat"
+  - "perfume, cologne, aftershave, scented candles and air freshener"
+  - "soap, shampoo, lotion, laundry detergent and cosmetics"
+  - "flowers, plants, cut grass, trees and wood"
+  - "nail polish remover, acetone, paint, varnish, glue, resin and marker pens"
+  - "vinegar, formaldehyde, mothballs and polish"
+  - "smoke and the burnt smell of scorched food, plastic, rubber, hair, paper or leaves"
+  - "pets and animals: dogs, cats, horses, birds, fish tanks and their food"
+  - "old books, leather, carpet, dust, damp and musty cupboards"
+  - "new materials: plastic, rubber, fabric, tarmac and a new car"

@@ -26,7 +26,7 @@ from scipy.sparse import linalg as splinalg
 from smelldiff.dispersion.domain import FREE, OUTLET, DispersionDomain
 from smelldiff.dispersion.filaments import FilamentConfig
 from smelldiff.world.grid import Grid
-from smelldiff.world.interpolation import sample_linear
+from smelldiff.world.interpolation import linear_operator, sample_linear
 
 
 def matched_diffusivity(config: FilamentConfig) -> float:
@@ -98,6 +98,7 @@ class MeanFieldSolver:
         if diffusivity <= 0:
             raise ValueError(f"diffusivity must be > 0 m^2/s, got {diffusivity}")
         self.domain = None
+        self._planes: dict = {}
         ndim = grid.ndim
         # free cells sealed off from every outlet have no steady state (and receive no gas from
         # outside): they are excluded and read 0
@@ -170,18 +171,35 @@ class MeanFieldSolver:
         c[self.kind == FREE] = self._lu.solve(rhs)
         return c
 
-    def unit_responses(self, cells: np.ndarray) -> np.ndarray:
-        """Steady fields (K, nz', ny', nx') of a unit release (1 ppm m^3/s) in each of the free solver
-        cells ``cells`` (K, ndim) index: the columns of the operator's inverse, one back-substitution
-        each (the source-receptor functions of :mod:`smelldiff.mapping.source_term`)."""
+    def unit_solutions(self, cells: np.ndarray) -> np.ndarray:
+        """(F, K) the steady concentrations in the F free solver cells (C order) of a unit release
+        (1 ppm m^3/s) in each of the free solver cells ``cells`` (K, ndim) index: the columns of the
+        operator's inverse, one back-substitution each (thread-safe; SuperLU releases the GIL)."""
         k = self.index[tuple(np.asarray(cells).T)]
         if np.any(k < 0):
             raise ValueError(f"unit responses need free solver cells; {int((k < 0).sum())} of {len(k)} are not")
         rhs = np.zeros((self.matrix.shape[0], len(k)))
         rhs[k, np.arange(len(k))] = 1.0
-        out = np.zeros((len(k),) + self.kind.shape)
-        out[:, self.kind == FREE] = self._lu.solve(rhs).T
+        return self._lu.solve(rhs)
+
+    def unit_responses(self, cells: np.ndarray) -> np.ndarray:
+        """Steady fields (K, nz', ny', nx') of :meth:`unit_solutions` on the solver grid (0 outside
+        the free cells): the source-receptor functions of :mod:`smelldiff.mapping.source_term`."""
+        solved = self.unit_solutions(cells)
+        out = np.zeros((solved.shape[1],) + self.kind.shape)
+        out[:, self.kind == FREE] = solved.T
         return out
+
+    def plane_operator(self, z: float) -> sparse.csr_matrix:
+        """(ny * nx, F) sparse: the free solver cells' values (as :meth:`unit_solutions` rows) ->
+        the room's 2-D cell centres at height z, the operator form of :meth:`plane` (made once per
+        height; operators made by :meth:`for_domain`)."""
+        planes = self._planes
+        if z not in planes:
+            xy = self.domain.grid.planar().cell_centres()
+            points = np.concatenate([xy, np.full(xy.shape[:-1] + (1,), float(z))], axis=-1)
+            planes[z] = linear_operator(self.grid, points)[:, np.flatnonzero(self.kind == FREE)].tocsr()
+        return planes[z]
 
     def plane(self, c: np.ndarray, z: float) -> np.ndarray:
         """Trilinear resample of a solver-grid field to the room's 2-D cell centres at height z, (ny, nx)

@@ -3,9 +3,10 @@
 Forward model (Keats, Yee and Lien, 2007, forward tabulation): the room's steady mean field
 (:mod:`smelldiff.dispersion.mean_field`) is linear in the release rate q, so the time-averaged
 concentration at a receptor r is c(r) = q G(r | s). G is tabulated by one back-substitution of
-the factorised operator per candidate cell of the mean-field grid at each candidate source height,
-and sampled at the room's 2-D cell centres at the sensor height: :class:`SourceReceptorModel`, a
-(candidates, ny, nx) table, computed from the room's own flow at mission time and cached. The
+the factorised operator per candidate cell of the mean-field grid at each candidate source height
+(several at once on several threads), and sampled at the room's 2-D cell centres at the sensor
+height: :class:`SourceReceptorModel`, a (candidates, ny, nx) table, computed from the room's own
+flow at mission time. The
 domain may end at a ``lid`` below the ceiling: over the distances a sweep reads, a plume spreads
 vertically by about sqrt(2 K x / U) (0.4 m after 10 m at 0.5 m/s), so the air above carries
 little of what the sensor sees, and each solve costs far less. A source between candidate cells
@@ -32,6 +33,8 @@ mode, the mean, the covariance and the credible region (the smallest set of cell
 
 from __future__ import annotations
 
+import threading
+from collections import OrderedDict
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
@@ -45,7 +48,6 @@ from smelldiff.dispersion.mean_field import MeanFieldSolver, matched_diffusivity
 from smelldiff.sensing.sweep_map import SweepMap
 from smelldiff.versioned_files import read_npz, write_npz
 from smelldiff.world.grid import Grid
-from smelldiff.world.interpolation import sample_linear
 
 RECEPTOR_FLOOR = 1e-4  # readings below this share of the largest response and reading are left out
 MODEL_FORMAT = "smelldiff.source_receptor_model"
@@ -170,49 +172,105 @@ def load_source_model(path) -> SourceReceptorModel:
     return SourceReceptorModel(grid, solver, cells.astype(np.int64), table, free.astype(bool), header.get("meta", {}))
 
 
+_SOLVERS: OrderedDict = OrderedDict()  # the last few factorised operators (a mission extends its models)
+_SOLVERS_LOCK = threading.Lock()  # gases may be inferred on several threads
+SOLVERS_KEPT = 3
+
+
+def forward_solver(domain: DispersionDomain, gas: str, filament: FilamentConfig,
+                   config: SourceTermConfig) -> MeanFieldSolver:
+    """The factorised mean-field operator of ``gas`` in ``domain`` below the lid; the last
+    ``SOLVERS_KEPT`` stay in memory, so extending a model does not factorise again."""
+    key = config_key(domain.content_hash(), gas, asdict(filament), config.forward_key())
+    with _SOLVERS_LOCK:
+        if key in _SOLVERS:
+            _SOLVERS.move_to_end(key)
+            return _SOLVERS[key]
+    g = get_gas(gas)
+    solver = MeanFieldSolver.for_domain(_below_lid(domain, config), matched_diffusivity(filament),
+                                        representative_drift(filament, g.specific_gravity, config.drift_age),
+                                        config.coarsen)
+    with _SOLVERS_LOCK:
+        _SOLVERS[key] = solver
+        while len(_SOLVERS) > SOLVERS_KEPT:
+            _SOLVERS.popitem(last=False)
+    return solver
+
+
 def source_receptor_model(domain: DispersionDomain, gas: str, filament: FilamentConfig = FilamentConfig(),
                           config: SourceTermConfig = SourceTermConfig(), region: np.ndarray | None = None,
-                          cache: bool = True, progress: bool = False) -> SourceReceptorModel:
+                          cache: bool = True, progress: bool = False, threads: int = 1,
+                          base: SourceReceptorModel | None = None, lattice: int = 1) -> SourceReceptorModel:
     """The forward model of ``gas`` in ``domain``'s room and flow, its candidates the free mean-field
-    cells at each candidate height (within ``region``, a (ny, nx) bool mask of room cells, if given);
-    cached on disk by (room, flow, gas, filament, forward settings, region)."""
-    g = get_gas(gas)
+    cells at each candidate height (within ``region``, a (ny, nx) bool mask of room cells, if given;
+    with ``lattice`` k > 1 only every k-th cell along y and x, a coarse first pass).
+
+    Cached on disk by (room, flow, gas, filament, forward settings, region) when ``cache``.
+    ``threads`` back-substitutions run at once. ``base``, a model of the same room, flow, gas and
+    settings over other candidates, keeps its columns: only the new candidates are solved."""
+    get_gas(gas)  # an unknown gas fails here, before any work
     grid2 = domain.grid.planar()
     if region is not None and np.shape(region) != grid2.shape:
         raise ValueError(f"source region must be a {grid2.shape} mask of room cells, got shape {np.shape(region)}")
+    if int(threads) != threads or threads < 1 or int(lattice) != lattice or lattice < 1:
+        raise ValueError(f"source model threads and lattice must be whole numbers >= 1, got {threads!r}, {lattice!r}")
     settings = {"gas": gas, "filament": asdict(filament), **config.forward_key(), "version": CACHE_VERSION,
                 "region": None if region is None else config_key(np.flatnonzero(region).tolist())}
+    same = [k for k in settings if k != "region"]
+    if base is not None and (base.meta.get("room_hash") != domain.room.content_hash() or
+                             config_key([base.meta.get(k) for k in same]) != config_key([settings[k] for k in same])):
+        raise ValueError("the base source model is of another room, flow, gas or forward setting")
 
     def compute() -> SourceReceptorModel:
+        from concurrent.futures import ThreadPoolExecutor
+
         from tqdm import tqdm
 
-        solver = MeanFieldSolver.for_domain(_below_lid(domain, config), matched_diffusivity(filament),
-                                            representative_drift(filament, g.specific_gravity, config.drift_age),
-                                            config.coarsen)
+        solver = forward_solver(domain, gas, filament, config)
         sg = solver.grid
         layers = sorted({min(int(h / sg.resolution), sg.shape[0] - 1) for h in config.heights})
         free = solver.kind[layers] == FREE
         if region is not None:
             c = config.coarsen
             free &= np.asarray(region, dtype=bool).reshape(sg.shape[1], c, sg.shape[2], c).any(axis=(1, 3))
+        if lattice > 1:
+            free[:, np.arange(sg.shape[1]) % lattice != 0, :] = False
+            free[:, :, np.arange(sg.shape[2]) % lattice != 0] = False
         cells = np.argwhere(free)
-        if not len(cells):
+        cells[:, 0] = np.asarray(layers)[cells[:, 0]]
+        if base is not None:
+            known = np.zeros(sg.shape, dtype=bool)
+            known[tuple(base.cells.T)] = True
+            cells = cells[~known[tuple(cells.T)]]
+        if not len(cells) and base is None:
             raise ValueError(f"no free mean-field cell at the candidate heights {list(config.heights)} m"
                              + ("" if region is None else " within the search region"))
-        cells[:, 0] = np.asarray(layers)[cells[:, 0]]
-        xy = grid2.cell_centres()
-        points = np.concatenate([xy, np.full(xy.shape[:-1] + (1,), float(config.sensor_height))], axis=-1)
-        table = np.zeros((len(cells),) + grid2.shape, dtype=np.float32)
+        if base is not None and not len(cells):
+            return base
+        plane = solver.plane_operator(config.sensor_height)
+        kept = 0 if base is None else len(base.cells)
+        table = np.empty((kept + len(cells),) + grid2.shape, dtype=np.float32)
+        if base is not None:
+            table[:kept] = base.table
         chunk = 64
-        for start in tqdm(range(0, len(cells), chunk), desc=f"forward model {gas}", disable=not progress):
+
+        def fill(start: int) -> None:
             block = cells[start : start + chunk]
-            unit = solver.unit_responses(block)
-            table[start : start + len(block)] = np.moveaxis(sample_linear(np.moveaxis(unit, 0, -1), sg, points), -1, 0)
+            table[kept + start : kept + start + len(block)] = (plane @ solver.unit_solutions(block)).T.reshape(
+                (len(block),) + grid2.shape)
+
+        with ThreadPoolExecutor(int(threads)) as pool:
+            list(tqdm(pool.map(fill, range(0, len(cells), chunk)), total=-(-len(cells) // chunk),
+                      desc=f"forward model {gas}", disable=not progress))
+        if base is not None:
+            cells = np.concatenate([base.cells, cells])
         fiz = min(int(config.sensor_height / domain.grid.resolution), domain.grid.shape[0] - 1)
         meta = {**settings, "room": domain.room.name, "room_hash": domain.room.content_hash(),
                 "candidates": int(len(cells))}
         return SourceReceptorModel(grid2, sg, cells, table, domain.kind[fiz] == FREE, meta)
 
+    if base is not None or lattice > 1:  # an extension or a coarse pass is particular to one sweep: not cached
+        return compute()
     return cached("source_model", config_key(domain.content_hash(), settings), compute, load_source_model, cache)
 
 

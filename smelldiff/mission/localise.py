@@ -2,7 +2,12 @@
 
 The forward model's candidates are the free cells within ``search_radius`` of any zone of the gas
 (a leak is always near what the sweep smelled: the lanes pass within half a lane spacing of it,
-and the plume is strongest there). A gas with one zone uses every reading of the sweep. With
+and the plume is strongest there). They are solved in two passes (coarse to fine): first every
+``coarse``-th mean-field cell along y and x, then every cell around the room cells where that
+pass's posterior puts the most probable ``refine_mass`` of its mass, and the posterior is taken
+again. The tempered posterior is broad on the scale of the coarse lattice, so the second pass
+sees where the first one found the leak, at a fraction of the back-substitutions; cells outside
+keep the first pass's (lower) probabilities. A gas with one zone uses every reading of the sweep. With
 several zones (several leaks, or one plume the threshold split), each zone's inference reads the
 cells within ``search_radius`` of that zone only, with its candidates there too, so that a second
 plume is not mistaken for the first one's model error.
@@ -37,8 +42,16 @@ class LocaliseConfig:
 
     estimator: str = "source_term"  # source_term | smoothed_peak
     search_radius: float = 1.5  # m around the zones: candidate sources (and, with several zones, readings)
+    threads: int = 2  # back-substitutions of the forward model at once (1 where processes share the cores)
+    coarse: int = 2  # the first pass's lattice step in mean-field cells (1: one pass over every cell)
+    refine_mass: float = 0.9  # the second pass covers the first's most probable cells holding this mass
 
     def __post_init__(self):
+        if int(self.coarse) != self.coarse or self.coarse < 1 or not 0 < self.refine_mass <= 1:
+            raise ValueError(f"localise needs a whole coarse >= 1 and refine_mass in (0, 1], got {self.coarse!r}, "
+                             f"{self.refine_mass!r}")
+        if int(self.threads) != self.threads or self.threads < 1:
+            raise ValueError(f"localise.threads must be a whole number >= 1, got {self.threads!r}")
         if self.estimator not in ESTIMATORS:
             raise ValueError(f"unknown source estimator {self.estimator!r}; choose one of {list(ESTIMATORS)}")
         if not self.search_radius > 0:
@@ -58,12 +71,56 @@ def zone_region(zones: list[Zone], grid, config: LocaliseConfig) -> np.ndarray:
 
 
 def zone_model(domain: DispersionDomain, gas: str, zones: list[Zone], filament: FilamentConfig,
-               term: SourceTermConfig, config: LocaliseConfig, region: np.ndarray | None = None
-               ) -> SourceReceptorModel:
-    """The forward model of ``gas`` with candidates near its zones, or in ``region`` (cached by it)."""
+               term: SourceTermConfig, config: LocaliseConfig, region: np.ndarray | None = None,
+               base: SourceReceptorModel | None = None, lattice: int = 1) -> SourceReceptorModel:
+    """The forward model of ``gas`` with candidates near its zones, or in ``region`` (every
+    ``lattice``-th mean-field cell), computed at mission time (a region is particular to one
+    sweep, so it is not cached); ``base``, a model over other candidates, keeps its columns."""
     if region is None:
         region = zone_region(zones, domain.grid.planar(), config)
-    return source_receptor_model(domain, gas, filament, term, region)
+    return source_receptor_model(domain, gas, filament, term, region, cache=False, threads=config.threads,
+                                 base=base, lattice=lattice)
+
+
+@dataclass
+class GasModel:
+    """A gas's forward model during one mission and the room cells its candidates were drawn from."""
+
+    model: SourceReceptorModel
+    region: np.ndarray  # (ny, nx) bool, the search region so far (coarse pass)
+
+
+def localise_gas(domain: DispersionDomain, sweep: SweepMap, zones: list[Zone], smooth: np.ndarray,
+                 filament: FilamentConfig, term: SourceTermConfig, config: LocaliseConfig,
+                 known: GasModel | None = None) -> tuple[list[tuple[SourceEstimate, SourcePosterior | None]],
+                                                         GasModel | None]:
+    """Every zone's estimate (as :func:`locate_zones`) from the two-pass forward model, and that
+    model for the gas's next sweep (``known``: the model so far, extended where the zones reach
+    new cells)."""
+    if config.estimator == "smoothed_peak":
+        return locate_zones(sweep, zones, smooth, config), known
+    grid2 = domain.grid.planar()
+    region = zone_region(zones, grid2, config)
+    model = None if known is None else known.model
+    if known is not None:
+        new = region & ~known.region
+        region = region | known.region
+    else:
+        new = region
+    if new.any():
+        model = zone_model(domain, sweep.gas, zones, filament, term, config, new, model, config.coarse)
+    found = locate_zones(sweep, zones, smooth, config, model, term)
+    if config.coarse > 1:
+        spacing = config.coarse * model.solver_grid.resolution  # m between the first pass's candidates
+        mass = np.zeros(grid2.shape, dtype=bool)
+        for _, post in found:
+            order = np.argsort(-post.probability, kind="stable")
+            held = int(np.searchsorted(np.cumsum(post.probability[order]), config.refine_mass)) + 1
+            mass[tuple(grid2.cell_of(post.candidates[order[:held]]).T)] = True
+        fine = near(np.argwhere(mass), grid2.shape, spacing / grid2.resolution) & region
+        model = zone_model(domain, sweep.gas, zones, filament, term, config, fine, model)
+        found = locate_zones(sweep, zones, smooth, config, model, term)
+    return found, GasModel(model, region)
 
 
 def locate_zones(sweep: SweepMap, zones: list[Zone], smooth: np.ndarray, config: LocaliseConfig,

@@ -12,6 +12,7 @@ the spawn to that goal, projected out of obstacles) and execute (MuJoCo, optiona
 from __future__ import annotations
 
 import time
+from concurrent.futures import ThreadPoolExecutor
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -24,7 +25,7 @@ from smelldiff.graph.olfactory_graph import OlfactoryGraph
 from smelldiff.mapping.source_term import SourceTermConfig
 from smelldiff.mapping.zones import ZoneConfig, extract_zones
 from smelldiff.mission.leaks import Leak, by_gas, parse_leaks
-from smelldiff.mission.localise import LocaliseConfig, locate_zones, zone_model, zone_region
+from smelldiff.mission.localise import LocaliseConfig, localise_gas
 from smelldiff.sensing.local_look import LocalLookConfig
 from smelldiff.sensing.sweep import SweepConfig, run_sweep
 from smelldiff.world.coverage import serpentine_path
@@ -156,16 +157,10 @@ class Mission:
             zones, smooth = extract_zones(sweep, self.zone_config)
             if not zones:
                 return zones, []
-            model = None
-            if self.localise_config.estimator == "source_term":
-                # one model per gas, rebuilt over the union when the second look brings zones elsewhere
-                region = zone_region(zones, domain.grid.planar(), self.localise_config)
-                if gas not in models or (region & ~models[gas][0]).any():
-                    region = region | models[gas][0] if gas in models else region
-                    models[gas] = (region, zone_model(domain, gas, zones, self.filament_config, self.term,
-                                                      self.localise_config, region))
-                model = models[gas][1]
-            seen[gas] = (sweep, (zones, locate_zones(sweep, zones, smooth, self.localise_config, model, self.term)))
+            # one model per gas, extended where the second look brings zones elsewhere
+            found, models[gas] = localise_gas(domain, sweep, zones, smooth, self.filament_config, self.term,
+                                              self.localise_config, models.get(gas))
+            seen[gas] = (sweep, (zones, found))
             return seen[gas][1]
 
         def second_look_centre(sweeps):
@@ -189,8 +184,11 @@ class Mission:
             sweeps = sweeps | {target: record["looked"][target]}
         with _timed(times, "inference", progress):
             zones, estimates = {}, {}
-            for gas, sweep in sweeps.items():
-                zones[gas], found = inferred(gas, sweep)
+            # gases are independent: with several threads one's factorisation and likelihood overlap
+            # another's back-substitutions (each result lands under its own key)
+            with ThreadPoolExecutor(self.localise_config.threads) as pool:
+                done = dict(zip(sweeps, pool.map(lambda item: inferred(*item), sweeps.items()), strict=True))
+            for gas, (zones[gas], found) in done.items():
                 if found:
                     estimates[gas] = [est for est, _ in found]
         with _timed(times, "graph", progress):
@@ -222,5 +220,4 @@ def locate(sweep, domain: DispersionDomain, filament: FilamentConfig = FilamentC
     found, smooth = extract_zones(sweep, zones)
     if not found:
         return []
-    model = zone_model(domain, sweep.gas, found, filament, term, localise)
-    return [post for _, post in locate_zones(sweep, found, smooth, localise, model, term)]
+    return [post for _, post in localise_gas(domain, sweep, found, smooth, filament, term, localise)[0]]

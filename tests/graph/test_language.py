@@ -232,6 +232,9 @@ def test_query_and_ground_cli(tmp_path, minilm, capsys):
     out = json.loads(capsys.readouterr().out)
     assert [o["query"] for o in out] == ["balloon filling", "kitchen stove"]
     assert len(out[0]["ranking"]) == 9 and {r["gas"] for r in out[0]["ranking"]} >= {"helium", "air"}
+    assert main(["ground", "nail polish remover", "--json"]) == 0  # acetone: not a catalogue gas
+    (out,) = json.loads(capsys.readouterr().out)
+    assert out["gas"] is None and not out["accepted"] and out["outside"] > 0.5 and "outside" in out["reason"]
 
 
 def test_mpnet_names_its_packages_when_they_are_missing(tmp_path, monkeypatch):

@@ -84,3 +84,31 @@ def test_saved_model_round_trips_and_a_damaged_file_is_named(model, tmp_path):
     bad.write_bytes(b"not a zip")
     with pytest.raises(SourceModelFileError, match="bad.npz"):
         load_source_model(bad)
+
+
+def test_a_model_extended_in_steps_has_the_columns_of_one_built_at_once(model, box_world):
+    """A coarse pass (every second mean-field cell) extended by the rest of a region gives the
+    same candidates and the same columns as the whole region solved at once, on two threads."""
+    room = load_room(box_world)
+    domain = DispersionDomain.build(room, PotentialFlow(speed=0.3, cache=False).solve(room))
+    region = np.zeros(model.grid.shape, dtype=bool)
+    region[4:16, 6:20] = True
+    config = SourceTermConfig()
+    whole = source_receptor_model(domain, "ethanol", FilamentConfig(), config, region, cache=False)
+    coarse = source_receptor_model(domain, "ethanol", FilamentConfig(), config, region, cache=False, lattice=2,
+                                   threads=2)
+    assert np.all(coarse.cells[:, 1:] % 2 == 0) and 0 < len(coarse.cells) < len(whole.cells)
+    both = source_receptor_model(domain, "ethanol", FilamentConfig(), config, region, cache=False, base=coarse,
+                                 threads=2)
+    assert len(both.cells) == len(whole.cells)
+    order = {tuple(c): i for i, c in enumerate(whole.cells)}
+    rows = [order[tuple(c)] for c in both.cells]
+    np.testing.assert_allclose(both.table, whole.table[rows], rtol=1e-6, atol=1e-12)
+    # and they agree with the model over the whole room, column by column
+    full = {tuple(c): i for i, c in enumerate(model.cells)}
+    np.testing.assert_allclose(whole.table, model.table[[full[tuple(c)] for c in whole.cells]], rtol=1e-6, atol=1e-12)
+    other = source_receptor_model(domain, "methane", FilamentConfig(), config, region, cache=False)
+    with pytest.raises(ValueError, match="base source model is of another"):
+        source_receptor_model(domain, "ethanol", FilamentConfig(), config, region, cache=False, base=other)
+    with pytest.raises(ValueError, match="threads and lattice"):
+        source_receptor_model(domain, "ethanol", FilamentConfig(), config, region, cache=False, lattice=0)

@@ -92,3 +92,41 @@ def test_mission_and_locate_commands(world, tmp_path, capsys, monkeypatch):
     assert located["gas"] == "ethanol" and np.linalg.norm(np.asarray(located["sources"][0]["mode"]) - [1.0, 2.0]) <= 0.3
     assert main(["locate", "--world", world, "--sweep", str(flow_path), "--flow", str(flow_path)]) == 2
     assert "flow.npz" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("source", [[1.45, 1.55], [0.85, 2.25]])
+def test_the_two_pass_forward_model_finds_a_noise_free_source_as_one_pass_does(world, source):
+    """Readings of the forward model's own release (noise-free, along lanes): the coarse-to-fine
+    localisation gives the source exactly, as the single pass over every cell does, with fewer
+    back-substitutions; a second sweep keeps the model's columns (one pass: it adds none)."""
+    from smelldiff.dispersion.domain import DispersionDomain
+    from smelldiff.dispersion.filaments import FilamentConfig
+    from smelldiff.flow.backends import PotentialFlow
+    from smelldiff.mapping.source_term import SourceTermConfig, source_receptor_model
+    from smelldiff.mapping.zones import ZoneConfig, extract_zones
+    from smelldiff.mission.localise import LocaliseConfig, localise_gas
+    from smelldiff.sensing.sweep_map import SweepMap
+    from smelldiff.world import load_room
+
+    room = load_room(world)
+    domain = DispersionDomain.build(room, PotentialFlow(speed=0.3, cache=False).solve(room))
+    full = source_receptor_model(domain, "ethanol", FilamentConfig(), SourceTermConfig(), cache=False)
+    observed = np.zeros(full.grid.shape, dtype=bool)
+    observed[2::5, 1:-1] = True
+    g, _ = full.responses(np.asarray(source, dtype=float)[None], observed)
+    mean = np.zeros(full.grid.shape)
+    mean[observed] = 50.0 * g[1, 0]
+    sweep = SweepMap("ethanol", full.grid, mean, observed.astype(np.int64))
+    zones, smooth = extract_zones(sweep, ZoneConfig())
+    sizes = {}
+    for coarse in (1, 2):
+        found, known = localise_gas(domain, sweep, zones, smooth, FilamentConfig(), SourceTermConfig(),
+                                    LocaliseConfig(coarse=coarse))
+        np.testing.assert_allclose(found[0][1].mode, source, atol=1e-9)
+        sizes[coarse] = len(known.model.cells)
+        _, again = localise_gas(domain, sweep, zones, smooth, FilamentConfig(), SourceTermConfig(),
+                                LocaliseConfig(coarse=coarse), known)
+        np.testing.assert_array_equal(again.model.cells[:sizes[coarse]], known.model.cells)
+        np.testing.assert_array_equal(again.model.table[:sizes[coarse]], known.model.table)
+        assert coarse > 1 or len(again.model.cells) == sizes[coarse]
+    assert sizes[2] < sizes[1]

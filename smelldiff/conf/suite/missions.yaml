@@ -11,6 +11,7 @@ defaults:
 _target_: smelldiff.eval.missions.MissionsSuite
 mission:
   seed: ${seed}
+  localise: {threads: 1}   # the two worker processes below share the two cores
 planners:
   astar: {name: "A*", snap: true}
   diffusion: {snap: true}

@@ -134,8 +134,8 @@ def _query(args: argparse.Namespace) -> int:
     if args.encoder is None:
         args.encoder = graph.encoder["name"]
     out = graph.query(args.text, _grounder(args))
-    keys = ("gas", "zone", "goal", "score", "absent")
-    print(json.dumps({k: out[k] for k in keys} | {"accepted": out["accepted"], "reason": out["reason"]})
+    keys = ("gas", "zone", "goal", "score", "absent", "accepted", "reason", "where", "zones", "relations")
+    print(json.dumps({k: out[k] for k in keys})
           if args.json else f"{out['gas']}: goal {out['goal']} ({out['reason']})")
     return 0
 

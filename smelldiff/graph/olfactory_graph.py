@@ -5,8 +5,10 @@ keeps the estimate, the method, whether a correction was applied, the estimate's
 summary (source-term estimation: mode, covariance, credible region) and provenance. A gas may
 have several zones (several leaks); a request for that gas is answered with all of them and the
 goal of the strongest (the highest smoothed peak; the robot goes to the clearest evidence
-first). Embeddings are stored with the encoder's name and dimension; querying a graph with
-another encoder is an error.
+first), unless the request says where ("the methane near the east outlet", "the stronger
+one": :mod:`smelldiff.graph.relations`), which picks among them. Each zone keeps its relations to
+the room's named places and to the other zones. Embeddings are stored with the encoder's name
+and dimension; querying a graph with another encoder is an error.
 """
 
 from __future__ import annotations
@@ -16,13 +18,16 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
+
 from smelldiff.dispersion.gases import get_gas
 from smelldiff.graph.encoders import TextEncoder
 from smelldiff.graph.grounding import AIR, Grounder
+from smelldiff.graph.relations import parse_where, resolve_where, zone_relations
 from smelldiff.mapping.estimators import SourceEstimate
 from smelldiff.mapping.zones import Zone
 from smelldiff.versioned_files import read_json_document
-from smelldiff.world.room import Room
+from smelldiff.world.room import Place, Room
 
 GRAPH_SCHEMA = "smelldiff.olfactory_graph"
 GRAPH_VERSION = 1
@@ -62,6 +67,7 @@ class ZoneNode:
     description: str
     embedding: list[float]
     source: SourceNode
+    relations: dict = field(default_factory=dict)  # smelldiff.graph.relations.zone_relations
 
 
 @dataclass
@@ -78,8 +84,12 @@ class OlfactoryGraph:
         are left out). ``corrections``: {zone id "gas/index": CorrectionModel.correct output}; that
         zone's goal becomes its corrected estimate, and the raw estimate and the gate's inputs are
         kept beside it."""
+        places = room.places()
         graph = cls({"name": room.name, "size": [float(v) for v in room.size], "resolution": room.resolution,
-                     "room_hash": room.content_hash()}, {"name": encoder.name, "dim": int(encoder.dim)})
+                     "room_hash": room.content_hash(), "spawn": [float(v) for v in room.spawn[:2]],
+                     "places": {n: {"kind": p.kind, "footprint": p.footprint.tolist(), "wall": p.wall}
+                                for n, p in places.items()}},
+                    {"name": encoder.name, "dim": int(encoder.dim)})
         for gas, gas_estimates in estimates.items():
             description = get_gas(gas).description
             embedding = encoder.encode([description])[0].astype(float).tolist()
@@ -90,7 +100,16 @@ class OlfactoryGraph:
                 graph.zones.append(ZoneNode(
                     zid, gas, z.cells.tolist(), float(z.area), float(z.peak), z.peak_position.tolist(),
                     float(z.mean), description, embedding, source_node(est, provenance, (corrections or {}).get(zid))))
+        related = zone_relations(room.size, places, room.spawn[:2],
+                                 [(z.id, np.asarray(z.source.estimate[:2]), z.peak) for z in graph.zones])
+        for z in graph.zones:
+            z.relations = related[z.id]
         return graph
+
+    def places(self) -> dict[str, Place]:
+        """The room's named places as the graph stores them."""
+        return {n: Place(n, p["kind"], np.asarray(p["footprint"], dtype=float), p.get("wall"))
+                for n, p in self.environment.get("places", {}).items()}
 
     def gases(self) -> list[str]:
         return [z.gas for z in self.zones]
@@ -98,7 +117,7 @@ class OlfactoryGraph:
     def to_json(self) -> dict:
         def zone(z: ZoneNode) -> dict:
             return {**{k: getattr(z, k) for k in ("id", "gas", "cells", "area", "peak", "peak_position", "mean",
-                                                  "description", "embedding")},
+                                                  "description", "embedding", "relations")},
                     "source": {"estimate": z.source.estimate, "method": z.source.method,
                                "corrected": z.source.corrected, "provenance": z.source.provenance,
                                "raw": z.source.raw, "gate": z.source.gate, "posterior": z.source.posterior}}
@@ -123,18 +142,25 @@ class OlfactoryGraph:
         """Ground ``text`` to one zone's source.
 
         Returns {"gas", "zone", "goal": [x, y] or None, "score", "absent", "accepted", "reason",
-        "candidates", "zones"}. The request is grounded over the whole catalogue (``grounder``),
-        then: a gas the graph holds gives its zone's corrected source as the goal (with several
-        zones of that gas, "zones" lists every one with its goal and peak, and the goal is the
-        strongest's); a catalogue gas the graph lacks gives ``absent`` with that gas named; air, or
-        no confident match, gives no goal and the top candidates.
+        "candidates", "zones", "relations", "where"}. A place phrase ("where",
+        :func:`~smelldiff.graph.relations.parse_where`) is set apart and the rest grounded over the
+        whole catalogue (``grounder``), then: a gas the graph holds gives its zone's corrected
+        source as the goal (with several zones of that gas, "zones" lists every one with its goal
+        and peak, and the goal is the zone the place phrase picks, else the strongest; no zone
+        fitting the phrase, not even the only one, gives no goal and says so); a
+        catalogue gas the graph lacks gives ``absent`` with that gas named; air, or no confident
+        match, gives no goal and the top candidates. "relations" are the chosen zone's.
         """
         self.check_encoder(grounder.encoder)
-        answer = grounder.ground(text)
+        places = self.places()
+        where = parse_where(text, places)
+        what = text if where is None else " ".join(text.replace(where.phrase, " ").split()) or text
+        answer = grounder.ground(what)
         held = self.gases()
         candidates = [{"gas": g, "score": s} for g, s in answer.ranking[:3]]
         out = {"gas": answer.gas, "zone": None, "goal": None, "score": None, "absent": False, "accepted": False,
-               "reason": answer.reason, "candidates": candidates, "zones": []}
+               "reason": answer.reason, "candidates": candidates, "zones": [], "relations": None,
+               "where": None if where is None else where.phrase}
         if answer.named:
             present = [g for g in answer.named if g in held]
             if not present:
@@ -149,11 +175,21 @@ class OlfactoryGraph:
         else:
             gas = answer.gas
         matching = sorted((z for z in self.zones if z.gas == gas), key=lambda z: -z.peak)
+        listed = [{"zone": z.id, "goal": z.source.estimate[:2], "peak": z.peak} for z in matching]
+        reason = answer.reason
+        if where is not None:
+            by_id = {z.id: z for z in matching}
+            fitting = resolve_where(where, {z.id: z.relations for z in matching}, places,
+                                    {z.id: z.peak for z in matching})
+            if not fitting:
+                return out | {"gas": gas, "zones": listed, "reason": f"no {gas} zone is {where.phrase!r} (zones: "
+                              f"{', '.join(z.id for z in matching)})"}
+            matching = [by_id[z] for z in fitting] + [z for z in matching if z.id not in fitting]
+            reason = f"{answer.reason}; {where.phrase!r} picks {fitting[0]} of {len(listed)} {gas} zones"
         zone = matching[0]
         score = dict(answer.ranking).get(gas)
-        listed = [{"zone": z.id, "goal": z.source.estimate[:2], "peak": z.peak} for z in matching]
         return out | {"gas": gas, "zone": zone.id, "goal": zone.source.estimate[:2], "score": score,
-                      "accepted": True, "reason": answer.reason, "zones": listed}
+                      "accepted": True, "reason": reason, "zones": listed, "relations": zone.relations}
 
 
 def source_node(est: SourceEstimate, provenance: dict | None, correction: dict | None) -> SourceNode:
@@ -205,5 +241,5 @@ def load_graph(path: str | Path) -> OlfactoryGraph:
         zones.append(ZoneNode(z["id"], z["gas"], z["cells"], z["area"], z["peak"], z["peak_position"], z["mean"],
                               z["description"], emb, SourceNode(s["estimate"], s["method"], s.get("corrected", False),
                                                                 s.get("provenance", {}), s.get("raw"), s.get("gate"),
-                                                                s.get("posterior"))))
+                                                                s.get("posterior")), z.get("relations") or {}))
     return OlfactoryGraph(data["environment"], enc, zones)

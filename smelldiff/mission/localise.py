@@ -118,8 +118,10 @@ def localise_gas(domain: DispersionDomain, sweep: SweepMap, zones: list[Zone], s
             held = int(np.searchsorted(np.cumsum(post.probability[order]), config.refine_mass)) + 1
             mass[tuple(grid2.cell_of(post.candidates[order[:held]]).T)] = True
         fine = near(np.argwhere(mass), grid2.shape, spacing / grid2.resolution) & region
-        model = zone_model(domain, sweep.gas, zones, filament, term, config, fine, model)
-        found = locate_zones(sweep, zones, smooth, config, model, term)
+        refined = zone_model(domain, sweep.gas, zones, filament, term, config, fine, model)
+        if refined is not model:  # new candidates: the posterior again
+            model = refined
+            found = locate_zones(sweep, zones, smooth, config, model, term)
     return found, GasModel(model, region)
 
 

@@ -5,17 +5,23 @@ World files follow this schema::
     name: reference_room
     size: [10.0, 6.0, 3.0]            # x, y, z in m; closed by walls
     resolution: 0.1                   # m per cell; must divide every extent
-    obstacles: [{min: [x, y, z], max: [x, y, z]}, ...]
-    inlets:  [{wall: west, span: [a, b], z: [z0, z1]}, ...]
+    obstacles: [{min: [x, y, z], max: [x, y, z], name: crate_1}, ...]
+    inlets:  [{wall: west, span: [a, b], z: [z0, z1], name: supply_vent}, ...]
     outlets: [...]
     robot_radius: 0.25                # m
     spawn: [x, y, yaw]                # m, m, rad
+
+Names are optional and unique; an unnamed obstacle is ``box_<k>`` (1-based, in file order), an
+unnamed opening ``<wall>_inlet`` / ``<wall>_outlet`` (``_<k>`` appended when a wall has several).
+They are what requests and the scene graph call the places; they do not change the physics, so
+they are not part of :meth:`Room.content_hash`.
 """
 
 from __future__ import annotations
 
 import hashlib
 import json
+import re
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
@@ -33,6 +39,7 @@ _ROOM_KEYS = {"name", "size", "resolution", "obstacles", "inlets", "outlets", "r
 _REQUIRED_KEYS = {"name", "size", "resolution"}
 _BOX_KEYS = {"min", "max"}
 _OPENING_KEYS = {"wall", "span", "z"}
+_NAME_PATTERN = re.compile(r"^[a-z][a-z0-9_]{0,39}$")
 
 
 MAX_CELLS = 5e7
@@ -49,6 +56,7 @@ class Box:
 
     min: np.ndarray
     max: np.ndarray
+    name: str = ""
 
     def footprint(self) -> np.ndarray:
         """2-D ``[[xmin, ymin], [xmax, ymax]]`` in m, shape (2, 2)."""
@@ -66,6 +74,15 @@ class Opening:
     wall: str
     span: tuple[float, float]
     z: tuple[float, float]
+    name: str = ""
+
+    def centre(self, size: np.ndarray) -> np.ndarray:
+        """(2,) m: the middle of the opening on its wall, for a room of ``size``."""
+        axis, frac = WALLS[self.wall]
+        out = np.zeros(2)
+        out[axis] = frac * size[axis]
+        out[1 - axis] = 0.5 * (self.span[0] + self.span[1])
+        return out
 
     @property
     def normal_axis(self) -> int:
@@ -77,6 +94,17 @@ class Opening:
         n = np.zeros(3)
         n[axis] = 1.0 if frac == 0.0 else -1.0
         return n
+
+
+@dataclass(frozen=True)
+class Place:
+    """A named place: ``kind`` obstacle | inlet | outlet, ``footprint`` (2, 2) m [[xmin, ymin],
+    [xmax, ymax]] (an opening's is its segment on the wall) and an opening's ``wall``."""
+
+    name: str
+    kind: str
+    footprint: np.ndarray
+    wall: str | None = None
 
 
 @dataclass(frozen=True)
@@ -110,26 +138,41 @@ class Room:
             return np.zeros((0, 2, d))
         return np.stack([b.as_array()[:, :d] for b in self.obstacles])
 
-    def to_dict(self) -> dict[str, Any]:
-        """Plain, YAML/JSON-serialisable form that :func:`room_from_dict` reads back."""
+    def to_dict(self, names: bool = True) -> dict[str, Any]:
+        """Plain, YAML/JSON-serialisable form that :func:`room_from_dict` reads back (with the
+        obstacles' and openings' ``names``, or without)."""
+
+        def named(entry: dict[str, Any], name: str) -> dict[str, Any]:
+            return entry | {"name": name} if names else entry
 
         def opening(o: Opening) -> dict[str, Any]:
-            return {"wall": o.wall, "span": list(o.span), "z": list(o.z)}
+            return named({"wall": o.wall, "span": list(o.span), "z": list(o.z)}, o.name)
 
         return {
             "name": self.name,
             "size": [float(v) for v in self.size],
             "resolution": float(self.resolution),
-            "obstacles": [{"min": b.min.tolist(), "max": b.max.tolist()} for b in self.obstacles],
+            "obstacles": [named({"min": b.min.tolist(), "max": b.max.tolist()}, b.name) for b in self.obstacles],
             "inlets": [opening(o) for o in self.inlets],
             "outlets": [opening(o) for o in self.outlets],
             "robot_radius": float(self.robot_radius),
             "spawn": [float(v) for v in self.spawn],
         }
 
+    def places(self) -> dict[str, Place]:
+        """Every named place of the room (obstacles, inlets, outlets) by name."""
+        out = {b.name: Place(b.name, "obstacle", b.footprint()) for b in self.obstacles}
+        for kind, openings in (("inlet", self.inlets), ("outlet", self.outlets)):
+            for o in openings:
+                a, b = o.centre(self.size), o.centre(self.size)
+                along = 1 - o.normal_axis
+                a[along], b[along] = o.span
+                out[o.name] = Place(o.name, kind, np.stack([a, b]), o.wall)
+        return out
+
     def content_hash(self) -> str:
-        """SHA-256 of the canonical JSON of the room (used as a cache key by later rooms)."""
-        blob = json.dumps(self.to_dict(), sort_keys=True).encode()
+        """SHA-256 of the canonical JSON of the room without names (used as a cache key by later rooms)."""
+        blob = json.dumps(self.to_dict(names=False), sort_keys=True).encode()
         return hashlib.sha256(blob).hexdigest()
 
 
@@ -154,8 +197,16 @@ def _check_keys(entry: Any, allowed: set[str], required: set[str], key: str) -> 
         raise WorldFileError(f"{key}: missing key(s) {missing}")
 
 
+def _name(entry: dict, key: str) -> str:
+    name = entry.get("name", "")
+    if name and not (isinstance(name, str) and _NAME_PATTERN.match(name)):
+        raise WorldFileError(f"{key}.name: {name!r} must be lower-case letters, digits and '_', starting with a "
+                             "letter (at most 40)")
+    return name
+
+
 def _box(entry: Any, size: np.ndarray, key: str) -> Box:
-    _check_keys(entry, _BOX_KEYS, _BOX_KEYS, key)
+    _check_keys(entry, _BOX_KEYS | {"name"}, _BOX_KEYS, key)
     lo = _floats(entry["min"], 3, f"{key}.min")
     hi = _floats(entry["max"], 3, f"{key}.max")
     if np.any(hi <= lo):
@@ -164,11 +215,11 @@ def _box(entry: Any, size: np.ndarray, key: str) -> Box:
         raise WorldFileError(
             f"{key}: box {lo.tolist()}..{hi.tolist()} lies outside the room of size {size.tolist()}"
         )
-    return Box(lo, hi)
+    return Box(lo, hi, _name(entry, key))
 
 
 def _opening(entry: Any, size: np.ndarray, key: str) -> Opening:
-    _check_keys(entry, _OPENING_KEYS, {"wall", "span"}, key)
+    _check_keys(entry, _OPENING_KEYS | {"name"}, {"wall", "span"}, key)
     wall = entry["wall"]
     if wall not in WALLS:
         raise WorldFileError(f"{key}.wall: {wall!r} is not a wall; choose one of {sorted(WALLS)}")
@@ -178,7 +229,31 @@ def _opening(entry: Any, size: np.ndarray, key: str) -> Opening:
     for name, (a, b), top in ((f"{key}.span", span, size[along]), (f"{key}.z", z, size[2])):
         if not (-1e-9 <= a < b <= top + 1e-9):
             raise WorldFileError(f"{name}: interval [{a}, {b}] must be increasing and within [0, {top}]")
-    return Opening(wall, (float(span[0]), float(span[1])), (float(z[0]), float(z[1])))
+    return Opening(wall, (float(span[0]), float(span[1])), (float(z[0]), float(z[1])), _name(entry, key))
+
+
+def _named(obstacles: tuple[Box, ...], inlets: tuple[Opening, ...], outlets: tuple[Opening, ...]):
+    """The same places with the default names filled in; a name used twice is an error."""
+    from dataclasses import replace
+
+    obstacles = tuple(b if b.name else replace(b, name=f"box_{k + 1}") for k, b in enumerate(obstacles))
+    out = []
+    for kind, openings in (("inlet", inlets), ("outlet", outlets)):
+        walls = [o.wall for o in openings]
+        numbered = []
+        for o in openings:
+            if o.name:
+                numbered.append(o)
+                continue
+            k = sum(w == o.wall for w in walls[: len(numbered) + 1])
+            suffix = f"_{k}" if walls.count(o.wall) > 1 else ""
+            numbered.append(replace(o, name=f"{o.wall}_{kind}{suffix}"))
+        out.append(tuple(numbered))
+    names = [b.name for b in obstacles] + [o.name for group in out for o in group]
+    twice = sorted({n for n in names if names.count(n) > 1})
+    if twice:
+        raise WorldFileError(f"obstacles / inlets / outlets: the name(s) {twice} are used more than once")
+    return obstacles, out[0], out[1]
 
 
 def room_from_dict(data: Any, source: str = "<dict>") -> Room:
@@ -209,6 +284,7 @@ def room_from_dict(data: Any, source: str = "<dict>") -> Room:
         obstacles = tuple(_box(b, size, f"obstacles[{i}]") for i, b in enumerate(data.get("obstacles") or []))
         inlets = tuple(_opening(o, size, f"inlets[{i}]") for i, o in enumerate(data.get("inlets") or []))
         outlets = tuple(_opening(o, size, f"outlets[{i}]") for i, o in enumerate(data.get("outlets") or []))
+        obstacles, inlets, outlets = _named(obstacles, inlets, outlets)
         radius = float(data.get("robot_radius", 0.25))
         if radius < 0:
             raise WorldFileError(f"robot_radius: must be >= 0 m, got {radius}")

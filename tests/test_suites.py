@@ -43,6 +43,12 @@ def test_language_suite_selects_the_configured_default_and_meets_the_targets(tmp
     named = [r for r in absent if r["kind"] == "named (vocabulary)"]
     assert named and all(r["absent"] == "True" and r["goal"] == "" for r in named)
     assert (out / "graph_minilm.json").exists() and "query_ms_median" in (out / "latency.md").read_text()
+    relational = {(r["split"], r["method"]): r for r in table_rows(out / "relations_table.csv")}
+    ours, blind = relational[("test", "ours (relational)")], relational[("test", "where-blind (strongest zone)")]
+    assert int(ours["correct zone"].split("/")[0]) > int(blind["correct zone"].split("/")[0])
+    hits, total = map(int, ours["impossible answered as such"].split("/"))
+    assert total >= 10 and hits / total >= 0.9  # the grounding issue's target
+    assert (out / "rejection_curve.png").exists() and len(table_rows(out / "rejection_curve.csv")) > 10
 
 
 def test_dispersion_agreement_suite(tmp_path):

@@ -18,6 +18,10 @@
    size per encoder.
 4. Absent gases against the graph (which holds three of the eight): requests for the other five
    must never get a goal.
+5. Requests that say where (conf/language/relations.yaml): six multi-leak scenes, each graph built
+   from its zones (the language part alone: the zones sit at their stated sources), the zone
+   picked by our relational grounding against the where-blind baseline (the strongest zone of
+   the grounded gas), per split; impossible requests must get no goal.
 """
 
 from __future__ import annotations
@@ -37,9 +41,9 @@ from smelldiff.flow.backends import BuiltinFlow
 from smelldiff.graph.encoders import EncoderError, build_encoder
 from smelldiff.graph.grounding import AIR, Grounder, GroundingConfig, grounding_config, language_config
 from smelldiff.graph.olfactory_graph import OlfactoryGraph
-from smelldiff.graph.request_set import NONE, Request, requests
-from smelldiff.mapping.estimators import smoothed_peak
-from smelldiff.mapping.zones import ZoneConfig, extract_zones
+from smelldiff.graph.request_set import NONE, Request, relational_set, requests
+from smelldiff.mapping.estimators import SourceEstimate, smoothed_peak
+from smelldiff.mapping.zones import Zone, ZoneConfig, extract_zones
 from smelldiff.sensing.sweep import SweepConfig, run_sweep
 from smelldiff.world.coverage import serpentine_path
 from smelldiff.world.room import load_room
@@ -89,6 +93,20 @@ def outcome(request: Request, answer) -> dict:
     decided = answer.gas == request.gas and answer.accepted if request.gas not in (AIR, NONE) else not answer.accepted
     return {"top1": top[0] == request.gas, "top2": request.gas in top, "decision": bool(decided),
             "false_accept": bool(answer.accepted and answer.gas != request.gas)}
+
+
+def scene_graph(scene: dict, encoder) -> OlfactoryGraph:
+    """The olfactory graph of a relational scene: one zone per listed source (its estimate the
+    stated position, its peak the stated one)."""
+    room = load_room(scene["world"])
+    zones, estimates = {}, {}
+    for item in scene["zones"]:
+        gas, pos = item["gas"], np.asarray(item["position"], dtype=float)
+        k = len(zones.setdefault(gas, []))
+        cell = room.grid2d.cell_of(pos)[None]
+        zones[gas].append(Zone(gas, k, cell, room.resolution**2, float(item["peak"]), pos, float(item["peak"]), 1.0))
+        estimates.setdefault(gas, []).append(SourceEstimate(gas, "stated", pos, k))
+    return OlfactoryGraph.build(room, zones, estimates, encoder, {"scene": True})
 
 
 def acceptance_values(answers) -> np.ndarray:
@@ -343,7 +361,8 @@ class LanguageSuite:
                                f"not among the suite's available encoders: {skipped}")
         paper_rows = self.paper_table(default_encoder, out_dir) if self.integrated else []
         absent = self.absent_test(default_encoder, default, out_dir) if self.integrated else []
-        self.write_comparison(out_dir, paper_rows, best_row, absent, latency)
+        relational = self.relational_table(default_encoder, default, out_dir) if self.integrated else []
+        self.write_comparison(out_dir, paper_rows, best_row, absent, latency, relational)
         return {"selection": selection, "agrees": agrees, "best": best_row}
 
     @staticmethod
@@ -461,8 +480,39 @@ class LanguageSuite:
         return rows
 
     @staticmethod
+    def relational_table(encoder, cfg: GroundingConfig, out_dir: Path) -> list[dict]:
+        """relations_table.md / .csv / .tex and per_case_relations.csv (item 5 of the module docstring)."""
+        scenes, items = relational_set()
+        grounder = Grounder(encoder, cfg)
+        graphs = {name: scene_graph(scene, encoder) for name, scene in scenes.items()}
+        cases = []
+        for r in items:
+            for method, use_where in (("ours (relational)", True), ("where-blind (strongest zone)", False)):
+                got = graphs[r.scene].query(r.query, grounder, use_where=use_where)
+                answer = got["zone"] or "none"
+                cases.append({"split": r.split, "scene": r.scene, "query": r.query, "expected": r.zone,
+                              "method": method, "answer": answer, "correct": answer == r.zone,
+                              "where": got["where"], "reason": got["reason"]})
+        rows = []
+        for split in ("development", "test"):
+            for method in ("ours (relational)", "where-blind (strongest zone)"):
+                sel = [c for c in cases if c["split"] == split and c["method"] == method]
+                possible = [c for c in sel if c["expected"] != "none"]
+                impossible = [c for c in sel if c["expected"] == "none"]
+                def share(group):
+                    return f"{sum(c['correct'] for c in group)}/{len(group)}"
+
+                rows.append({"split": split, "method": method, "requests": len(sel), "correct zone": share(possible),
+                             "impossible answered as such": share(impossible), "all correct": share(sel)})
+        write_table(out_dir, rows, list(rows[0]), "Requests that say where: six multi-leak scenes "
+                    "(conf/language/relations.yaml), the zone picked, against the where-blind baseline.",
+                    "tab:language_relations", name="relations_table")
+        write_csv(out_dir / "per_case_relations.csv", cases)
+        return rows
+
+    @staticmethod
     def write_comparison(out_dir: Path, paper_rows: list[dict], best_row: dict, absent: list[dict],
-                         latency: list[dict]) -> None:
+                         latency: list[dict], relational: list[dict]) -> None:
         ours = {(r["evaluation"], r["representation"]): r["correct / total"] for r in paper_rows}
         comparison = [{"evaluation": e, "representation": r, "paper (CLIP)": p, "ours": ours.get((e, r))}
                       for e, r, p in PAPER]
@@ -481,6 +531,9 @@ class LanguageSuite:
                 text += (f"\nAbsent gases ({kind}): {sum(r['false_accept'] for r in rows)} false accepts "
                          f"(a goal returned) in {len(rows)} requests; {sum(r['absent'] for r in rows)} answered "
                          "`absent` with the gas named.\n")
+        if relational:
+            text += "\n## Requests that say where (relations_table.md)\n\n" + markdown_table(
+                relational, list(relational[0]))
         text += ("\nLatency per request (one torch thread) and model size: latency.md (timings are kept out of "
                  "the tables, which are reproducible byte for byte).\n")
         (out_dir / "paper_vs_ours.md").write_text(text)

@@ -138,7 +138,7 @@ class OlfactoryGraph:
                 f"not {encoder.name!r} ({encoder.dim}-d): rebuild the graph or query with --encoder "
                 f"{self.encoder['name']}")
 
-    def query(self, text: str, grounder: Grounder) -> dict:
+    def query(self, text: str, grounder: Grounder, use_where: bool = True) -> dict:
         """Ground ``text`` to one zone's source.
 
         Returns {"gas", "zone", "goal": [x, y] or None, "score", "absent", "accepted", "reason",
@@ -177,7 +177,7 @@ class OlfactoryGraph:
         matching = sorted((z for z in self.zones if z.gas == gas), key=lambda z: -z.peak)
         listed = [{"zone": z.id, "goal": z.source.estimate[:2], "peak": z.peak} for z in matching]
         reason = answer.reason
-        if where is not None:
+        if where is not None and use_where:
             by_id = {z.id: z for z in matching}
             fitting = resolve_where(where, {z.id: z.relations for z in matching}, places,
                                     {z.id: z.peak for z in matching})

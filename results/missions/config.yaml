@@ -21,6 +21,7 @@ suite:
     localise:
       estimator: source_term
       search_radius: 1.5
+      threads: 1
     source_term: {}
     second_look:
       when: 0.3
@@ -91,7 +92,7 @@ suite:
   spawn_distance: 2.0
   success_radius: 0.5
   workers: 2
-  progress: true
+  progress: false
   seed: 0
 seed: 0
 out_dir: results/missions

@@ -111,13 +111,12 @@ def scene_graph(scene: dict, encoder) -> OlfactoryGraph:
 
 def acceptance_values(answers) -> np.ndarray:
     """(N,) the value each unnamed answer's acceptance is thresholded on: the margin over air
-    (decision ``margin``) or the winner's probability (``classifier``); -inf where the winner is
-    air or (classifier) outside, which no threshold accepts."""
+    (decision ``margin``) or the winner's probability (``classifier``, ``verifier``); -inf where the
+    winner is air or outside, which no threshold accepts."""
     out = []
     for a in answers:
         if a.outside is not None:
-            best, p = a.ranking[0]
-            out.append(-np.inf if best == AIR or a.outside > p else p)
+            out.append(-np.inf if a.ranking[0][0] == AIR or a.outside > a.probability else a.probability)
         else:
             out.append(-np.inf if a.ranking[0][0] == AIR else a.margin)
     return np.array(out, dtype=np.float64)
@@ -227,20 +226,21 @@ class LanguageSuite:
                                        "lexical_weight": float(w), "dense": True, "decision": "margin"})
         out.append(base | {"representation": "ensemble", "aggregate": "max", "correction": "none",
                            "lexical_weight": 1.0, "dense": False, "decision": "margin"})
-        for w in self.lexical_weights:
-            for c in self.classifier_cs:
-                out.append(base | {"representation": "ensemble", "aggregate": "max", "correction": "none",
-                                   "lexical_weight": float(w), "dense": True, "decision": "classifier",
-                                   "classifier_c": float(c)})
+        for decision in ("classifier", "verifier"):
+            for w in self.lexical_weights:
+                for c in self.classifier_cs:
+                    out.append(base | {"representation": "ensemble", "aggregate": "max", "correction": "none",
+                                       "lexical_weight": float(w), "dense": True, "decision": decision,
+                                       "classifier_c": float(c)})
         return out
 
     def dev_scores(self, encoder, cfg: GroundingConfig, grounder: Grounder, dev: list[Request]) -> np.ndarray:
         """The development split's decision scores, out of sample: with the classifier, each of
         ``folds`` folds (every folds-th request) is scored by a classifier fitted without it."""
         queries = [r.query for r in dev]
-        if cfg.decision != "classifier":
+        if cfg.decision == "margin":
             return grounder.decision_scores(queries)
-        out = np.zeros((len(dev), len(grounder.names) + 1))
+        out = np.zeros((len(dev), len(grounder.names) * (2 if cfg.decision == "verifier" else 1) + 1))
         for k in range(self.folds):
             idx = np.arange(k, len(dev), self.folds)
             held = [queries[i] for i in idx]
@@ -257,7 +257,7 @@ class LanguageSuite:
         wants = np.array([r.gas not in (AIR, NONE) for r, _ in unnamed])
         right = np.array([a.ranking[0][0] == r.gas for r, a in unnamed])
         tau = calibrate_threshold(values, wants, right, self.max_false_accept_rate)
-        if cfg.decision == "classifier":
+        if cfg.decision != "margin":
             tau = min(max(tau, 0.0), 1.0)  # a probability: the end candidates accept everything or nothing
         calibrated = grounder.with_threshold(tau)
         row = {"accept_threshold": tau}
@@ -279,9 +279,10 @@ class LanguageSuite:
                     f"_{split}_answers": list(zip(rs, got, strict=True))}
         row["_curve"] = rejection_curve(values, wants, right)
         row["_dev_log_loss"] = -np.inf
-        if cfg.decision == "classifier":  # out-of-sample log loss over every development request
+        if cfg.decision != "margin":  # out-of-sample log loss over every development request
             classes = [*grounder.names, NONE]
-            p = scores["dev"][np.arange(len(dev)), [classes.index(r.gas) for r in dev]]
+            probs = scores["dev"][:, -len(classes):]
+            p = probs[np.arange(len(dev)), [classes.index(r.gas) for r in dev]]
             row["_dev_log_loss"] = float(np.mean(-np.log(np.clip(p, 1e-12, 1.0))))
         return row
 
@@ -303,7 +304,7 @@ class LanguageSuite:
                 r = self.evaluate(encoder, cfg, dev, test)
                 label = "BM25 only" if not cfg.dense else f"{cfg.representation}" + (
                     f" ({cfg.aggregate})" if cfg.representation == "ensemble" else "")
-                decision = "margin" if cfg.decision == "margin" else f"classifier (C {cfg.classifier_c:g})"
+                decision = "margin" if cfg.decision == "margin" else f"{cfg.decision} (C {cfg.classifier_c:g})"
                 row = {"encoder": name, "representation": label, "correction": cfg.correction if cfg.dense else "-",
                        "lexical weight": cfg.lexical_weight, "decision": decision} | {
                     k: v for k, v in r.items() if not k.startswith("_")}
@@ -370,7 +371,7 @@ class LanguageSuite:
         """rejection_curve.csv / .png: the default encoder's best margin row and best classifier row
         (by development decisions), each with its calibrated point."""
         curves, chosen, rows = {}, {}, []
-        for decision in ("margin", "classifier"):
+        for decision in ("margin", "classifier", "verifier"):
             mine = [(k, v) for k, v in results.items() if k[0] == decision]
             if not mine:
                 continue

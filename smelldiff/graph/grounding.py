@@ -18,7 +18,10 @@ Order of decisions for one request (:meth:`Grounder.ground`):
    beats air's by ``accept_threshold``. ``classifier``: the open-set decision of
    :mod:`smelldiff.graph.open_set` gives probabilities of the 8 gases, air and ``none`` (outside
    the catalogue); the most probable class wins, and a gas is accepted when its probability is at
-   least ``accept_threshold``. Both thresholds are calibrated on the development split. Otherwise
+   least ``accept_threshold``. ``verifier``: the scores rank as with ``margin`` and the open-set
+   decision verifies their winner (accepted when none is not more probable and the winner's
+   probability is at least ``accept_threshold``). Each threshold is calibrated on the development
+   split. Otherwise
    the answer is "no confident match" with the top candidates, "outside the catalogue", or "no
    gas" when air wins.
 """
@@ -40,7 +43,7 @@ from smelldiff.graph.encoders import TextEncoder
 AIR = "air"
 REPRESENTATIONS = ("bare", "enriched", "ensemble")
 CORRECTIONS = ("none", "nnn", "nnn_bank", "qbnorm")
-DECISIONS = ("margin", "classifier")
+DECISIONS = ("margin", "classifier", "verifier")
 STOPWORDS = frozenset("a an the and or of in on at to from for with by is it its this that there here my our "
                       "your near next up down out off all some any no not be was were are has have had".split())
 
@@ -133,9 +136,9 @@ class GroundingConfig:
     nnn_k, nnn_alpha: NNN's top-k and weight; qb_beta: inverse temperature of qbnorm;
     lexical_weight: weight of the scaled BM25 score (0: dense only); dense: False scores by BM25
     alone (the lexical baseline); fuzzy_names: misspelled names count as named;
-    decision: margin | classifier (the module docstring); classifier_c: the classifier's inverse
-    regularisation; accept_threshold: the winner's margin over air (``margin``) or its probability
-    (``classifier``) needed to accept it.
+    decision: margin | classifier | verifier (the module docstring); classifier_c: the classifier's
+    inverse regularisation; accept_threshold: the winner's margin over air (``margin``) or its
+    probability (``classifier``, ``verifier``) needed to accept it.
     """
 
     encoder: str
@@ -155,8 +158,8 @@ class GroundingConfig:
     def __post_init__(self):
         if self.decision not in DECISIONS:
             raise ValueError(f"grounding.decision must be one of {DECISIONS}, got {self.decision!r}")
-        if self.decision == "classifier" and not (self.classifier_c > 0 and 0 <= self.accept_threshold <= 1):
-            raise ValueError("grounding with decision: classifier needs classifier_c > 0 and accept_threshold (a "
+        if self.decision != "margin" and not (self.classifier_c > 0 and 0 <= self.accept_threshold <= 1):
+            raise ValueError(f"grounding with decision: {self.decision} needs classifier_c > 0 and accept_threshold (a "
                              f"probability) in [0, 1], got {self.classifier_c!r} and {self.accept_threshold!r}")
         if self.representation not in REPRESENTATIONS:
             raise ValueError(f"grounding.representation must be one of {REPRESENTATIONS}, got {self.representation!r}")
@@ -198,7 +201,8 @@ class Grounding:
     margin: float | None
     ranking: list[tuple[str, float]] = field(default_factory=list)
     reason: str = ""
-    outside: float | None = None  # the classifier's probability of ``none`` (decision: classifier)
+    outside: float | None = None  # the open-set decision's probability of ``none`` (classifier, verifier)
+    probability: float | None = None  # and of the winner
 
     def top(self, k: int) -> list[str]:
         return [g for g, _ in self.ranking[:k]]
@@ -220,7 +224,7 @@ class Grounder:
         self.bias = self._bias() if self.config.dense else np.zeros(len(self.names))
         self.bm25 = self._bm25() if self.config.lexical_weight > 0 else None
         self.classifier = None
-        if self.config.decision == "classifier":
+        if self.config.decision != "margin":
             from smelldiff.graph.open_set import fit_open_set
 
             self.classifier = fit_open_set(self.features, candidate_texts("ensemble"), language_config()["outside"],
@@ -278,11 +282,15 @@ class Grounder:
         return out
 
     def decision_scores(self, queries: list[str]) -> np.ndarray:
-        """(Q, C) what the decision ranks by: the scores (``margin``), or (Q, C + 1) the class
-        probabilities of the candidates and ``none`` (``classifier``)."""
+        """What the decision reads: (Q, C) the scores (``margin``), (Q, C + 1) the class
+        probabilities of the candidates and ``none`` (``classifier``), or both side by side, (Q,
+        2 C + 1) (``verifier``). The first C columns rank."""
         if self.classifier is None:
             return self.scores(queries)
-        return self.classifier.probabilities(self.features(queries))
+        probs = self.classifier.probabilities(self.features(queries))
+        if self.config.decision == "verifier":
+            return np.hstack([self.scores(queries), probs])
+        return probs
 
     def ground_many(self, queries: list[str], scores: np.ndarray | None = None) -> list[Grounding]:
         """Answers for ``queries``; ``scores`` (from :meth:`decision_scores`) saves recomputing them
@@ -304,7 +312,8 @@ class Grounder:
             gas_best = next(r for r in ranking if r[0] != AIR)
             margin = float(gas_best[1] - row[air])
             if self.classifier is not None:
-                out.append(self._classified(q, ranking, margin, float(full[-1])))
+                probs = full[-(len(self.names) + 1):]
+                out.append(self._classified(q, ranking, margin, float(probs[self.names.index(best)]), float(probs[-1])))
             elif best == AIR:
                 out.append(Grounding(q, AIR, [], False, margin, ranking, "the no-gas (air) candidate scores highest"))
             elif margin < self.config.accept_threshold:
@@ -316,21 +325,22 @@ class Grounder:
                 out.append(Grounding(q, best, [], True, margin, ranking, "highest score"))
         return out
 
-    def _classified(self, query: str, ranking: list[tuple[str, float]], margin: float, outside: float) -> Grounding:
-        """The classifier's answer: ranking holds the candidates' probabilities, best first."""
-        best, p = ranking[0]
+    def _classified(self, query: str, ranking: list[tuple[str, float]], margin: float, p: float,
+                    outside: float) -> Grounding:
+        """The open-set decision's answer for the ranked winner, whose probability is ``p``."""
+        best = ranking[0][0]
         top = ", ".join(f"{g} {s:.2f}" for g, s in ranking[:3])
         if outside > p:
             return Grounding(query, None, [], False, margin, ranking,
-                             f"outside the catalogue (P(none) {outside:.2f}); top candidates: {top}", outside)
+                             f"outside the catalogue (P(none) {outside:.2f}); top candidates: {top}", outside, p)
         if best == AIR:
-            return Grounding(query, AIR, [], False, margin, ranking, "the no-gas (air) class is the most probable",
-                             outside)
+            return Grounding(query, AIR, [], False, margin, ranking, "the no-gas (air) class ranks first",
+                             outside, p)
         if p < self.config.accept_threshold:
             return Grounding(query, None, [], False, margin, ranking,
                              f"no confident match (P({best}) {p:.2f} < {self.config.accept_threshold:.2f}); "
-                             f"top candidates: {top}, none {outside:.2f}", outside)
-        return Grounding(query, best, [], True, margin, ranking, f"most probable (P {p:.2f})", outside)
+                             f"top candidates: {top}, none {outside:.2f}", outside, p)
+        return Grounding(query, best, [], True, margin, ranking, f"ranked first, P {p:.2f}", outside, p)
 
     def ground(self, query: str) -> Grounding:
         return self.ground_many([query])[0]

@@ -97,9 +97,11 @@ def parse_where(text: str, places: dict[str, Place]) -> Where | None:
         m = re.search(rf"(?<![a-z0-9]){spoken}(?![a-z0-9])", low)
         if m:
             return Where("place", name, m.group(0))
-    m = re.search(r"\b(?:(north|south|east|west)(?:ern)? )?(inlet|outlet|air supply|exhaust|vent)\b", low)
+    # "vent" and "exhaust" are left out: they name leak sources ("the septic tank vent", "the van's
+    # exhaust") far more often than the room's openings
+    m = re.search(r"\b(?:(north|south|east|west)(?:ern)? )?(inlet|outlet|air supply)\b", low)
     if m:
-        kind = {"air supply": "inlet", "exhaust": "outlet", "vent": "outlet"}.get(m.group(2), m.group(2))
+        kind = "inlet" if m.group(2) == "air supply" else m.group(2)
         return Where("opening", f"{m.group(1) or ''}:{kind}", m.group(0))
     m = re.search(r"\b(north|south|east|west)(?:ern)? (?:side|wall|end|part|corner|half)\b", low)
     if m:

@@ -104,7 +104,8 @@ def test_parse_where_reads_one_place_phrase():
     places = load_room("arena").places()
     assert parse_where("the methane near crate-2", places).value == "crate_2"
     assert parse_where("gas by the east outlet", places).value == "east_outlet"  # the place's own name
-    assert parse_where("gas by the south exhaust", places).value == "south:outlet"
+    assert parse_where("gas by the south outlet", places).value == "south:outlet"
+    assert parse_where("the septic tank vent", places) is None and parse_where("the van's exhaust", places) is None
     assert parse_where("gas by the air supply", places).value == ":inlet"
     assert parse_where("the north side leak", places).value == "north"
     assert parse_where("the strongest one", places).kind == "strength"
@@ -118,3 +119,15 @@ def test_query_command_names_the_zone_and_its_relations(arena_graph, tmp_path, c
     assert out["zone"] == "methane/0" and out["where"] == "crate_4"
     assert out["relations"]["nearest_obstacle"] == "crate_4"
     assert [z["zone"] for z in out["zones"]] == ["methane/1", "methane/0"]
+
+
+def test_no_catalogue_request_reads_as_a_place_phrase():
+    """The requests of conf/language/requests.yaml name gases, not places: none may be read as
+    one in any committed room (it would take away their goal)."""
+    from smelldiff.graph.request_set import all_requests
+    from smelldiff.world.room import committed_worlds
+
+    for world in committed_worlds():
+        places = load_room(world).places()
+        read = [(r.query, parse_where(r.query, places)) for r in all_requests()]
+        assert [q for q, w in read if w is not None] == [], world

@@ -5,8 +5,8 @@
    encoder alone with bare names, enriched descriptions and enriched + NNN.
 2. Our table on the protocol-written requests (conf/language/requests.yaml; development and test
    splits): every available encoder x representation x hubness correction x lexical weight with
-   the margin-over-air decision, the open-set classifier (smelldiff.graph.open_set) over its
-   regularisation grid, the lexical-only (BM25) baseline and chance. Top-1 and top-2 over the 8
+   the margin-over-air decision, the open-set decision (smelldiff.graph.open_set) as a verifier
+   of the scores' winner and as the classifier that also ranks, over its regularisation grid, the lexical-only (BM25) baseline and chance. Top-1 and top-2 over the 8
    gases, air requests, and, with an acceptance threshold calibrated on the development split (at
    most ``max_false_accept_rate`` of its air and outside requests accepted), the accepted-correct
    gas requests and the false accepts on air and outside requests. The classifier's development
@@ -226,7 +226,8 @@ class LanguageSuite:
                                        "lexical_weight": float(w), "dense": True, "decision": "margin"})
         out.append(base | {"representation": "ensemble", "aggregate": "max", "correction": "none",
                            "lexical_weight": 1.0, "dense": False, "decision": "margin"})
-        for decision in ("classifier", "verifier"):
+        # simpler first: the verifier ranks by the unfitted scores, the classifier's ranking is fitted
+        for decision in ("verifier", "classifier"):
             for w in self.lexical_weights:
                 for c in self.classifier_cs:
                     out.append(base | {"representation": "ensemble", "aggregate": "max", "correction": "none",
@@ -371,7 +372,7 @@ class LanguageSuite:
         """rejection_curve.csv / .png: the default encoder's best margin row and best classifier row
         (by development decisions), each with its calibrated point."""
         curves, chosen, rows = {}, {}, []
-        for decision in ("margin", "classifier", "verifier"):
+        for decision in ("margin", "verifier", "classifier"):
             mine = [(k, v) for k, v in results.items() if k[0] == decision]
             if not mine:
                 continue

@@ -143,15 +143,20 @@ def test_open_set_decision_rejects_outside_smells_and_never_trains_on_the_test_s
     texts_held, _ = training_examples(candidate_texts("ensemble"), language_config()["outside"], held)
     assert set(held).isdisjoint(texts_held) and len(texts_held) == len(texts) - 2
 
-    grounder = Grounder(minilm)  # the deployed default: decision classifier
-    assert grounder.config.decision == "classifier"
-    probs = grounder.decision_scores(["a chocolate cake baking in the oven", "the rotten egg stink"])
+    requests_ = ["a chocolate cake baking in the oven", "the rotten egg stink"]  # in no request set
+    classifier = Grounder(minilm, grounding_config(decision="classifier"))
+    probs = classifier.decision_scores(requests_)
     assert probs.shape == (2, 10) and np.allclose(probs.sum(axis=1), 1.0)
-    cake = grounder.ground("a chocolate cake baking in the oven")  # not in any request set
-    assert cake.gas is None and not cake.accepted and "outside the catalogue" in cake.reason
-    assert cake.outside > max(p for _, p in cake.ranking)
-    eggs = grounder.ground("the rotten egg stink")
-    assert eggs.gas == "hydrogen_sulfide" and eggs.accepted and eggs.outside < 0.5
+    verifier = Grounder(minilm)  # the deployed default: the scores rank, the classifier verifies
+    assert verifier.config.decision == "verifier"
+    both = verifier.decision_scores(requests_)
+    assert both.shape == (2, 19) and np.allclose(both[:, :9], verifier.scores(requests_))
+    for grounder in (classifier, verifier):
+        cake = grounder.ground(requests_[0])
+        assert cake.gas is None and not cake.accepted and "outside the catalogue" in cake.reason
+        assert cake.outside > cake.probability
+        eggs = grounder.ground(requests_[1])
+        assert eggs.gas == "hydrogen_sulfide" and eggs.accepted and eggs.outside < 0.5
     with pytest.raises(ValueError, match="decision must be one of"):
         grounding_config(decision="vote")
     with pytest.raises(ValueError, match="accept_threshold \\(a probability\\)"):

@@ -14,6 +14,6 @@ qb_beta: 20.0
 lexical_weight: 0.5
 dense: true
 fuzzy_names: true
-decision: classifier  # the open-set decision (smelldiff.graph.open_set)
+decision: verifier    # the scores rank, the open-set decision (smelldiff.graph.open_set) verifies
 classifier_c: 1.0
-accept_threshold: 0.3562  # the most probable gas's probability needed to accept it
+accept_threshold: 0.3562  # the winner's probability needed to accept it

@@ -6,11 +6,12 @@
 2. Our table on the protocol-written requests (conf/language/requests.yaml; development and test
    splits): every available encoder x representation x hubness correction x lexical weight with
    the margin-over-air decision, the open-set decision (smelldiff.graph.open_set) as a verifier
-   of the scores' winner and as the classifier that also ranks, over its regularisation grid, the lexical-only (BM25) baseline and chance. Top-1 and top-2 over the 8
-   gases, air requests, and, with an acceptance threshold calibrated on the development split (at
-   most ``max_false_accept_rate`` of its air and outside requests accepted), the accepted-correct
-   gas requests and the false accepts on air and outside requests. The classifier's development
-   numbers are cross-validated; rejection_curve.csv / .png trace the trade-off of both decisions.
+   of the scores' winner and as the classifier that also ranks, over its regularisation grid, the
+   lexical-only (BM25) baseline and chance. Top-1 and top-2 over the 8 gases, air requests, and,
+   with an acceptance threshold calibrated on the development split (at most
+   ``max_false_accept_rate`` of its air and outside requests accepted), the accepted-correct gas
+   requests and the false accepts on air and outside requests. The open-set rows' development
+   numbers are cross-validated; rejection_curve.csv / .png trace each decision's trade-off.
 3. The selection: the configuration with the most correct development decisions (a gas request
    accepted as its gas, an air or outside request given no goal; ties: top-1, top-2, the
    classifier's out-of-sample log loss, then the earlier encoder and the simpler grid entry) and its

@@ -15,7 +15,7 @@ suite:
     lexical_weight: 0.5
     dense: true
     fuzzy_names: true
-    decision: classifier
+    decision: verifier
     classifier_c: 1.0
     accept_threshold: 0.3562
   filament:

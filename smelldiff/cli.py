@@ -47,6 +47,19 @@ def _plan(args: argparse.Namespace) -> int:
     return 0 if result.success else 1
 
 
+def _leak(tokens: list[str]) -> dict:
+    """``GAS X Y [Z] [rate=R]`` -> {gas, position, rate} (checked by the mission)."""
+    gas, *rest = tokens
+    rates = [t for t in rest if t.startswith("rate=")]
+    values = [t for t in rest if not t.startswith("rate=")]
+    try:
+        position = [float(v) for v in values]
+        rate = float(rates[-1][5:]) if rates else 1.0
+    except ValueError:
+        raise ValueError(f"--leak {' '.join(tokens)}: expected GAS X Y [Z] [rate=R] with numbers") from None
+    return {"gas": gas, "position": position, "rate": rate}
+
+
 def _mission(args: argparse.Namespace) -> int:
     import hydra
 
@@ -56,7 +69,7 @@ def _mission(args: argparse.Namespace) -> int:
     if args.planner is not None:
         overrides.append(f"planner={args.planner}")
     mission = hydra.utils.instantiate(compose_entry("mission", args.config, overrides))
-    leaks = [{"gas": gas, "position": [float(v) for v in rest]} for gas, *rest in args.leak]
+    leaks = [_leak(tokens) for tokens in args.leak]
     result = mission.run(leaks, args.request, execute=args.execute, progress=not args.json)
     out = result.to_json()
     if args.json:
@@ -197,8 +210,9 @@ def build_parser() -> argparse.ArgumentParser:
     ground.set_defaults(func=_ground)
     mission = sub.add_parser("mission", help="send the robot to the leak a request names, sweep to arrival")
     mission.add_argument("--world", required=True, help="committed world name or world YAML path (inlets, outlets)")
-    mission.add_argument("--leak", nargs="+", action="append", required=True, metavar="GAS X Y [Z]",
-                         help="a leak: gas name and position in m (z defaults to 0.5 m); repeat for more")
+    mission.add_argument("--leak", nargs="+", action="append", required=True, metavar="GAS X Y [Z] [rate=R]",
+                         help="a leak: gas name, position in m (z defaults to 0.5 m) and release relative to the "
+                              "filament model's (default 1); repeat for more")
     mission.add_argument("--speed", type=float, default=0.5, help="inlet speed, m/s")
     mission.add_argument("--request", required=True, help="what to find, e.g. 'the swimming-pool smell'")
     mission.add_argument("--planner", default=None, help="conf/planner/ entry (astar, gas_astar, diffusion)")

@@ -166,6 +166,9 @@ class FilamentSimulation:
         Cell kinds and wind.
     sources
         (S, 3) release points in m (each must be in a free cell).
+    rates
+        (S,) release of each source relative to ``config.release_rate`` (None: 1 each); a source
+        at rate 2 releases twice the filaments, so its plume carries twice the mass.
     specific_gravity
         Of the released gas (1 = neutral).
     config
@@ -179,7 +182,7 @@ class FilamentSimulation:
 
     def __init__(self, domain: DispersionDomain, sources, specific_gravity: float,
                  config: FilamentConfig = FilamentConfig(), seed: int | np.random.Generator = 0,
-                 duration: float = 300.0):
+                 duration: float = 300.0, rates=None):
         if config.obstacle_mode not in MODES:
             raise ValueError(f"obstacle_mode must be one of {sorted(MODES)}, got {config.obstacle_mode!r}")
         if config.dt <= 0:
@@ -193,9 +196,12 @@ class FilamentSimulation:
         self.config = config
         self.sources = np.stack([domain.check_point(s, f"sources[{i}]")
                                  for i, s in enumerate(np.atleast_2d(np.asarray(sources, dtype=float)))])
+        self.rates = np.ones(len(self.sources)) if rates is None else np.asarray(rates, dtype=float).ravel()
+        if self.rates.shape != (len(self.sources),) or not np.all(np.isfinite(self.rates) & (self.rates > 0)):
+            raise ValueError(f"rates must be one finite number > 0 per source ({len(self.sources)}), got {rates!r}")
         self.drift = config.drift_per_ppm(specific_gravity)
         self.rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
-        capacity = int(math.ceil(config.release_rate * duration * len(self.sources))) + 16
+        capacity = int(math.ceil(config.release_rate * duration * float(self.rates.sum()))) + 16
         self.pos = np.zeros((capacity, 3))
         self.birth = np.zeros(capacity)
         self.alive = np.zeros(capacity, dtype=np.bool_)
@@ -203,7 +209,7 @@ class FilamentSimulation:
         self.t = 0.0
         self.steps = 0
         self.filament_steps = 0
-        self._acc = 0.0
+        self._acc = np.zeros(len(self.sources))  # filaments owed per source
 
     def _grow(self, need: int) -> None:
         cap = max(need, 2 * len(self.pos))
@@ -215,9 +221,9 @@ class FilamentSimulation:
 
     def _release(self) -> None:
         cfg = self.config
-        self._acc += cfg.release_rate * cfg.dt
-        count = int(math.floor(self._acc + 1e-12))
-        if count == 0:
+        self._acc += self.rates * (cfg.release_rate * cfg.dt)
+        count = np.floor(self._acc + 1e-12).astype(np.int64)
+        if not count.any():
             return
         self._acc -= count
         new = np.repeat(self.sources, count, axis=0)

@@ -11,27 +11,33 @@ from smelldiff.dispersion.domain import DispersionDomain
 from smelldiff.dispersion.gases import get_gas
 
 DEFAULT_HEIGHT = 0.5  # m, a leak given as [x, y] sits at the e-nose's sweep height
+MAX_RATE = 100.0  # a leak's release relative to the filament model's: more would overflow the filament arrays
 
 
 @dataclass(frozen=True)
 class Leak:
-    """A steady leak of ``gas`` at ``position`` [x, y, z] m."""
+    """A steady leak of ``gas`` at ``position`` [x, y, z] m releasing ``rate`` times the filament
+    model's release (conf/dispersion/: ``release_rate`` filaments a second of fixed mass)."""
 
     gas: str
     position: tuple[float, float, float]
+    rate: float = 1.0
 
 
 def parse_leaks(leaks: Sequence, domain: DispersionDomain) -> list[Leak]:
-    """Leaks from ``[{gas, position}, ...]`` (or Leak objects); a position may be [x, y] (z = 0.5 m).
+    """Leaks from ``[{gas, position, rate?}, ...]`` (or Leak objects); a position may be [x, y]
+    (z = 0.5 m), the rate defaults to 1.
 
     Raises ValueError naming the leak: an unknown gas, a position that is not 2 or 3 finite
-    numbers, outside the room or inside an obstacle; no leak at all."""
+    numbers, outside the room or inside an obstacle, a rate that is not a number in (0, 100]; no
+    leak at all."""
     if not leaks:
         raise ValueError("a mission needs at least one leak")
     out = []
     for i, leak in enumerate(leaks):
-        gas, pos = (leak.gas, leak.position) if isinstance(leak, Leak) else (
-            (leak.get("gas"), leak.get("position")) if isinstance(leak, Mapping) else (None, None))
+        gas, pos, rate = (leak.gas, leak.position, leak.rate) if isinstance(leak, Leak) else (
+            (leak.get("gas"), leak.get("position"), leak.get("rate", 1.0)) if isinstance(leak, Mapping)
+            else (None, None, None))
         if not isinstance(gas, str):
             raise ValueError(f"leaks[{i}] must give a gas name and a position, got {leak!r}")
         get_gas(gas)  # an unknown gas lists the catalogue
@@ -43,7 +49,14 @@ def parse_leaks(leaks: Sequence, domain: DispersionDomain) -> list[Leak]:
             raise ValueError(f"leaks[{i}] ({gas}) position must be 2 or 3 finite numbers (m), got {pos!r}")
         p = p + [DEFAULT_HEIGHT] if len(p) == 2 else p
         domain.check_point(np.array(p), f"leaks[{i}] ({gas}) position")
-        out.append(Leak(gas, (p[0], p[1], p[2])))
+        try:
+            q = float(rate)
+        except (TypeError, ValueError):
+            q = float("nan")
+        if isinstance(rate, bool) or not 0 < q <= MAX_RATE:
+            raise ValueError(f"leaks[{i}] ({gas}) rate must be a number in (0, {MAX_RATE:g}] (relative release), "
+                             f"got {rate!r}")
+        out.append(Leak(gas, (p[0], p[1], p[2]), q))
     return out
 
 
@@ -52,4 +65,12 @@ def by_gas(leaks: list[Leak]) -> dict[str, np.ndarray]:
     out: dict[str, list] = {}
     for leak in leaks:
         out.setdefault(leak.gas, []).append(leak.position)
+    return {g: np.asarray(v, dtype=float) for g, v in out.items()}
+
+
+def rates_by_gas(leaks: list[Leak]) -> dict[str, np.ndarray]:
+    """{gas: (S,) relative release}, in the order of :func:`by_gas`."""
+    out: dict[str, list] = {}
+    for leak in leaks:
+        out.setdefault(leak.gas, []).append(leak.rate)
     return {g: np.asarray(v, dtype=float) for g, v in out.items()}

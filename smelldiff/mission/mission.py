@@ -24,7 +24,7 @@ from smelldiff.dispersion.filaments import FilamentConfig, as_filament_config
 from smelldiff.graph.olfactory_graph import OlfactoryGraph
 from smelldiff.mapping.source_term import SourceTermConfig
 from smelldiff.mapping.zones import ZoneConfig, extract_zones
-from smelldiff.mission.leaks import Leak, by_gas, parse_leaks
+from smelldiff.mission.leaks import Leak, by_gas, parse_leaks, rates_by_gas
 from smelldiff.mission.localise import LocaliseConfig, localise_gas
 from smelldiff.sensing.local_look import LocalLookConfig
 from smelldiff.sensing.sweep import SweepConfig, run_sweep
@@ -74,7 +74,7 @@ class MissionResult:
                "absent": self.answer["absent"], "reason": self.answer["reason"], "zone": self.answer["zone"],
                "zones": self.answer["zones"], "goal": None if self.goal is None else self.goal.tolist(),
                "looked_twice": self.looked, "times_s": self.times,
-               "leaks": [{"gas": k.gas, "position": list(k.position)} for k in self.leaks]}
+               "leaks": [{"gas": k.gas, "position": list(k.position), "rate": k.rate} for k in self.leaks]}
         zone = next((z for z in self.graph.zones if z.id == self.answer["zone"]), None)
         out["estimate"] = None if zone is None else {"position": zone.source.estimate, "method": zone.source.method,
                                                      "posterior": zone.source.posterior}
@@ -177,7 +177,7 @@ class Mission:
             path = serpentine_path(room, lane_spacing=self.lane_spacing)
             sweeps, record = run_sweep(domain, by_gas(leaks), path, self.sweep_config, self.filament_config,
                                        self.seed, None if self.look is None else self.look.look(),
-                                       None if self.look is None else second_look_centre)
+                                       None if self.look is None else second_look_centre, rates_by_gas(leaks))
         times["sweep"] -= times.get("inference", 0.0)
         looked = "looked" in record
         if looked:

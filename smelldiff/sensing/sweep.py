@@ -92,11 +92,13 @@ class PlumeSampler:
 
     ``spin_up`` s of plume development, then each call of :meth:`sample` continues where the last
     ended, one sample every 1 / ``sample_rate`` s, so a second look can follow the sweep in the same
-    plume. ``duration`` (s, spin-up included) only sizes the filament arrays.
+    plume. ``duration`` (s, spin-up included) only sizes the filament arrays; ``rates`` ({gas: (S,)})
+    are the sources' releases relative to the filament model's (default 1 each).
     """
 
     def __init__(self, domain: DispersionDomain, sources: dict[str, np.ndarray], filament: FilamentConfig,
-                 seed: int, spin_up: float, sample_rate: float, duration: float):
+                 seed: int, spin_up: float, sample_rate: float, duration: float,
+                 rates: dict[str, np.ndarray] | None = None):
         steps = 1.0 / (sample_rate * filament.dt)
         if abs(steps - round(steps)) > 1e-6:
             raise ValueError(f"1 / sample_rate ({1 / sample_rate} s) must be a multiple of dt ({filament.dt} s)")
@@ -104,7 +106,8 @@ class PlumeSampler:
         self.steps_per_sample = int(round(steps))
         self.samples = 0
         self.sims = {gas: FilamentSimulation(domain, pos, get_gas(gas).specific_gravity, filament,
-                                             gas_seed(seed, gas), duration) for gas, pos in sources.items()}
+                                             gas_seed(seed, gas), duration, (rates or {}).get(gas))
+                     for gas, pos in sources.items()}
         for sim in self.sims.values():
             sim.run(spin_up)
 
@@ -147,8 +150,10 @@ def sensor_maps(true_ppm: dict[str, np.ndarray], positions: np.ndarray, config: 
 def run_sweep(domain: DispersionDomain, sources: dict[str, np.ndarray], path: np.ndarray,
               config: SweepConfig = SweepConfig(), filament: FilamentConfig = FilamentConfig(),
               seed: int = 0, look: LocalLookConfig | None = None,
-              centre: Callable[[dict[str, SweepMap]], np.ndarray] | None = None) -> tuple[dict[str, SweepMap], dict]:
-    """Time-resolved sweep: one SweepMap per gas in ``sources`` ({gas: (S, 3) m}).
+              centre: Callable[[dict[str, SweepMap]], np.ndarray] | None = None,
+              rates: dict[str, np.ndarray] | None = None) -> tuple[dict[str, SweepMap], dict]:
+    """Time-resolved sweep: one SweepMap per gas in ``sources`` ({gas: (S, 3) m}, released at
+    ``rates`` {gas: (S,)} times the filament model's rate; default 1 each).
 
     Returns the maps and a record {"times", "positions", "true_ppm": {gas: (T,)}, "readings": ...}.
     With ``look``, the robot then takes a second look (:mod:`smelldiff.sensing.local_look`) around
@@ -163,7 +168,7 @@ def run_sweep(domain: DispersionDomain, sources: dict[str, np.ndarray], path: np
         raise ValueError("a second look needs both its settings (look) and where to look (centre)")
     times, positions = sample_positions(repeated_path(path, config.passes), config.speed, config.sample_rate)
     sampler = PlumeSampler(domain, sources, filament, seed, config.spin_up, config.sample_rate,
-                           config.spin_up + times[-1] + filament.dt)
+                           config.spin_up + times[-1] + filament.dt, rates)
     true_ppm = sampler.sample(positions)
     grid, meta = domain.grid.planar(), {"duration_s": float(times[-1])}
     out, readings = sensor_maps(true_ppm, positions, config, grid, seed, meta)

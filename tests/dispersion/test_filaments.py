@@ -86,6 +86,25 @@ def test_determinism_and_outlets():
     assert sim.n == 300 and len(runs[0]) < 80
 
 
+def test_a_source_at_twice_the_rate_releases_twice_the_filaments():
+    """Per-source release rates: ones give the default run draw for draw; a source at rate 2
+    releases twice the filaments of one at rate 1 (each filament carries the same mass)."""
+    room = small_room()
+    domain = DispersionDomain.build(room, UniformFlow((0.8, 0.0)).solve(room))
+    sources = [[0.5, 1.5, 1.0], [0.5, 0.5, 1.0]]
+    plain = FilamentSimulation(domain, sources, 1.0, FilamentConfig(), seed=3, duration=10)
+    ones = FilamentSimulation(domain, sources, 1.0, FilamentConfig(), seed=3, duration=10, rates=[1.0, 1.0])
+    for sim in (plain, ones):
+        sim.run(10.0)
+    np.testing.assert_array_equal(plain.live()[0], ones.live()[0])
+    mixed = FilamentSimulation(domain, sources, 1.0, FilamentConfig(), seed=3, duration=10, rates=[2.0, 1.0])
+    mixed.run(10.0)
+    assert plain.n == 200 and mixed.n == 300  # 10 filaments / s for 10 s from each, the first twice over
+    for bad in ([1.0], [1.0, 0.0], [1.0, float("nan")]):
+        with pytest.raises(ValueError, match="rates must be one finite number > 0 per source"):
+            FilamentSimulation(domain, sources, 1.0, FilamentConfig(), seed=3, rates=bad)
+
+
 def test_bad_inputs():
     room = small_room([((1.0, 1.0, 0.0), (2.0, 2.0, 1.0))])
     domain = DispersionDomain.build(room, UniformFlow((0.5, 0.0)).solve(room))

@@ -60,6 +60,9 @@ def test_a_request_for_a_gas_that_is_not_there_is_absent_with_no_goal(mission):
     ({"gas": "chlorine", "position": [5.0, 1.5]}, "leaks\\[0\\] \\(chlorine\\) position .* outside the room"),
     ({"gas": "chlorine", "position": [1.0]}, "leaks\\[0\\] \\(chlorine\\) position must be 2 or 3"),
     ({"gas": "acetone", "position": [1.0, 1.0]}, "unknown gas 'acetone'"),
+    ({"gas": "chlorine", "position": [1.0, 1.0], "rate": 0.0}, "leaks\\[0\\] \\(chlorine\\) rate must be a number in"),
+    ({"gas": "chlorine", "position": [1.0, 1.0], "rate": "lots"}, "rate must be a number in \\(0, 100\\]"),
+    ({"gas": "chlorine", "position": [1.0, 1.0], "rate": 1e4}, "rate must be a number in"),
 ])
 def test_bad_leaks_are_refused_before_any_simulation(mission, leak, message):
     with pytest.raises((ValueError, KeyError), match=message):
@@ -74,6 +77,8 @@ def test_mission_and_locate_commands(world, tmp_path, capsys, monkeypatch):
     assert code == 0 and out["gas"] == "methane" and out["source_error_m"] <= 0.3
     assert main(["mission", "--world", world, "--leak", "methane", "9", "9", "--request", "gas", "--json"]) == 2
     assert "outside the room" in capsys.readouterr().err
+    assert main(["mission", "--world", world, "--leak", "methane", "3", "0.8", "rate=x", "--request", "gas"]) == 2
+    assert "expected GAS X Y [Z] [rate=R]" in capsys.readouterr().err
     # locate: a saved sweep and flow, read back from files
     from smelldiff.dispersion.domain import DispersionDomain
     from smelldiff.dispersion.filaments import FilamentConfig

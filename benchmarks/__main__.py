@@ -3,7 +3,7 @@
 import importlib
 import sys
 
-BENCHMARKS = ["astar", "flow", "dispersion", "language", "dataset", "diffusion", "execution", "source_correction",
+BENCHMARKS = ["astar", "astar_movingai", "flow", "dispersion", "language", "dataset", "diffusion", "execution", "source_correction",
               "mission"]
 
 

@@ -29,11 +29,14 @@ def _demo(args: argparse.Namespace) -> int:
 def _plan(args: argparse.Namespace) -> int:
     from smelldiff.planning.requests import plan_request
 
-    overrides = {}
-    if args.planner == "diffusion":
-        overrides = {k: v for k, v in {"model": args.model, "samples": args.samples, "guidance.scale": args.guidance,
-                                       "ddim_steps": args.ddim_steps, "eta": args.eta, "seed": args.seed,
-                                       "backend": args.backend}.items() if v is not None}
+    given = {k: v for k, v in {"model": args.model, "samples": args.samples, "guidance.scale": args.guidance,
+                               "ddim_steps": args.ddim_steps, "eta": args.eta, "seed": args.seed,
+                               "backend": args.backend}.items() if v is not None}
+    if args.planner != "diffusion" and (given or args.guidance_config is not None):
+        options = sorted(given) + (["guidance_config"] if args.guidance_config is not None else [])
+        raise ValueError(f"--planner {args.planner} takes no diffusion options (given: {', '.join(options)}); "
+                         "use --planner diffusion")
+    overrides = given if args.planner == "diffusion" else {}
     result = plan_request(args.world, args.start, args.goal, args.planner, args.field, overrides,
                           args.guidance_config if args.planner == "diffusion" else None)
     if args.json:

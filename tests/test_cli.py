@@ -81,10 +81,16 @@ def test_bad_diffusion_planner_input_is_a_named_error(capsys):
                            (["--samples", "100000"], "samples must be between 1 and"),
                            (["--guidance", "-5"], "guidance scale must be a finite number >= 0"),
                            (["--guidance", "nan"], "guidance scale must be a finite number >= 0"),
-                           (["--model", "v9"], "a released checkpoint needs metadata.json")):
+                           (["--model", "v9"], "a released checkpoint needs metadata.json"),
+                           (["--eta", "5"], "eta must be in [0, 1]"),
+                           (["--eta", "-1"], "eta must be in [0, 1]"),
+                           (["--ddim-steps", "1000"], "ddim_steps must be between 1 and the v4_c128 release's 64")):
         assert main(base + extra) == 2, extra
         err = capsys.readouterr().err
         assert message in err and "Traceback" not in err, (extra, err)
+    astar = base[:-1] + ["astar", "--samples", "5", "--eta", "0.5"]  # diffusion options are not silently dropped
+    assert main(astar) == 2
+    assert "--planner astar takes no diffusion options (given: eta, samples)" in capsys.readouterr().err
 
 
 def test_multirun_on_the_local_parallel_launcher_and_slurm_config(tmp_path):

@@ -94,8 +94,14 @@ class DiffusionPlanner:
             raise ValueError(f"backend must be one of {BACKENDS}, got {self.backend!r}")
         if not 1 <= self.samples <= MAX_SAMPLES:
             raise ValueError(f"samples must be between 1 and {MAX_SAMPLES}, got {self.samples}")
+        if not (isinstance(self.eta, (int, float)) and not isinstance(self.eta, bool) and 0.0 <= self.eta <= 1.0):
+            raise ValueError(f"eta must be in [0, 1] (0: deterministic DDIM, 1: DDPM's ancestral noise), got {self.eta!r}")
         net, meta = load_release(checkpoint_dir(self.model))
         self.net, self.meta = net, meta
+        steps = int(meta["diffusion_steps"])
+        if self.ddim_steps is not None and not 1 <= self.ddim_steps <= steps:
+            raise ValueError(f"ddim_steps must be between 1 and the {self.model} release's {steps} diffusion steps, "
+                             f"got {self.ddim_steps}")
         self.schedule = DDPMSchedule(meta["diffusion_steps"], meta["beta_start"], meta["beta_end"])
         self.map_size = tuple(meta["map_size"])
         self.map_inputs = tuple(meta.get("map_inputs", PAPER_INPUTS))

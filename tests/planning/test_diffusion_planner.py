@@ -158,6 +158,12 @@ def test_eta_one_is_the_strided_ddpm_sampler(releases):
     names = [DiffusionPlanner(model=model, ddim_steps=k, eta=e).sampler
              for k, e in ((None, 0.0), (16, 1.0), (8, 0.0), (8, 0.5))]
     assert names == ["DDPM-64", "DDPM-16", "DDIM-8", "DDIM-8 eta 0.5"]
+    # a sampler the release cannot run is refused, naming the setting, not clamped or extrapolated
+    with pytest.raises(ValueError, match="ddim_steps must be between 1 and the .* 64 diffusion steps, got 1000"):
+        DiffusionPlanner(model=model, ddim_steps=1000)
+    for eta in (5.0, -1.0):
+        with pytest.raises(ValueError, match="eta must be in \\[0, 1\\]"):
+            DiffusionPlanner(model=model, ddim_steps=16, eta=eta)
     schedule = DDPMSchedule()
     for t, t_prev in ((63, 59), (20, 16), (4, 0), (3, -1)):  # DDIM at eta 1 is DDPM's strided posterior
         np.testing.assert_allclose(ddim_coefficients(schedule, t, t_prev, eta=1.0),

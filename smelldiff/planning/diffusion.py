@@ -95,7 +95,8 @@ class DiffusionPlanner:
         if not 1 <= self.samples <= MAX_SAMPLES:
             raise ValueError(f"samples must be between 1 and {MAX_SAMPLES}, got {self.samples}")
         if not (isinstance(self.eta, (int, float)) and not isinstance(self.eta, bool) and 0.0 <= self.eta <= 1.0):
-            raise ValueError(f"eta must be in [0, 1] (0: deterministic DDIM, 1: DDPM's ancestral noise), got {self.eta!r}")
+            raise ValueError(f"eta must be in [0, 1] (0: deterministic DDIM, 1: DDPM's ancestral noise), "
+                             f"got {self.eta!r}")
         net, meta = load_release(checkpoint_dir(self.model))
         self.net, self.meta = net, meta
         steps = int(meta["diffusion_steps"])

@@ -8,6 +8,29 @@ from pathlib import Path
 import yaml
 
 
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """yaml.SafeLoader that refuses a mapping holding one key twice (safe_load keeps the last one,
+    so a second ``obstacles:`` would silently drop the first list)."""
+
+
+def _unique_mapping(loader: _UniqueKeyLoader, node: yaml.MappingNode, deep: bool = False) -> dict:
+    keys = set()
+    for key_node, _ in node.value:
+        key = loader.construct_object(key_node, deep=deep)
+        if key in keys:
+            raise yaml.constructor.ConstructorError(None, None, f"duplicate key {key!r}", key_node.start_mark)
+        keys.add(key)
+    return yaml.SafeLoader.construct_mapping(loader, node, deep)
+
+
+_UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _unique_mapping)
+
+
+def load_yaml(text: str):
+    """``yaml.safe_load`` that raises yaml.YAMLError on a key given twice in one mapping."""
+    return yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 (a SafeLoader subclass)
+
+
 def conf_dir() -> Path:
     """The package's config folder (``smelldiff/conf``; ``conf`` in a checkout links to it)."""
     return Path(str(resources.files("smelldiff") / "conf"))
@@ -23,7 +46,10 @@ def config_entry(group: str, name: str, error: type[ValueError] = ValueError) ->
     path = conf_dir() / group / f"{name}.yaml"
     if not path.exists():
         raise error(f"unknown {group} config {name!r}; known: {config_names(group)}")
-    return yaml.safe_load(path.read_text())
+    try:
+        return load_yaml(path.read_text())
+    except yaml.YAMLError as err:
+        raise error(f"{path}: not valid YAML ({err})") from None
 
 
 def settings(group: str, name: str, cls, overrides: dict, error: type[ValueError] = ValueError):

@@ -5,8 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import lru_cache
 
-import yaml
-
+from smelldiff.config_files import load_yaml
 from smelldiff.world.room import world_dir
 
 _KEYS = {"name", "display_name", "formula", "specific_gravity", "synonyms", "description", "cues"}
@@ -41,7 +40,7 @@ def gas_catalogue() -> dict[str, Gas]:
     """Every committed gas, by name."""
     out = {}
     for path in sorted(gas_dir().glob("*.yaml")):
-        data = yaml.safe_load(path.read_text())
+        data = load_yaml(path.read_text())
         unknown = set(data) - _KEYS
         missing = _KEYS - set(data)
         if unknown or missing:

@@ -215,6 +215,11 @@ def load_graph(path: str | Path) -> OlfactoryGraph:
              f"schema version {data.get('version')} is not supported ({GRAPH_VERSION})")
     for key in ("environment", "encoder", "zones"):
         _require(key in data, path, f"missing key {key!r}")
+    env = data["environment"]
+    size = env.get("size") if isinstance(env, dict) else None
+    _require(isinstance(size, list) and len(size) in (2, 3) and all(
+        isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and v > 0 for v in size), path,
+        f"environment.size must be the room's 2 or 3 extents in m (finite, > 0), got {size!r:.80}")
     enc = data["encoder"]
     _require(isinstance(enc, dict) and {"name", "dim"} <= set(enc), path, "encoder needs name and dim")
     zones = []
@@ -232,7 +237,6 @@ def load_graph(path: str | Path) -> OlfactoryGraph:
         s = z["source"]
         _require(isinstance(s, dict) and {"estimate", "method"} <= set(s), path, f"zones[{i}].source is incomplete")
         est = s["estimate"]
-        size = data["environment"].get("size", [math.inf] * 3) if isinstance(data["environment"], dict) else []
         _require(isinstance(est, list) and len(est) in (2, 3)
                  and all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in est),
                  path, f"zones[{i}].source.estimate must be 2 or 3 finite numbers (m), got {est!r:.80}")

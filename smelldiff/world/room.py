@@ -30,6 +30,7 @@ from typing import Any
 import numpy as np
 import yaml
 
+from smelldiff.config_files import load_yaml
 from smelldiff.world.grid import Grid
 
 WALLS = {"west": (0, 0.0), "east": (0, 1.0), "south": (1, 0.0), "north": (1, 1.0)}
@@ -316,7 +317,7 @@ def load_room(world: str | Path) -> Room:
     if not path.exists():
         raise WorldFileError(f"world file {str(path)!r} does not exist")
     try:
-        data = yaml.safe_load(path.read_text())
+        data = load_yaml(path.read_text())
     except yaml.YAMLError as err:
         raise WorldFileError(f"{path}: not valid YAML ({err})") from None
     return room_from_dict(data, str(path))

@@ -226,6 +226,12 @@ def test_graph_round_trip_queries_and_errors(tmp_path, minilm, clip_random):
     (tmp_path / "v.json").write_text(json.dumps(data))
     with pytest.raises(GraphFileError, match="version 99"):
         load_graph(tmp_path / "v.json")
+    for size in (None, [], [10.0, float("nan")], [-1.0, 6.0]):  # without a room size no goal can be checked
+        env = {k: v for k, v in g.to_json()["environment"].items() if k != "size"}
+        (tmp_path / "s.json").write_text(json.dumps(g.to_json() | {"environment": env | (
+            {} if size is None else {"size": size})}))
+        with pytest.raises(GraphFileError, match="environment.size must be the room's 2 or 3 extents"):
+            load_graph(tmp_path / "s.json")
 
 
 def test_query_and_ground_cli(tmp_path, minilm, capsys):

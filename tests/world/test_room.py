@@ -71,3 +71,8 @@ def test_unknown_world_and_bad_files(tmp_path):
     bad.write_text("name: [unclosed\n")
     with pytest.raises(WorldFileError, match="not valid YAML"):
         load_room(bad)
+    twice = tmp_path / "twice.yaml"  # a second obstacles: would silently drop the first list (a wall)
+    twice.write_text("name: twice\nsize: [4, 3, 2]\nresolution: 0.1\n"
+                     "obstacles: [{min: [1, 0, 0], max: [2, 3, 2]}]\nobstacles: []\n")
+    with pytest.raises(WorldFileError, match="twice.yaml: not valid YAML \\(duplicate key 'obstacles'"):
+        load_room(twice)

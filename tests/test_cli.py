@@ -3,6 +3,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 from smelldiff.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -91,6 +93,16 @@ def test_bad_diffusion_planner_input_is_a_named_error(capsys):
     astar = base[:-1] + ["astar", "--samples", "5", "--eta", "0.5"]  # diffusion options are not silently dropped
     assert main(astar) == 2
     assert "--planner astar takes no diffusion options (given: eta, samples)" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("seed", ["abc", "-3", "1.5"])
+def test_a_seed_that_is_not_a_whole_number_is_refused_before_any_output(tmp_path, seed):
+    out = tmp_path / "out"
+    proc = subprocess.run([sys.executable, "eval.py", "suite=world_maps", f"seed={seed}", f"out_dir={out}",
+                           f"hydra.run.dir={tmp_path / 'hydra'}"], cwd=ROOT, capture_output=True, text=True,
+                          timeout=300)
+    assert proc.returncode == 2 and "seed must be a whole number >= 0" in proc.stderr and not out.exists()
+    assert "Traceback" not in proc.stderr
 
 
 def test_multirun_on_the_local_parallel_launcher_and_slurm_config(tmp_path):

@@ -21,6 +21,9 @@ def run_suite(cfg: DictConfig) -> dict:
     Suites draw randomness only from seeds in their own config (``seed`` is interpolated there),
     never from global state. Returns the suite's result mapping (what a multirun collects).
     """
+    seed = cfg.get("seed")
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise ValueError(f"seed must be a whole number >= 0, got {seed!r}")
     out_dir = Path(cfg.out_dir)
     overrides = []
     if HydraConfig.initialized() and HydraConfig.get().mode == RunMode.MULTIRUN:

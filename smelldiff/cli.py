@@ -12,16 +12,12 @@ BACKENDS = ("torch", "compile", "onnx", "openvino", "openvino_bf16")
 
 
 def _demo(args: argparse.Namespace) -> int:
-    import shutil
-
     from smelldiff.eval.demo import run_demo
+    from smelldiff.output_dirs import replaced_folder
 
     out = Path(args.out)
-    partial = out.with_name(out.name + ".partial")  # a failed run never leaves old and new files mixed
-    shutil.rmtree(partial, ignore_errors=True)
-    run_demo(partial)
-    shutil.rmtree(out, ignore_errors=True)
-    partial.rename(out)
+    with replaced_folder(out, "--out", "smelldiff demo") as partial:  # never mixes old and new files
+        run_demo(partial)
     print(f"demo report written to {out}")
     return 0
 

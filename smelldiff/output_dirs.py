@@ -1,0 +1,64 @@
+"""Output folders a command replaces as a whole: only ones the project made, one writer at a time.
+
+A run writes into ``<out>.partial`` (made with ``mkdir``, which fails when it exists, so a
+second writer is refused instead of mixing its files with the first's), marks it with
+:data:`MARKER`, and only then replaces ``<out>``, which must be missing, empty or marked: a folder
+the project did not make is never deleted. A failed run removes its partial folder and leaves
+``<out>`` as it was.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+
+MARKER = ".smelldiff-output"
+
+
+class OutputFolderError(ValueError):
+    """An output folder that cannot be replaced: not made by the project, or being written now."""
+
+
+def check_replaceable(out: Path, what: str) -> None:
+    """Raise :class:`OutputFolderError` unless ``out`` is missing, an empty folder, or a folder the
+    project made (it holds :data:`MARKER`); ``out`` must not hold the working folder either."""
+    out = Path(out)
+    here = Path.cwd().resolve()
+    if out.exists() and (here == out.resolve() or out.resolve() in here.parents):
+        raise OutputFolderError(f"{what} {out} holds the working folder {here}: choose a folder of its own")
+    if not out.exists():
+        return
+    if not out.is_dir():
+        raise OutputFolderError(f"{what} {out} exists and is not a folder: choose another path")
+    if any(out.iterdir()) and not (out / MARKER).is_file():
+        raise OutputFolderError(f"{what} {out} exists and was not made by smelldiff (it has no {MARKER}); "
+                                "choose another folder, or empty or remove this one")
+
+
+@contextmanager
+def replaced_folder(out: str | Path, what: str, made_by: str) -> Iterator[Path]:
+    """Yield the staging folder ``<out>.partial``; on success it replaces ``out`` (see the module
+    docstring). ``made_by`` (e.g. ``"smelldiff demo"``) goes into the marker."""
+    out = Path(out)
+    check_replaceable(out, what)
+    partial = out.with_name(out.name + ".partial")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    try:
+        partial.mkdir()
+    except FileExistsError:
+        raise OutputFolderError(f"{what} {out} is being written by another run ({partial} exists); wait for it, "
+                                f"or remove {partial} if no run is writing") from None
+    try:
+        yield partial
+        (partial / MARKER).write_text(json.dumps({"made_by": made_by, "pid": os.getpid()}) + "\n")
+        check_replaceable(out, what)  # still ours: nothing else appeared there meanwhile
+        if out.exists():
+            shutil.rmtree(out)
+        partial.rename(out)
+    except BaseException:
+        shutil.rmtree(partial, ignore_errors=True)
+        raise

@@ -1,10 +1,14 @@
-"""Output folders a command replaces as a whole: only ones the project made, one writer at a time.
+"""Output folders: written only if the project made them, by one run at a time.
 
-A run writes into ``<out>.partial`` (made with ``mkdir``, which fails when it exists, so a
-second writer is refused instead of mixing its files with the first's), marks it with
-:data:`MARKER`, and only then replaces ``<out>``, which must be missing, empty or marked: a folder
-the project did not make is never deleted. A failed run removes its partial folder and leaves
-``<out>`` as it was.
+:func:`replaced_folder` (a command that replaces its folder as a whole, the demo): a run writes
+into ``<out>.partial`` (made with ``mkdir``, which fails when it exists, so a second writer is
+refused instead of mixing its files with the first's), marks it with :data:`MARKER`, and only
+then replaces ``<out>``, which must be missing, empty or marked: a folder the project did not
+make is never deleted. A failed run removes its partial folder and leaves ``<out>`` as it was.
+
+:func:`claimed_folder` (a suite, which writes its files into the folder): the folder must be
+missing, empty or marked, and a lock file made with ``O_EXCL`` refuses a second writer while the
+first runs.
 """
 
 from __future__ import annotations
@@ -62,3 +66,28 @@ def replaced_folder(out: str | Path, what: str, made_by: str) -> Iterator[Path]:
     except BaseException:
         shutil.rmtree(partial, ignore_errors=True)
         raise
+
+
+LOCK = ".smelldiff-lock"
+
+
+@contextmanager
+def claimed_folder(out: str | Path, what: str, made_by: str) -> Iterator[Path]:
+    """Yield ``out`` (made if missing, marked) while this run alone writes into it (see the module
+    docstring); the lock goes when the run ends, however it ends."""
+    out = Path(out)
+    check_replaceable(out, what)
+    out.mkdir(parents=True, exist_ok=True)
+    lock = out / LOCK
+    try:
+        fd = os.open(lock, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
+    except FileExistsError:
+        raise OutputFolderError(f"{what} {out} is being written by another run ({lock} exists); wait for it, or "
+                                f"remove {lock} if no run is writing") from None
+    try:
+        os.write(fd, f"{os.getpid()}\n".encode())
+        os.close(fd)
+        (out / MARKER).write_text(json.dumps({"made_by": made_by}) + "\n")
+        yield out
+    finally:
+        lock.unlink(missing_ok=True)

@@ -63,3 +63,30 @@ def test_demo_out_refuses_a_parent_of_the_working_folder_and_a_foreign_folder(tm
     assert main(["demo", "--out", str(other)]) == 2
     assert "was not made by smelldiff" in capsys.readouterr().err
     assert sorted(os.listdir(tmp_path / "a")) == ["b", "notes.txt"] and os.listdir(other) == ["data.csv"]
+
+
+def test_a_suite_writes_only_into_its_own_folder_and_alone(tmp_path):
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    from smelldiff.output_dirs import LOCK, claimed_folder
+
+    root = Path(__file__).resolve().parents[1]
+    foreign = tmp_path / "mine"
+    foreign.mkdir()
+    (foreign / "figure.png").write_bytes(b"not a suite's")
+    proc = subprocess.run([sys.executable, "eval.py", "suite=world_maps", "suite.worlds=[reference_room]",
+                           f"out_dir={foreign}", f"hydra.run.dir={tmp_path / 'hydra'}"], cwd=root,
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 2 and "was not made by smelldiff" in proc.stderr
+    assert os.listdir(foreign) == ["figure.png"] and (foreign / "figure.png").read_bytes() == b"not a suite's"
+    out = tmp_path / "suite"
+    with claimed_folder(out, "out_dir", "eval.py"):
+        assert (out / LOCK).exists()
+        with pytest.raises(OutputFolderError, match="being written by another run"):
+            with claimed_folder(out, "out_dir", "eval.py"):
+                pass
+    assert not (out / LOCK).exists() and (out / MARKER).is_file()
+    with claimed_folder(out, "out_dir", "eval.py"):  # the same folder again, once the first run has ended
+        pass

@@ -14,6 +14,8 @@ from hydra.core.hydra_config import HydraConfig
 from hydra.types import RunMode
 from omegaconf import DictConfig, OmegaConf
 
+from smelldiff.output_dirs import claimed_folder
+
 
 def run_suite(cfg: DictConfig) -> dict:
     """Instantiate ``cfg.suite``, run it into ``cfg.out_dir`` and save the resolved config there.
@@ -30,12 +32,12 @@ def run_suite(cfg: DictConfig) -> dict:
         job = HydraConfig.get().job
         out_dir = out_dir / f"job_{job.num}"  # one folder per multirun job; overrides recorded beside
         overrides = list(HydraConfig.get().overrides.task)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    if overrides:
-        (out_dir / "overrides.txt").write_text("\n".join(overrides) + "\n")
     suite = instantiate_suite(cfg)
-    result = suite.run(out_dir)
-    (out_dir / "config.yaml").write_text(OmegaConf.to_yaml(cfg, resolve=True))
+    with claimed_folder(out_dir, "out_dir", "eval.py"):
+        if overrides:
+            (out_dir / "overrides.txt").write_text("\n".join(overrides) + "\n")
+        result = suite.run(out_dir)
+        (out_dir / "config.yaml").write_text(OmegaConf.to_yaml(cfg, resolve=True))
     print(f"suite results written to {out_dir}")
     return result
 

@@ -5,7 +5,7 @@ A zone's position is its source estimate (m). Its relations: the distance to eve
 the room (obstacles by footprint, inlets and outlets by their segment on the wall), the nearest
 obstacle, the distance to each wall and the nearest one (``north`` is +y, ``east`` +x), the
 distance from the robot's spawn, and, for every other zone, the compass direction to it and
-whether it is stronger (higher smoothed peak) and nearer to the spawn.
+whether this zone is the stronger of the two (higher smoothed peak) and the nearer to the spawn.
 
 :func:`resolve_where` reads one place phrase from a request: a named place ("crate 2",
 ``east_outlet``), an opening by kind ("the outlet", "the east inlet"), a side of the room ("the

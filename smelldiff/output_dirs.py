@@ -27,9 +27,10 @@ class OutputFolderError(ValueError):
     """An output folder that cannot be replaced: not made by the project, or being written now."""
 
 
-def check_replaceable(out: Path, what: str) -> None:
+def check_replaceable(out: Path, what: str, ignore: tuple[Path, ...] = ()) -> None:
     """Raise :class:`OutputFolderError` unless ``out`` is missing, an empty folder, or a folder the
-    project made (it holds :data:`MARKER`); ``out`` must not hold the working folder either."""
+    project made (it holds :data:`MARKER`); ``out`` must not hold the working folder either.
+    Entries of ``ignore`` (e.g. the run's own Hydra folder made inside ``out``) do not count."""
     out = Path(out)
     here = Path.cwd().resolve()
     if out.exists() and (here == out.resolve() or out.resolve() in here.parents):
@@ -38,7 +39,8 @@ def check_replaceable(out: Path, what: str) -> None:
         return
     if not out.is_dir():
         raise OutputFolderError(f"{what} {out} exists and is not a folder: choose another path")
-    if any(out.iterdir()) and not (out / MARKER).is_file():
+    skip = {Path(p).resolve() for p in ignore}
+    if any(p.resolve() not in skip for p in out.iterdir()) and not (out / MARKER).is_file():
         raise OutputFolderError(f"{what} {out} exists and was not made by smelldiff (it has no {MARKER}); "
                                 "choose another folder, or empty or remove this one")
 
@@ -72,11 +74,12 @@ LOCK = ".smelldiff-lock"
 
 
 @contextmanager
-def claimed_folder(out: str | Path, what: str, made_by: str) -> Iterator[Path]:
+def claimed_folder(out: str | Path, what: str, made_by: str, ignore: tuple[Path, ...] = ()) -> Iterator[Path]:
     """Yield ``out`` (made if missing, marked) while this run alone writes into it (see the module
-    docstring); the lock goes when the run ends, however it ends."""
+    docstring; ``ignore`` as in :func:`check_replaceable`); the lock goes when the run ends,
+    however it ends."""
     out = Path(out)
-    check_replaceable(out, what)
+    check_replaceable(out, what, ignore)
     out.mkdir(parents=True, exist_ok=True)
     lock = out / LOCK
     try:

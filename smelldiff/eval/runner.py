@@ -33,7 +33,12 @@ def run_suite(cfg: DictConfig) -> dict:
         out_dir = out_dir / f"job_{job.num}"  # one folder per multirun job; overrides recorded beside
         overrides = list(HydraConfig.get().overrides.task)
     suite = instantiate_suite(cfg)
-    with claimed_folder(out_dir, "out_dir", "eval.py"):
+    own = ()  # Hydra's run folder of this very run, when the user put it inside out_dir
+    if HydraConfig.initialized():
+        run_dir = Path(HydraConfig.get().runtime.output_dir).resolve()
+        if out_dir.resolve() in run_dir.parents:
+            own = (out_dir / run_dir.relative_to(out_dir.resolve()).parts[0],)
+    with claimed_folder(out_dir, "out_dir", "eval.py", own):
         if overrides:
             (out_dir / "overrides.txt").write_text("\n".join(overrides) + "\n")
         result = suite.run(out_dir)

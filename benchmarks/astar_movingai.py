@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from benchmarks.common import write
+from smelldiff.eval.tables import markdown_table
 from smelldiff.planning.astar import astar_grid
 from smelldiff.planning.movingai import octile_length, read_map, read_scenarios, spread
 
@@ -87,8 +88,6 @@ def main() -> None:
             row["ours / pyastar2d time"] = round(row["ours total (ms)"] / row["pyastar2d total (ms)"], 2)
         rows.append(row)
     columns = list(dict.fromkeys(k for r in rows for k in r))
-    from smelldiff.eval.tables import markdown_table
-
     text = ("# A* on the MovingAI benchmark: ours vs pyastar2d and tcod, same scenarios, same run\n\n"
             f"{PER_MAP} scenarios per map spread over its buckets; optimal = the listed octile length without corner "
             "cutting (within 1e-6); total = the sum of one search per scenario (one thread).\n\n"

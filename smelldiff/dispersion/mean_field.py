@@ -190,21 +190,21 @@ class MeanFieldSolver:
         out[:, self.kind == FREE] = solved.T
         return out
 
+    def _plane_points(self, z: float) -> np.ndarray:
+        """(ny, nx, 3) m: the room's 2-D cell centres at height z."""
+        xy = self.domain.grid.planar().cell_centres()
+        return np.concatenate([xy, np.full(xy.shape[:-1] + (1,), float(z))], axis=-1)
+
     def plane_operator(self, z: float) -> sparse.csr_matrix:
         """(ny * nx, F) sparse: the free solver cells' values (as :meth:`unit_solutions` rows) ->
         the room's 2-D cell centres at height z, the operator form of :meth:`plane` (made once per
         height; operators made by :meth:`for_domain`)."""
-        planes = self._planes
-        if z not in planes:
-            xy = self.domain.grid.planar().cell_centres()
-            points = np.concatenate([xy, np.full(xy.shape[:-1] + (1,), float(z))], axis=-1)
-            planes[z] = linear_operator(self.grid, points)[:, np.flatnonzero(self.kind == FREE)].tocsr()
-        return planes[z]
+        if z not in self._planes:
+            op = linear_operator(self.grid, self._plane_points(z))
+            self._planes[z] = op[:, np.flatnonzero(self.kind == FREE)].tocsr()
+        return self._planes[z]
 
     def plane(self, c: np.ndarray, z: float) -> np.ndarray:
         """Trilinear resample of a solver-grid field to the room's 2-D cell centres at height z, (ny, nx)
         (operators made by :meth:`for_domain`)."""
-        g2 = self.domain.grid.planar()
-        xy = g2.cell_centres()
-        points = np.concatenate([xy, np.full(xy.shape[:-1] + (1,), float(z))], axis=-1)
-        return sample_linear(c, self.grid, points)
+        return sample_linear(c, self.grid, self._plane_points(z))

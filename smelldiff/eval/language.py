@@ -362,9 +362,12 @@ class LanguageSuite:
         if default_encoder is None:
             raise EncoderError(f"the default encoder {grounding_config().encoder!r} (conf/grounding/default.yaml) is "
                                f"not among the suite's available encoders: {skipped}")
-        paper_rows = self.paper_table(default_encoder, out_dir) if self.integrated else []
-        absent = self.absent_test(default_encoder, default, out_dir) if self.integrated else []
-        relational = self.relational_table(default_encoder, default, out_dir) if self.integrated else []
+        paper_rows, absent, relational = [], [], []
+        if self.integrated:
+            grounder = Grounder(default_encoder, default)  # the deployed grounding, fitted once
+            paper_rows = self.paper_table(grounder, out_dir)
+            absent = self.absent_test(grounder, out_dir)
+            relational = self.relational_table(grounder, out_dir)
         self.write_comparison(out_dir, paper_rows, best_row, absent, latency, relational)
         return {"selection": selection, "agrees": agrees, "best": best_row}
 
@@ -422,11 +425,11 @@ class LanguageSuite:
                              "top3": "; ".join(f"{g} {s:.3f}" for g, s in a.ranking[:3]), "reason": a.reason})
         write_csv(path, rows)
 
-    def paper_table(self, encoder, out_dir: Path) -> list[dict]:
+    def paper_table(self, grounder: Grounder, out_dir: Path) -> list[dict]:
         sets = language_config()
+        encoder = grounder.encoder
         graph = build_scene_graph(self.world, self.speed, self.sources, encoder, self.seed, self.sweep, self.filament)
         graph.save(out_dir / f"graph_{encoder.name}.json")
-        grounder = Grounder(encoder, grounding_config())
         rows, cases = [], []
         correct = 0
         for item in sets["integrated"]:
@@ -443,9 +446,8 @@ class LanguageSuite:
             items = sets[split]
             settings = dict(PAPER_SETTINGS) | {"our default grounding": None}
             for label, setting in settings.items():
-                cfg = grounding_config() if setting is None else grounding_config(
-                    "paper", representation=setting[0], correction=setting[1])
-                g = Grounder(encoder, cfg)
+                g = grounder if setting is None else Grounder(encoder, grounding_config(
+                    "paper", representation=setting[0], correction=setting[1]))
                 if setting is None:
                     top = [a.ranking[0][0] for a in g.ground_many([q["query"] for q in items])]
                 else:  # the paper's protocol: the dense encoder alone ranks
@@ -461,12 +463,11 @@ class LanguageSuite:
         self._graph = graph
         return rows
 
-    def absent_test(self, encoder, cfg: GroundingConfig, out_dir: Path) -> list[dict]:
+    def absent_test(self, grounder: Grounder, out_dir: Path) -> list[dict]:
         """Requests for gases the graph lacks: test-split requests (named or not) and one request
         per catalogue name or synonym of each missing gas. None may get a goal."""
         graph = self._graph
         held = set(graph.gases())
-        grounder = Grounder(encoder, cfg)
         items = [(r.query, r.gas, "test split") for r in requests("test") if r.gas not in held | {AIR, NONE}]
         for name, gas in gas_catalogue().items():
             if name in held:
@@ -483,11 +484,10 @@ class LanguageSuite:
         return rows
 
     @staticmethod
-    def relational_table(encoder, cfg: GroundingConfig, out_dir: Path) -> list[dict]:
+    def relational_table(grounder: Grounder, out_dir: Path) -> list[dict]:
         """relations_table.md / .csv / .tex and per_case_relations.csv (item 5 of the module docstring)."""
         scenes, items = relational_set()
-        grounder = Grounder(encoder, cfg)
-        graphs = {name: scene_graph(scene, encoder) for name, scene in scenes.items()}
+        graphs = {name: scene_graph(scene, grounder.encoder) for name, scene in scenes.items()}
         cases = []
         for r in items:
             for method, use_where in (("ours (relational)", True), ("where-blind (strongest zone)", False)):
@@ -496,15 +496,15 @@ class LanguageSuite:
                 cases.append({"split": r.split, "scene": r.scene, "query": r.query, "expected": r.zone,
                               "method": method, "answer": answer, "correct": answer == r.zone,
                               "where": got["where"], "reason": got["reason"]})
+        def share(group):
+            return f"{sum(c['correct'] for c in group)}/{len(group)}"
+
         rows = []
         for split in ("development", "test"):
             for method in ("ours (relational)", "where-blind (strongest zone)"):
                 sel = [c for c in cases if c["split"] == split and c["method"] == method]
                 possible = [c for c in sel if c["expected"] != "none"]
                 impossible = [c for c in sel if c["expected"] == "none"]
-                def share(group):
-                    return f"{sum(c['correct'] for c in group)}/{len(group)}"
-
                 rows.append({"split": split, "method": method, "requests": len(sel), "correct zone": share(possible),
                              "impossible answered as such": share(impossible), "all correct": share(sel)})
         write_table(out_dir, rows, list(rows[0]), "Requests that say where: six multi-leak scenes "

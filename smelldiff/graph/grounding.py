@@ -230,9 +230,11 @@ class Grounder:
             self.classifier = fit_open_set(self.features, candidate_texts("ensemble"), language_config()["outside"],
                                            self.config.classifier_c, holdout)
 
-    def features(self, queries: list[str]) -> np.ndarray:
-        """(Q, dim + C) the open-set classifier's input: the embedding and the candidate scores."""
-        return np.hstack([self.encoder.encode(queries).astype(np.float64), self.scores(queries)])
+    def features(self, queries: list[str], scores: np.ndarray | None = None) -> np.ndarray:
+        """(Q, dim + C) the open-set classifier's input: the embedding and the candidate scores
+        (``scores``, from :meth:`scores`, when already computed)."""
+        scores = self.scores(queries) if scores is None else scores
+        return np.hstack([self.encoder.encode(queries).astype(np.float64), scores])
 
     def with_threshold(self, accept_threshold: float) -> Grounder:
         """The same grounder (shared embeddings) with another acceptance threshold."""
@@ -285,12 +287,11 @@ class Grounder:
         """What the decision reads: (Q, C) the scores (``margin``), (Q, C + 1) the class
         probabilities of the candidates and ``none`` (``classifier``), or both side by side, (Q,
         2 C + 1) (``verifier``). The first C columns rank."""
+        scores = self.scores(queries)
         if self.classifier is None:
-            return self.scores(queries)
-        probs = self.classifier.probabilities(self.features(queries))
-        if self.config.decision == "verifier":
-            return np.hstack([self.scores(queries), probs])
-        return probs
+            return scores
+        probs = self.classifier.probabilities(self.features(queries, scores))
+        return np.hstack([scores, probs]) if self.config.decision == "verifier" else probs
 
     def ground_many(self, queries: list[str], scores: np.ndarray | None = None) -> list[Grounding]:
         """Answers for ``queries``; ``scores`` (from :meth:`decision_scores`) saves recomputing them

@@ -45,16 +45,17 @@ def zone_relations(size: np.ndarray, places: dict[str, Place], spawn: np.ndarray
                    zones: list[tuple[str, np.ndarray, float]]) -> dict[str, dict]:
     """{zone id: relations} for ``zones`` [(id, position (2,) m, peak ppm)] in a room of ``size``
     (m) with named ``places`` (:meth:`Room.places`) and the robot's ``spawn`` (2,) m."""
+    by_kind: dict[str, list[str]] = {}
+    for name, p in places.items():
+        by_kind.setdefault(p.kind, []).append(name)
     out = {}
     for zid, pos, peak in zones:
         pos = np.asarray(pos, dtype=float)[:2]
         dist = {name: box_distance(pos, p.footprint) for name, p in places.items()}
-        by_kind: dict[str, list[str]] = {}
-        for name, p in places.items():
-            by_kind.setdefault(p.kind, []).append(name)
+        nearest_first = sorted(dist.items(), key=lambda kv: kv[1])
         walls = {"west": pos[0], "east": size[0] - pos[0], "south": pos[1], "north": size[1] - pos[1]}
-        rel = {"places": {n: round(d, 3) for n, d in sorted(dist.items(), key=lambda kv: kv[1])},
-               "near": [n for n, d in sorted(dist.items(), key=lambda kv: kv[1]) if d <= NEAR],
+        rel = {"places": {n: round(d, 3) for n, d in nearest_first},
+               "near": [n for n, d in nearest_first if d <= NEAR],
                "wall": min(walls, key=walls.get), "walls": {w: round(float(d), 3) for w, d in walls.items()},
                "spawn_distance_m": round(float(np.linalg.norm(pos - spawn[:2])), 3), "zones": {}}
         for kind in ("obstacle", "inlet", "outlet"):

@@ -62,15 +62,16 @@ def parse_leaks(leaks: Sequence, domain: DispersionDomain) -> list[Leak]:
 
 def by_gas(leaks: list[Leak]) -> dict[str, np.ndarray]:
     """{gas: (S, 3) m} in the order the gases first appear."""
-    out: dict[str, list] = {}
-    for leak in leaks:
-        out.setdefault(leak.gas, []).append(leak.position)
-    return {g: np.asarray(v, dtype=float) for g, v in out.items()}
+    return _grouped(leaks, "position")
 
 
 def rates_by_gas(leaks: list[Leak]) -> dict[str, np.ndarray]:
     """{gas: (S,) relative release}, in the order of :func:`by_gas`."""
+    return _grouped(leaks, "rate")
+
+
+def _grouped(leaks: list[Leak], attribute: str) -> dict[str, np.ndarray]:
     out: dict[str, list] = {}
     for leak in leaks:
-        out.setdefault(leak.gas, []).append(leak.rate)
+        out.setdefault(leak.gas, []).append(getattr(leak, attribute))
     return {g: np.asarray(v, dtype=float) for g, v in out.items()}

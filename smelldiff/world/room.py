@@ -165,7 +165,8 @@ class Room:
         out = {b.name: Place(b.name, "obstacle", b.footprint()) for b in self.obstacles}
         for kind, openings in (("inlet", self.inlets), ("outlet", self.outlets)):
             for o in openings:
-                a, b = o.centre(self.size), o.centre(self.size)
+                a = o.centre(self.size)
+                b = a.copy()
                 along = 1 - o.normal_axis
                 a[along], b[along] = o.span
                 out[o.name] = Place(o.name, kind, np.stack([a, b]), o.wall)
@@ -241,15 +242,11 @@ def _named(obstacles: tuple[Box, ...], inlets: tuple[Opening, ...], outlets: tup
     out = []
     for kind, openings in (("inlet", inlets), ("outlet", outlets)):
         walls = [o.wall for o in openings]
-        numbered = []
-        for o in openings:
-            if o.name:
-                numbered.append(o)
-                continue
-            k = sum(w == o.wall for w in walls[: len(numbered) + 1])
-            suffix = f"_{k}" if walls.count(o.wall) > 1 else ""
-            numbered.append(replace(o, name=f"{o.wall}_{kind}{suffix}"))
-        out.append(tuple(numbered))
+        named = []
+        for k, o in enumerate(openings):
+            suffix = f"_{walls[: k + 1].count(o.wall)}" if walls.count(o.wall) > 1 else ""
+            named.append(o if o.name else replace(o, name=f"{o.wall}_{kind}{suffix}"))
+        out.append(tuple(named))
     names = [b.name for b in obstacles] + [o.name for group in out for o in group]
     twice = sorted({n for n in names if names.count(n) > 1})
     if twice:

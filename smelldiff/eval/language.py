@@ -17,6 +17,8 @@
    classifier's out-of-sample log loss, then the earlier encoder and the simpler grid entry) and its
    calibrated threshold, compared with conf/grounding/default.yaml; latency per request and model
    size per encoder.
+   The selected grounding within rooms of one to three gases (in_graph.md,
+   :mod:`smelldiff.eval.grounding_within`) gives its calibrated ``held_threshold``.
 4. Absent gases against the graph (which holds three of the eight): requests for the other five
    must never get a goal.
 5. Requests that say where (conf/language/relations.yaml): six multi-leak scenes, each graph built
@@ -29,7 +31,7 @@ from __future__ import annotations
 
 import json
 import time
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -37,6 +39,7 @@ import numpy as np
 from smelldiff.dispersion.domain import DispersionDomain
 from smelldiff.dispersion.filaments import FilamentConfig, as_filament_config
 from smelldiff.dispersion.gases import gas_catalogue
+from smelldiff.eval.grounding_within import RoomDecisions, contiguous_fold_scores
 from smelldiff.eval.tables import markdown_table, write_csv, write_table
 from smelldiff.flow.backends import BuiltinFlow
 from smelldiff.graph.encoders import EncoderError, build_encoder
@@ -323,6 +326,8 @@ class LanguageSuite:
             raise EncoderError(f"no encoder within {self.max_parameters_m} M parameters could be built: "
                                f"{skipped}, {latency}")
         _, best_name, best_encoder, best_cfg, best_result, best_row = best
+        if best_cfg.decision != "margin":
+            best_cfg = replace(best_cfg, held_threshold=self.within_table(best_encoder, best_cfg, dev, test, out_dir))
         chance = {"encoder": "chance (uniform over 8 gases)", "representation": "-", "correction": "-",
                   "lexical weight": None, "test top-1": f"{sum(r.gas not in (AIR, NONE) for r in test) / 8:.1f}"
                   f"/{sum(r.gas not in (AIR, NONE) for r in test)}"}
@@ -370,6 +375,34 @@ class LanguageSuite:
             relational = self.relational_table(grounder, out_dir)
         self.write_comparison(out_dir, paper_rows, best_row, absent, latency, relational)
         return {"selection": selection, "agrees": agrees, "best": best_row}
+
+    def within_table(self, encoder, cfg: GroundingConfig, dev: list[Request], test: list[Request],
+                     out_dir: Path) -> float:
+        """in_graph.md / .csv / .tex: the selected grounding within rooms of one to three gases
+        (:mod:`smelldiff.eval.grounding_within`), catalogue-only against within the graph at the
+        calibrated ``held_threshold``, which is returned."""
+        grounder = Grounder(encoder, cfg)
+        gases = [n for n in grounder.names if n != AIR]
+        scored = {"development": contiguous_fold_scores(grounder, dev, self.folds),
+                  "test": grounder.decision_scores([r.query for r in test])}
+        decisions = {split: RoomDecisions(grounder, list(zip(rs, grounder.ground_many([r.query for r in rs],
+                                                                                     scored[split]), strict=True)),
+                                          gases)
+                     for split, rs in (("development", dev), ("test", test))}
+        tau = decisions["development"].calibrate(self.max_false_accept_rate)
+        rows = []
+        for split, d in decisions.items():
+            for rule, t in (("catalogue only", None), (f"within the graph (held_threshold {tau:g})", tau)):
+                r = d.rates(t)
+                rows.append({"split": split, "rule": rule, "gas requests": r["gas requests"],
+                             "other requests": r["other requests"]} | {
+                    f"{k} %": round(100 * r[k], 2) for k in ("right", "wrong", "absent gas accepted",
+                                                             "air and outside accepted", "false accepts")})
+        write_table(out_dir, rows, list(rows[0]), "Grounding within rooms of one to three of the eight gases (every "
+                    "unnamed request against all 92 such rooms; rates are means over requests). Development "
+                    f"split: {self.folds} contiguous cross-validation folds; held_threshold calibrated there, at "
+                    f"most {self.max_false_accept_rate:.0%} false accepts.", "tab:language_in_graph", name="in_graph")
+        return tau
 
     @staticmethod
     def write_curves(out_dir: Path, results: dict) -> None:

@@ -24,6 +24,13 @@ Order of decisions for one request (:meth:`Grounder.ground`):
    split. Otherwise
    the answer is "no confident match" with the top candidates, "outside the catalogue", or "no
    gas" when air wins.
+4. Within a graph (:meth:`Grounder.within`): when the catalogue-wide answer is not a gas the graph
+   holds, the gases it does hold are ranked by the same scores, and the first is accepted when
+   the open-set decision gives it at least ``held_threshold`` and ``none`` is not more probable.
+   Asking for something in the room is the usual case, and a room holds one to three of the eight
+   gases, so a gas that is second over the catalogue can be first in the room; the threshold is
+   calibrated (development split) against requests for air, for things outside the catalogue and
+   for gases the room lacks.
 """
 
 from __future__ import annotations
@@ -39,6 +46,7 @@ from rapidfuzz.distance import DamerauLevenshtein
 from smelldiff.config_files import config_entry, settings
 from smelldiff.dispersion.gases import gas_catalogue
 from smelldiff.graph.encoders import TextEncoder
+from smelldiff.graph.request_set import NONE
 
 AIR = "air"
 REPRESENTATIONS = ("bare", "enriched", "ensemble")
@@ -138,7 +146,9 @@ class GroundingConfig:
     alone (the lexical baseline); fuzzy_names: misspelled names count as named;
     decision: margin | classifier | verifier (the module docstring); classifier_c: the classifier's
     inverse regularisation; accept_threshold: the winner's margin over air (``margin``) or its
-    probability (``classifier``, ``verifier``) needed to accept it.
+    probability (``classifier``, ``verifier``) needed to accept it; held_threshold: the probability
+    a graph's best-ranked gas needs to be accepted within the graph (:meth:`Grounder.within`;
+    None: the catalogue-wide answer only; unused with ``margin``).
     """
 
     encoder: str
@@ -154,6 +164,7 @@ class GroundingConfig:
     decision: str
     classifier_c: float
     accept_threshold: float
+    held_threshold: float | None
 
     def __post_init__(self):
         if self.decision not in DECISIONS:
@@ -161,6 +172,9 @@ class GroundingConfig:
         if self.decision != "margin" and not (self.classifier_c > 0 and 0 <= self.accept_threshold <= 1):
             raise ValueError(f"grounding with decision: {self.decision} needs classifier_c > 0 and accept_threshold (a "
                              f"probability) in [0, 1], got {self.classifier_c!r} and {self.accept_threshold!r}")
+        if self.held_threshold is not None and not 0 <= self.held_threshold <= 1:
+            raise ValueError(f"grounding.held_threshold must be null or a probability in [0, 1] (unused with "
+                             f"decision: margin, which has no probabilities), got {self.held_threshold!r}")
         if self.representation not in REPRESENTATIONS:
             raise ValueError(f"grounding.representation must be one of {REPRESENTATIONS}, got {self.representation!r}")
         if self.aggregate not in ("max", "mean"):
@@ -192,7 +206,8 @@ class Grounding:
     """One request's answer over the catalogue: ``gas`` (a gas, ``air``, or None for no confident
     match), whether it was ``named``, ``accepted``, the ``margin`` over air (raw scores), the
     ``ranking`` [(candidate, score)] best first (scores, or probabilities with decision:
-    classifier), a ``reason``, and with the classifier the probability that it is ``outside``."""
+    classifier), a ``reason``, and with the classifier the probability that it is ``outside``,
+    of the winner, and of every class (``probabilities``, the candidates and ``none``)."""
 
     query: str
     gas: str | None
@@ -203,6 +218,7 @@ class Grounding:
     reason: str = ""
     outside: float | None = None  # the open-set decision's probability of ``none`` (classifier, verifier)
     probability: float | None = None  # and of the winner
+    probabilities: dict[str, float] | None = None
 
     def top(self, k: int) -> list[str]:
         return [g for g, _ in self.ranking[:k]]
@@ -314,7 +330,9 @@ class Grounder:
             margin = float(gas_best[1] - row[air])
             if self.classifier is not None:
                 probs = full[-(len(self.names) + 1):]
-                out.append(self._classified(q, ranking, margin, float(probs[self.names.index(best)]), float(probs[-1])))
+                answer = self._classified(q, ranking, margin, float(probs[self.names.index(best)]), float(probs[-1]))
+                answer.probabilities = dict(zip([*self.names, NONE], map(float, probs), strict=True))
+                out.append(answer)
             elif best == AIR:
                 out.append(Grounding(q, AIR, [], False, margin, ranking, "the no-gas (air) candidate scores highest"))
             elif margin < self.config.accept_threshold:
@@ -345,6 +363,24 @@ class Grounder:
 
     def ground(self, query: str) -> Grounding:
         return self.ground_many([query])[0]
+
+    def within(self, answer: Grounding, held: Collection[str]) -> Grounding | None:
+        """The answer restricted to the gases ``held`` (a graph's zones; item 4 of the module
+        docstring), or None where it does not apply: a named request, no open-set decision, no
+        ``held_threshold``, or nothing held."""
+        t = self.config.held_threshold
+        ranked = [(g, s) for g, s in answer.ranking if g in held and g != AIR]
+        if answer.named or answer.probabilities is None or t is None or not ranked:
+            return None
+        best = ranked[0][0]
+        p, outside = answer.probabilities[best], answer.probabilities[NONE]
+        if p >= t and outside <= p:
+            return Grounding(answer.query, best, [], True, answer.margin, ranked,
+                             f"ranked first of the graph's gases ({', '.join(g for g, _ in ranked)}), P {p:.2f}",
+                             outside, p, answer.probabilities)
+        return Grounding(answer.query, None, [], False, answer.margin, ranked,
+                         f"no confident match among the graph's gases (P({best}) {p:.2f}, held_threshold "
+                         f"{t:.2f}, none {outside:.2f})", outside, p, answer.probabilities)
 
 
 def _tokens(text: str) -> list[str]:

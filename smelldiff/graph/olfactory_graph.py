@@ -144,11 +144,12 @@ class OlfactoryGraph:
         Returns {"gas", "zone", "goal": [x, y] or None, "score", "absent", "accepted", "reason",
         "candidates", "zones", "relations", "where"}. A place phrase ("where",
         :func:`~smelldiff.graph.relations.parse_where`) is set apart and the rest grounded over the
-        whole catalogue (``grounder``), then: a gas the graph holds gives its zone's corrected
-        source as the goal (with several zones of that gas, "zones" lists every one with its goal
-        and peak, and the goal is the zone the place phrase picks, else the strongest; no zone
-        fitting the phrase, not even the only one, gives no goal and says so); a
-        catalogue gas the graph lacks gives ``absent`` with that gas named; air, or no confident
+        whole catalogue (``grounder``), and where that answer is not a gas the graph holds, within
+        the graph's gases (:meth:`~smelldiff.graph.grounding.Grounder.within`), then: a gas the
+        graph holds gives its zone's corrected source as the goal (with several zones of that gas,
+        "zones" lists every one with its goal and peak, and the goal is the zone the place phrase
+        picks, else the strongest; no zone fitting the phrase, not even the only one, gives no goal
+        and says so); a catalogue gas the graph lacks gives ``absent`` with that gas named; air, or no confident
         match, gives no goal and the top candidates. "relations" are the chosen zone's.
         """
         self.check_encoder(grounder.encoder)
@@ -161,12 +162,15 @@ class OlfactoryGraph:
         out = {"gas": answer.gas, "zone": None, "goal": None, "score": None, "absent": False, "accepted": False,
                "reason": answer.reason, "candidates": candidates, "zones": [], "relations": None,
                "where": None if where is None else where.phrase}
+        inside = None if answer.accepted and answer.gas in held else grounder.within(answer, held)
         if answer.named:
             present = [g for g in answer.named if g in held]
             if not present:
                 return out | {"gas": answer.named[0], "absent": True,
                               "reason": f"the graph holds no {answer.named[0]} zone (holds: {sorted(held)})"}
             gas = present[0]
+        elif inside is not None and inside.accepted:
+            gas, answer = inside.gas, inside
         elif answer.gas is None or answer.gas == AIR or not answer.accepted:
             return out
         elif answer.gas not in held:

@@ -1,7 +1,8 @@
 """One mission end to end, every stage timed (conf/mission/default.yaml holds the deployed settings).
 
 Stages: flow (the room's solved flow, cached), grounding (the request against the gas catalogue,
-so the robot knows which gas to look at twice), sweep (the e-nose on the serpentine path while
+so the robot knows which gas to look at twice; where that answer is not a gas the sweep found, the
+request within the gases it found), sweep (the e-nose on the serpentine path while
 the leaks' filament plumes evolve; when the requested gas's posterior is wide, a second look
 around its mode in the same plume, :mod:`smelldiff.sensing.local_look`), inference (zones and a
 source per zone, :mod:`smelldiff.mission.localise`), graph, query (the request grounded to one
@@ -164,6 +165,10 @@ class Mission:
             return seen[gas][1]
 
         def second_look_centre(sweeps):
+            nonlocal target
+            if target not in sweeps:  # the request may be a gas the sweep found, second over the catalogue
+                inside = self.grounder().within(wanted, list(sweeps))
+                target = inside.gas if inside is not None and inside.accepted else target
             if self.look is None or target not in sweeps or self.localise_config.estimator != "source_term":
                 return None
             with _timed(times, "inference", progress):

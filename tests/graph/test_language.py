@@ -182,10 +182,10 @@ def gas_names():
     return list(gas_catalogue())
 
 
-def small_graph(encoder):
+def small_graph(encoder, sources=(("methane", (7.0, 1.2)), ("chlorine", (2.0, 4.8)))):
     room = load_room("reference_room")
     zones, estimates = {}, {}
-    for k, (gas, pos) in enumerate({"methane": (7.0, 1.2), "chlorine": (2.0, 4.8)}.items()):
+    for k, (gas, pos) in enumerate(sources):
         cells = np.array([[12 + k, 70], [12 + k, 71]])
         zones[gas] = [Zone(gas, 0, cells, 0.02, 5.0, np.array(pos), 3.0, 1.5)]
         estimates[gas] = [SourceEstimate(gas, "smoothed_peak", np.array(pos), 0)]
@@ -232,6 +232,46 @@ def test_graph_round_trip_queries_and_errors(tmp_path, minilm, clip_random):
             {} if size is None else {"size": size})}))
         with pytest.raises(GraphFileError, match="environment.size must be the room's 2 or 3 extents"):
             load_graph(tmp_path / "s.json")
+
+
+def test_a_gas_second_over_the_catalogue_is_found_within_the_graph(minilm):
+    grounder = Grounder(minilm, grounding_config(accept_threshold=0.5, held_threshold=0.2))
+    text = "the moped's tank"  # in no request set
+    answer = grounder.ground(text)
+    p = answer.probabilities["gasoline_vapor"]
+    assert not answer.accepted and 0.2 <= p < 0.5 and answer.probabilities["helium"] < 0.2
+    assert abs(sum(answer.probabilities.values()) - 1.0) < 1e-9
+    inside = grounder.within(answer, ["gasoline_vapor", "ammonia"])
+    assert inside.accepted and inside.gas == "gasoline_vapor" and inside.probability == p
+    assert not grounder.within(answer, ["helium", "methane"]).accepted
+    fuel = small_graph(minilm, (("gasoline_vapor", (7.0, 1.2)), ("ammonia", (2.0, 4.8))))
+    hit = fuel.query(text, grounder)
+    assert hit["gas"] == "gasoline_vapor" and hit["goal"] == [7.0, 1.2] and "graph's gases" in hit["reason"]
+    other = small_graph(minilm, (("helium", (7.0, 1.2)), ("methane", (2.0, 4.8)))).query(text, grounder)
+    assert other["goal"] is None and not other["accepted"]
+    catalogue_only = Grounder(minilm, grounding_config(accept_threshold=0.5, held_threshold=None))
+    assert catalogue_only.within(catalogue_only.ground(text), ["gasoline_vapor"]) is None
+    assert fuel.query(text, catalogue_only)["goal"] is None
+    assert grounder.within(grounder.ground("where is the methane"), ["chlorine"]) is None  # named: the vocabulary
+    with pytest.raises(ValueError, match="held_threshold must be null or a probability"):
+        grounding_config(held_threshold=1.5)
+    margin = Grounder(minilm, grounding_config("paper", held_threshold=0.3))  # no probabilities: unused
+    assert margin.within(margin.ground(text), ["gasoline_vapor"]) is None
+
+
+def test_room_decisions_count_every_room_and_calibrate_within_the_cap(minilm):
+    from smelldiff.eval.grounding_within import RoomDecisions, rooms
+
+    assert len(rooms(["a", "b", "c", "d", "e", "f", "g", "h"])) == 92
+    grounder = Grounder(minilm)
+    dev = requests("development")
+    decisions = RoomDecisions(grounder, list(zip(dev, grounder.ground_many([r.query for r in dev]), strict=True)),
+                              [n for n in grounder.names if n != AIR])
+    tau = decisions.calibrate(0.05)
+    r, off = decisions.rates(tau), decisions.rates(None)
+    assert r["false accepts"] <= 0.05 and r["right"] >= off["right"]
+    assert decisions.rates(1.0)["right"] == off["right"]  # nothing reaches P 1: the catalogue-only rule
+    assert decisions.rates(0.0)["false accepts"] >= r["false accepts"]
 
 
 def test_query_and_ground_cli(tmp_path, minilm, capsys):

@@ -17,3 +17,4 @@ fuzzy_names: true
 decision: verifier    # the scores rank, the open-set decision (smelldiff.graph.open_set) verifies
 classifier_c: 1.0
 accept_threshold: 0.3562  # the winner's probability needed to accept it
+held_threshold: 0.2713  # within a graph: its best-ranked gas's probability needed (in_graph.md)

@@ -39,14 +39,40 @@ def cpu() -> dict:
             "cores": os.cpu_count()}
 
 
-def write(name: str, rows: list[dict], markdown: str) -> None:
+def versions() -> dict:
+    """Versions of the numerical runtimes the benchmarks time (None where one is not installed)."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    out = {}
+    for label, package in (("torch", "torch"), ("OpenVINO", "openvino"), ("ONNX Runtime", "onnxruntime"),
+                           ("numpy", "numpy"), ("numba", "numba")):
+        try:
+            out[label] = version(package)
+        except PackageNotFoundError:
+            out[label] = None
+    return out
+
+
+def hardware_header(threads: int | str) -> tuple[str, dict]:
+    """The line every benchmark file starts with, and its JSON form: the CPU model, which of AVX2,
+    AVX-512, AVX-512 BF16 and AMX it has (and lacks), the core count, the threads the benchmark
+    ran on, and the runtimes' versions."""
+    c, v = cpu(), versions()
+    lacks = [e for e in ("AVX2", "AVX-512", "AVX-512 BF16", "AMX") if e not in c["extensions"]]
+    ext = ", ".join(c["extensions"]) or "none of AVX2 / AVX-512 / AMX"
+    line = (f"CPU: {c['model']} ({ext}" + (f"; no {', '.join(lacks)}" if lacks and c["extensions"] else "") +
+            f"), {c['cores']} cores, {threads} thread(s) used; Python {platform.python_version()}, "
+            + ", ".join(f"{k} {val}" for k, val in v.items() if val))
+    return line, {"machine": platform.machine(), "processor": platform.processor(), "python": platform.python_version(),
+                  "cpu": c, "threads": threads, "versions": v}
+
+
+def write(name: str, rows: list[dict], markdown: str, threads: int | str = 1) -> None:
+    """results/benchmarks/<name>.json and .md, each led by :func:`hardware_header`."""
     OUT.mkdir(parents=True, exist_ok=True)
-    c = cpu()
-    meta = {"machine": platform.machine(), "processor": platform.processor(), "python": platform.python_version(),
-            "cpu": c}
+    line, meta = hardware_header(threads)
     (OUT / f"{name}.json").write_text(json.dumps({"meta": meta, "rows": rows}, indent=2))
-    markdown = (f"CPU: {c['model']} ({', '.join(c['extensions']) or 'no AVX2 / AVX-512 / AMX'}), {c['cores']} cores; "
-                f"Python {platform.python_version()}\n\n" + markdown)
+    markdown = f"{line}\n\n" + markdown
     (OUT / f"{name}.md").write_text(markdown)
     print(markdown)
     print(f"written: {OUT / name}.json, {OUT / name}.md")

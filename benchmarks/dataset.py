@@ -48,7 +48,7 @@ def main() -> None:
         ("continuous-checker pass", f"{int(valid.sum())}/{len(valid)} valid ({check_s:.1f} s)", "all"),
         ("data set hash", f"`{manifest['dataset_hash'][:16]}...`", "-"),
     ])
-    write("dataset", rows, text)
+    write("dataset", rows, text, threads="2 worker processes")
 
 
 if __name__ == "__main__":

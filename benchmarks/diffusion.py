@@ -37,7 +37,8 @@ SAMPLERS = {"v1": [(None, b) for b in BACKENDS],
             "v4_c128": [*((None, b) for b in BACKENDS), (16, "onnx"), (8, "onnx")]}
 # with the planner's default guidance: (steps, eta, backend)
 DEPLOYED = [(None, 0.0, "compile"), (None, 0.0, "onnx"), (8, 0.0, "onnx"), (16, 1.0, "torch"), (16, 1.0, "onnx"),
-            (16, 1.0, "openvino"), (16, 1.0, "openvino_bf16"), (10, 1.0, "onnx"), (10, 1.0, "compile")]
+            (16, 1.0, "openvino"), (16, 1.0, "openvino_bf16"), (16, 1.0, "auto"), (10, 1.0, "onnx"),
+            (10, 1.0, "compile")]
 
 
 def timed(planner, maps, a, b, samples, seed):
@@ -69,16 +70,22 @@ def main() -> None:
                 raw, _ = planner.propose(q.maps, q.start, q.goal, q.concentration, samples=1, seed=q.index)
                 valid.append(path_segment_validity(q.maps.inflated, q.maps.grid.resolution, raw[0]).mean())
             rows.append({"model": model, "sampler": planner.sampler, "backend": backend,
+                         "ran as": planner.backend_ran + (" (fallback: no bfloat16 units)" if backend ==
+                                                          "openvino_bf16" and "bf16" not in planner.backend_ran
+                                                          else ""),
                          "guidance": guidance,
                          "one_proposal_ms": float(np.median(one)), "best_of_10_batched_ms": float(np.median(batched)),
                          "best_of_10_sequential_ms": float(np.median(seq)),
                          "raw_segment_validity": float(np.mean(valid))})
             print(rows[-1], flush=True)
     lines = ["# Diffusion planner benchmark (1 CPU thread, after warm-up)", "",
+             "Backend auto picks openvino_bf16 where the CPU has bfloat16 units and openvino elsewhere; "
+             "'ran as' is the backend and precision that ran.", "",
              f"Medians of {REPEATS} runs (sequential: 5 runs of ten single-proposal loops); raw segment validity "
              f"of one unrepaired guided proposal on {VALIDITY_REQUESTS} requests from held-out layouts. Guidance: "
              f"the paper's, or the planner's as deployed ({deployed}).", ""]
-    shown = [{"model": r["model"], "sampler": r["sampler"], "backend": r["backend"], "guidance": r["guidance"],
+    shown = [{"model": r["model"], "sampler": r["sampler"], "backend": r["backend"], "ran as": r["ran as"],
+              "guidance": r["guidance"],
               "one proposal (ms)": f"{r['one_proposal_ms']:.1f}",
               "best-of-10 batched (ms)": f"{r['best_of_10_batched_ms']:.1f}",
               "best-of-10 sequential (ms)": f"{r['best_of_10_sequential_ms']:.1f}",
@@ -96,7 +103,8 @@ def main() -> None:
                == (planner.model, planner.sampler, planner.backend))
     meets = row["one_proposal_ms"] <= TARGET_ONE_MS and row["best_of_10_batched_ms"] <= TARGET_BATCHED_MS
     lines += ["", f"The planner as deployed (conf/planner/diffusion.yaml: {row['model']}, {row['sampler']}, "
-              f"{row['backend']}): {row['one_proposal_ms']:.1f} ms one, {row['best_of_10_batched_ms']:.1f} ms "
+              f"{row['backend']}, ran as {row['ran as']}): {row['one_proposal_ms']:.1f} ms one, "
+              f"{row['best_of_10_batched_ms']:.1f} ms "
               f"best of 10 batched; it {'meets' if meets else 'misses'} the targets."]
     lines += ["", f"Paper (v1): one proposal 41.7 ms, best-of-ten sequential 407.7 ms. Targets: one proposal <= "
               f"{TARGET_ONE_MS} ms, best-of-10 batched <= {TARGET_BATCHED_MS} ms."]

@@ -49,7 +49,7 @@ def main() -> None:
     text = ("# Mission benchmark (one process; the room's flow cached, the encoder loaded)\n\n"
             f"Medians of {REPEATS} missions (seeds 0..{REPEATS - 1}). Targets: a mission <= 60 s, its source "
             "inference <= 10 s.\n\n" + markdown_table(rows, list(dict.fromkeys(k for r in rows for k in r))))
-    write("mission", rows, text)
+    write("mission", rows, text, threads=2)
 
 
 if __name__ == "__main__":

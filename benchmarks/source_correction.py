@@ -91,4 +91,4 @@ def main() -> None:
             *((r["stage"], f"{r['s']:.1f} s", f"<= {TARGET_S} s" if r["stage"].startswith(TARGETED) else "-")
               for r in rows),
             ("simulation per configuration (one core)", f"{per_config:.2f} s", "-")])
-    write("source_correction", rows, text)
+    write("source_correction", rows, text, threads=f"{WORKERS} worker processes")

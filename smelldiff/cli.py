@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 # smelldiff.planning.diffusion.BACKENDS, spelled out so that parsing the command line does not import torch
-BACKENDS = ("torch", "compile", "onnx", "openvino", "openvino_bf16")
+BACKENDS = ("auto", "torch", "compile", "onnx", "openvino", "openvino_bf16")
 
 
 def _demo(args: argparse.Namespace) -> int:

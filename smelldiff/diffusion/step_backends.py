@@ -8,7 +8,9 @@ same module, so there is one implementation of every network.
 
 Precision: every backend computes in float32 except ``openvino_bf16``, which lets OpenVINO run the
 convolutions and matrix products in bfloat16 with float32 accumulation (on AMX or AVX-512 BF16
-CPUs; elsewhere OpenVINO falls back to float32). Its samples differ from float32 ones by about a
+CPUs; elsewhere OpenVINO falls back to float32, and the planner reports the precision that ran).
+``auto`` (:func:`resolve_backend`) picks ``openvino_bf16`` where the CPU has bfloat16 units and
+``openvino`` where it has not. Its samples differ from float32 ones by about a
 centimetre (bfloat16 keeps 8 bits of mantissa), so its quality is measured in its own rows.
 """
 
@@ -207,3 +209,26 @@ class OpenVinoBf16Denoiser(OpenVinoDenoiser):
 
 STEP_BACKENDS = {b.name: b for b in (EagerDenoiser, CompiledDenoiser, OnnxDenoiser, OpenVinoDenoiser,
                                       OpenVinoBf16Denoiser)}
+AUTO = "auto"
+
+
+def has_bf16_units() -> bool:
+    """Whether OpenVINO's CPU plugin lists bfloat16 among its capabilities here (AMX or AVX-512 BF16,
+    and not masked by ``ONEDNN_MAX_CPU_ISA``)."""
+    import openvino
+
+    return "BF16" in openvino.Core().get_property("CPU", "OPTIMIZATION_CAPABILITIES")
+
+
+def resolve_backend(name: str) -> str:
+    """The backend that runs for ``name``: ``auto`` is ``openvino_bf16`` on a CPU with bfloat16
+    units and ``openvino`` (float32, the fastest of the others on a CPU without them,
+    results/benchmarks/diffusion.md) elsewhere; any other name is itself."""
+    if name != AUTO:
+        return name
+    return OpenVinoBf16Denoiser.name if has_bf16_units() else OpenVinoDenoiser.name
+
+
+def precision_of(stepper) -> str:
+    """What a built backend computes in: ``bf16`` or ``f32``."""
+    return getattr(stepper, "precision", "f32")

@@ -20,7 +20,7 @@ from smelldiff.diffusion.inputs import PAPER_INPUTS, map_tensor
 from smelldiff.diffusion.release import load_release
 from smelldiff.diffusion.sampling import apply_step, ddim_coefficients, ddpm_coefficients, sample_loop, timesteps
 from smelldiff.diffusion.schedule import DDPMSchedule
-from smelldiff.diffusion.step_backends import STEP_BACKENDS
+from smelldiff.diffusion.step_backends import AUTO, STEP_BACKENDS, precision_of, resolve_backend
 from smelldiff.planning.astar import AStarPlanner, check_endpoint
 from smelldiff.planning.metrics import PathEvaluator
 from smelldiff.planning.repair import RouteRepairer
@@ -32,7 +32,7 @@ from smelldiff.world.segments import path_segment_validity
 
 RULES = ("max_exposure", "first", "shortest")
 MAX_SAMPLES = 1000  # proposals per request: beyond this a request takes minutes and gigabytes
-BACKENDS = tuple(STEP_BACKENDS)
+BACKENDS = (AUTO, *STEP_BACKENDS)
 
 
 RELEASES = Path(__file__).resolve().parents[1] / "checkpoints"  # shipped with the package
@@ -65,8 +65,10 @@ class DiffusionPlanner:
     map allows, :class:`~smelldiff.planning.repair.RouteRepairer`; 0 = the paper's repair), ``snap``,
     ``backend``: where :func:`~smelldiff.diffusion.sampling.sample_loop` runs the step: ``torch``
     (eager, the reference), ``onnx`` (ONNX Runtime), ``compile`` (``torch.compile``), ``openvino``
-    (OpenVINO, float32) or ``openvino_bf16`` (OpenVINO with bfloat16 convolutions and products,
-    where the CPU has them), every model and guidance. All but ``openvino_bf16`` give the same
+    (OpenVINO, float32), ``openvino_bf16`` (OpenVINO with bfloat16 convolutions and products,
+    where the CPU has them) or ``auto`` (``openvino_bf16`` where the CPU has bfloat16 units, else
+    ``openvino``), every model and guidance; :attr:`backend_ran` (and a plan's info "backend")
+    names the backend and precision that ran. All but ``openvino_bf16`` give the same
     samples up to float32 rounding (bfloat16: about a centimetre,
     :mod:`~smelldiff.diffusion.step_backends`); ``threads`` sets the thread count while sampling
     (and OpenVINO's inference threads, fixed when the planner is built)."""
@@ -107,7 +109,8 @@ class DiffusionPlanner:
         self.map_size = tuple(meta["map_size"])
         self.map_inputs = tuple(meta.get("map_inputs", PAPER_INPUTS))
         self.horizon = int(meta["network"].get("horizon", 32))
-        self.stepper = STEP_BACKENDS[self.backend](net, self.threads)
+        self.stepper = STEP_BACKENDS[resolve_backend(self.backend)](net, self.threads)
+        self.backend_ran = f"{self.stepper.name} ({precision_of(self.stepper)})"
 
     def warm_up(self) -> None:
         """One untimed proposal batch (builds the backend's graphs, fills caches) and the guidance
@@ -209,7 +212,7 @@ class DiffusionPlanner:
                 "raw_valid": bool(sel["raw_invalid_segments"][best] == 0), **sel,
                 "start_snapped": s_snap, "goal_snapped": g_snap, "model": self.meta["architecture"],
                 "guidance": self.guidance.scale, "ddim_steps": self.ddim_steps,
-                "sampler": self.sampler, "backend": self.backend}
+                "sampler": self.sampler, "backend": self.backend_ran}
         if not self.repair:
             return PlanResult(self.name, info["raw_valid"], "ok" if info["raw_valid"] else "raw route invalid",
                               raw, evaluator(raw), ms, info)

@@ -137,6 +137,21 @@ def test_openvino_rebinds_each_request(releases):
     assert shared.stepper.precision in ("bf16", "f32")
 
 
+def test_auto_backend_follows_the_cpu_and_the_plan_names_what_ran(releases):
+    from smelldiff.diffusion.step_backends import has_bf16_units, resolve_backend
+
+    units = has_bf16_units()
+    assert resolve_backend("auto") == ("openvino_bf16" if units else "openvino")
+    assert resolve_backend("onnx") == "onnx"
+    auto = DiffusionPlanner(model=str(releases / "v4"), samples=2, seed=3, backend="auto")
+    assert auto.backend_ran == ("openvino_bf16 (bf16)" if units else "openvino (f32)")
+    bf16 = DiffusionPlanner(model=str(releases / "v4"), samples=2, seed=3, backend="openvino_bf16")
+    assert bf16.backend_ran == ("openvino_bf16 (bf16)" if units else "openvino_bf16 (f32)")  # the fallback said
+    maps = PlanningMaps(load_room("planning_map"))
+    result = auto.plan(maps, [1.0, 1.0], [9.0, 5.0])
+    assert result.info["backend"] == auto.backend_ran
+
+
 def test_a_folder_in_the_working_directory_does_not_shadow_a_release(tmp_path, monkeypatch):
     from smelldiff.planning.diffusion import RELEASES, checkpoint_dir
 

@@ -14,4 +14,4 @@ _target_: smelldiff.planning.diffusion.DiffusionPlanner
 model: v4_c128         # a released checkpoint (v1, v3, v3_c32, v3_large, v4, v4_c128) or a folder
 ddim_steps: 16
 eta: 1.0               # 1: ancestral DDPM on the strided steps; 0: deterministic DDIM
-backend: openvino_bf16   # or torch (eager), onnx, compile, openvino (float32)
+backend: auto           # openvino_bf16 where the CPU has bfloat16 units, else openvino (float32); or torch, onnx, compile

@@ -18,6 +18,7 @@ suite:
     decision: verifier
     classifier_c: 1.0
     accept_threshold: 0.3562
+    held_threshold: 0.2713
   filament:
     _target_: smelldiff.dispersion.filaments.FilamentConfig
     dt: 0.05

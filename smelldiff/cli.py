@@ -252,13 +252,15 @@ def main(argv: list[str] | None = None) -> int:
     matplotlib.use("Agg")  # the command writes figures to files; the package never picks a backend
     from hydra.errors import InstantiationException
 
+    from smelldiff.flow.navier_stokes import FlowSolverError
+
     try:
         return args.func(args)
     except InstantiationException as err:  # a config's object refused its input: report that error
         cause = err.__cause__ or err
         print(f"smelldiff {args.command}: error: {cause}", file=sys.stderr)
         return 2
-    except (ValueError, KeyError, FileNotFoundError, UnicodeError) as err:
+    except (ValueError, KeyError, OSError, UnicodeError, FlowSolverError) as err:  # OSError names its path
         print(f"smelldiff {args.command}: error: {err}", file=sys.stderr)
         return 2
 

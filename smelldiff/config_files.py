@@ -26,9 +26,41 @@ def _unique_mapping(loader: _UniqueKeyLoader, node: yaml.MappingNode, deep: bool
 _UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _unique_mapping)
 
 
+MAX_YAML_NODES = 1_000_000  # the expanded size a YAML document may reach (aliases counted where used)
+
+
+def _expanded_size(root: yaml.Node) -> int:
+    """Nodes of the document with every alias expanded, counted without expanding them (memoised
+    over the node graph; an alias bomb is a small graph whose expansion is exponential)."""
+    sizes: dict[int, int] = {}
+
+    def size(node: yaml.Node) -> int:
+        if id(node) in sizes:
+            return sizes[id(node)]
+        sizes[id(node)] = 1  # a recursive alias counts once (PyYAML refuses it when constructing)
+        children = node.value if isinstance(node, yaml.SequenceNode) else (
+            [n for pair in node.value for n in pair] if isinstance(node, yaml.MappingNode) else [])
+        sizes[id(node)] = 1 + sum(size(c) for c in children)
+        return sizes[id(node)]
+
+    return size(root)
+
+
 def load_yaml(text: str):
-    """``yaml.safe_load`` that raises yaml.YAMLError on a key given twice in one mapping."""
-    return yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 (a SafeLoader subclass)
+    """``yaml.safe_load`` that raises yaml.YAMLError on a key given twice in one mapping, or on a
+    document that expands (aliases) beyond :data:`MAX_YAML_NODES` nodes."""
+    loader = _UniqueKeyLoader(text)
+    try:
+        node = loader.get_single_node()
+        if node is None:
+            return None
+        n = _expanded_size(node)
+        if n > MAX_YAML_NODES:
+            raise yaml.YAMLError(f"the document expands to {n:.3g} nodes through its aliases, more than the "
+                                 f"{MAX_YAML_NODES} allowed")
+        return loader.construct_document(node)
+    finally:
+        loader.dispose()
 
 
 def conf_dir() -> Path:
@@ -41,11 +73,19 @@ def config_names(group: str) -> list[str]:
     return sorted(p.stem for p in (conf_dir() / group).glob("*.yaml"))
 
 
+def entry_path(group: str, name: str, error: type[ValueError] = ValueError) -> Path:
+    """``conf/<group>/<name>.yaml``; a name that is not one of the group's entries (a path that
+    leaves the group's folder, ``../planner/astar``, included) is ``error`` listing the known ones."""
+    path = conf_dir() / group / f"{name}.yaml"
+    if (not isinstance(name, str) or "/" in name or "\\" in name or name.startswith(".") or not name
+            or not path.is_file()):
+        raise error(f"unknown {group} config {name!r}; known: {config_names(group)}")
+    return path
+
+
 def config_entry(group: str, name: str, error: type[ValueError] = ValueError) -> dict:
     """The mapping in ``conf/<group>/<name>.yaml``; an unknown name is ``error`` listing the known ones."""
-    path = conf_dir() / group / f"{name}.yaml"
-    if not path.exists():
-        raise error(f"unknown {group} config {name!r}; known: {config_names(group)}")
+    path = entry_path(group, name, error)
     try:
         return load_yaml(path.read_text())
     except yaml.YAMLError as err:
@@ -75,8 +115,7 @@ def compose_entry(group: str, name: str, overrides: list[str] | None = None, err
     from omegaconf import OmegaConf
     from omegaconf.errors import OmegaConfBaseException
 
-    if "/" in name or "\\" in name or name.startswith(".") or not (conf_dir() / group / f"{name}.yaml").exists():
-        raise error(f"unknown {group} config {name!r}; known: {config_names(group)}")
+    entry_path(group, name, error)
     # a choice of the entry's defaults list ("planner=diffusion" for "/planner@planner: astar") is
     # spelled as Hydra addresses it from the primary config: planner@<group>.planner=diffusion
     choices = {}

@@ -14,6 +14,23 @@ from pathlib import Path
 
 import numpy as np
 
+MAX_NPZ_BYTES = 4 * 2**30  # a project array file larger than this is refused (the largest it writes are MiB)
+MAX_JSON_BYTES = 256 * 2**20  # and a JSON document
+
+
+def checked_file(path: str | Path, error: type[Exception], what: str, max_bytes: int) -> Path:
+    """``path`` if it is a regular file of at most ``max_bytes``; otherwise ``error`` naming it (a
+    folder, a device such as /dev/zero, or a file over the cap)."""
+    path = Path(path)
+    if not path.exists():
+        raise error(f"{what} file {str(path)!r} does not exist")
+    if not path.is_file():
+        raise error(f"{what} file {str(path)!r} is not a regular file (a folder or a device)")
+    size = path.stat().st_size
+    if size > max_bytes:
+        raise error(f"{path}: {size} bytes, more than the {max_bytes} bytes a {what} file may hold")
+    return path
+
 
 def write_npz(path: str | Path, arrays: dict[str, np.ndarray], header: dict) -> Path:
     """Write ``arrays`` and ``header`` (which must hold "format" and "version") atomically."""
@@ -29,15 +46,18 @@ def write_npz(path: str | Path, arrays: dict[str, np.ndarray], header: dict) -> 
 def read_npz(path: str | Path, fmt: str, version: int, keys: tuple[str, ...], error: type[Exception],
              what: str) -> tuple[dict, dict[str, np.ndarray]]:
     """(header, arrays) of a file written by :func:`write_npz`; ``error`` names any problem."""
-    path = Path(path)
-    if not path.exists():
-        raise error(f"{what} file {str(path)!r} does not exist")
+    path = checked_file(path, error, what, MAX_NPZ_BYTES)
+    if not zipfile.is_zipfile(path):
+        raise error(f"{path}: not a readable {what} file (not an .npz archive, as the project writes them)")
     try:
         with np.load(path, allow_pickle=False) as data:
             header = json.loads(str(data["header"]))
             arrays = {k: np.asarray(data[k]) for k in keys}
-    except (OSError, ValueError, KeyError, zipfile.BadZipFile, json.JSONDecodeError, EOFError, zlib.error) as err:
+    except (OSError, ValueError, KeyError, zipfile.BadZipFile, json.JSONDecodeError, EOFError, zlib.error,
+            RecursionError) as err:
         raise error(f"{path}: not a readable {what} file ({type(err).__name__}: {err})") from None
+    if not isinstance(header, dict):
+        raise error(f"{path}: the {what} file's header is not a JSON object (got {type(header).__name__})")
     if header.get("format") != fmt or header.get("version") != version:
         raise error(f"{path}: format {header.get('format')!r} v{header.get('version')} is not {fmt!r} v{version}")
     return header, arrays
@@ -45,13 +65,13 @@ def read_npz(path: str | Path, fmt: str, version: int, keys: tuple[str, ...], er
 
 def read_json_document(path: str | Path, error: type[Exception], what: str):
     """The parsed JSON of ``path``; ``error`` names a missing file or invalid JSON."""
-    path = Path(path)
-    if not path.exists():
-        raise error(f"{what} file {str(path)!r} does not exist")
+    path = checked_file(path, error, what, MAX_JSON_BYTES)
     try:
         return json.loads(path.read_text())
     except (json.JSONDecodeError, UnicodeDecodeError) as err:
         raise error(f"{path}: not valid JSON ({err})") from None
+    except RecursionError:
+        raise error(f"{path}: JSON nested too deeply to be a {what} file") from None
 
 
 def read_json(path: str | Path, fmt: str, version: int, error: type[Exception], what: str) -> dict:

@@ -95,6 +95,20 @@ def test_bad_diffusion_planner_input_is_a_named_error(capsys):
     assert "--planner astar takes no diffusion options (given: eta, samples)" in capsys.readouterr().err
 
 
+def test_config_names_do_not_leave_their_group(capsys):
+    plan = ["plan", "--world", "planning_map", "--start", "1", "1", "--goal", "9", "5"]
+    for args, message in ((plan + ["--planner", "../guidance/paper"], "unknown planner config '../guidance/paper'"),
+                          (plan + ["--planner", "diffusion", "--guidance-config", "../planner/astar"],
+                           "unknown guidance config '../planner/astar'"),
+                          (plan + ["--planner", "diffusion", "--guidance-config", "bogus"],
+                           "unknown guidance config 'bogus'; known: ['none', 'paper'"),
+                          (["ground", "methane", "--grounding", "../encoder/minilm"],
+                           "unknown grounding config '../encoder/minilm'; known: ['default', 'paper']")):
+        assert main(args) == 2, args
+        err = capsys.readouterr().err
+        assert message in err and "Traceback" not in err and len(err.strip().splitlines()) == 1, (args, err)
+
+
 @pytest.mark.parametrize("seed", ["abc", "-3", "1.5"])
 def test_a_seed_that_is_not_a_whole_number_is_refused_before_any_output(tmp_path, seed):
     out = tmp_path / "out"
@@ -142,7 +156,26 @@ def test_hostile_inputs_are_named_errors_with_exit_2(tmp_path, capsys):
              (["validate", "plume", "--wind", "1e-4"], "wind must be between"),
              (["validate", "plume", "--wind", "1", "--gamma", "inf"], "gamma must be between"),
              (["validate", "cavity", "--re", "nan"], "Reynolds number must be a finite number"),
-             (["validate", "cavity", "--re", "1e9"], "Reynolds number must be a finite number")]
+             (["validate", "cavity", "--re", "1e9"], "Reynolds number must be a finite number"),
+             (["validate", "cavity", "--re", "1e-300"], "Reynolds number must be a finite number in [0.01")]
+    base = (ROOT / "conf" / "world" / "planning_map.yaml").read_text()
+    levels = "abcdefgh"  # eight levels of ten aliases each: under 500 bytes, 1e8 list items expanded
+    bomb = ("name: bomb\nsize: [10.0, 6.0, 3.0]\nresolution: 0.1\na: &a [x, x, x, x, x, x, x, x, x, x]\n"
+            + "".join(f"{b}: &{b} [{', '.join([f'*{a}'] * 10)}]\n" for a, b in zip(levels, levels[1:], strict=False))
+            + "obstacles: [*h]\n")
+    worlds = {"list_resolution.yaml": (base.replace("resolution: 0.1", "resolution: [0.1]"),
+                                       "resolution: expected one finite number, got [0.1]"),
+              "number_obstacles.yaml": ("name: n\nsize: [10.0, 6.0, 3.0]\nresolution: 0.1\nobstacles: 5\n",
+                                        "obstacles: expected a list of entries, got 5"),
+              "bomb.yaml": (bomb, "nodes through its aliases, more than the 1000000 allowed")}
+    for name, (text, message) in worlds.items():
+        (tmp_path / name).write_text(text)
+        cases.append((["plan", "--world", str(tmp_path / name), "--start", "1", "1", "--goal", "9", "5"], message))
+    (tmp_path / "deep.json").write_text("[" * 100_000 + "]" * 100_000)
+    cases += [(["query", str(tmp_path / "deep.json"), "methane"], "JSON nested too deeply to be a graph file"),
+              (["query", str(tmp_path), "methane"], "is not a regular file (a folder or a device)"),
+              (["plan", "--world", "planning_map", "--start", "1", "1", "--goal", "9", "5", "--planner", "gas_astar",
+                "--field", str(tmp_path / "bomb.yaml")], "not a readable field file (not an .npz archive")]
     for argv, message in cases:
         assert main(argv) == 2, argv
         err = capsys.readouterr().err

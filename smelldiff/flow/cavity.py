@@ -36,6 +36,7 @@ def cavity_domain(n: int) -> FlowDomain:
 
 
 MAX_RE = 1e4
+MIN_RE = 1e-2  # below, the viscous operator's scale (1 / Re) swamps the lid's forcing in float64
 MAX_N = 512
 
 
@@ -48,9 +49,9 @@ def cavity_centreline(re: float, n: int = 128, tol: float = 1e-9, max_newton: in
         {"re", "n", "y": [...], "u": [...], "newton_residuals": [...]} and, for Re Ghia tabulated,
         "u_ghia" and "max_abs_error".
     """
-    if not (math.isfinite(re) and 0 < re <= MAX_RE):
-        raise ValueError(f"Reynolds number must be a finite number in (0, {MAX_RE:g}], got {re} (steady laminar "
-                         "cavity flow; Ghia et al. tabulate up to 10,000)")
+    if not (math.isfinite(re) and MIN_RE <= re <= MAX_RE):
+        raise ValueError(f"Reynolds number must be a finite number in [{MIN_RE:g}, {MAX_RE:g}], got {re} (steady "
+                         "laminar cavity flow; Ghia et al. tabulate up to 10,000)")
     if not 8 <= n <= MAX_N:
         raise ValueError(f"grid size n must be between 8 and {MAX_N}, got {n}")
     solution = SteadyNavierStokes(cavity_domain(n)).solve(nu=1.0 / re, tol=tol, max_newton=max_newton)

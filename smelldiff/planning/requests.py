@@ -7,10 +7,11 @@ from pathlib import Path
 import hydra
 import numpy as np
 
+from smelldiff.config_files import entry_path
 from smelldiff.planning.result import PlanResult
 from smelldiff.world.fields import load_field
 from smelldiff.world.occupancy import PlanningMaps
-from smelldiff.world.room import load_room, world_dir
+from smelldiff.world.room import load_room
 
 
 def free_pairs(maps: PlanningMaps, n: int, min_distance: float = 3.0, seed: int = 0) -> list[tuple]:
@@ -38,10 +39,9 @@ def planner_config(name: str, overrides: dict | None = None, guidance: str | Non
     from hydra import compose, initialize_config_dir
     from omegaconf import OmegaConf
 
-    folder = world_dir().parent / "planner"
-    if not (folder / f"{name}.yaml").exists():
-        known = sorted(p.stem for p in folder.glob("*.yaml"))
-        raise ValueError(f"planner {name!r} is unknown; choose one of {known}")
+    folder = entry_path("planner", name).parent
+    if guidance is not None:
+        entry_path("guidance", guidance)
     with initialize_config_dir(config_dir=str(folder.parent.resolve()), version_base="1.3"):
         choice = [f"guidance@planner.guidance={guidance}"] if guidance else []  # a conf/guidance/ option
         cfg = compose(config_name=f"planner/{name}", overrides=choice).planner

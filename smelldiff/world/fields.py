@@ -6,6 +6,7 @@ and units, and a format version. Loading validates all of it and names the file 
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -61,5 +62,12 @@ def load_field(path: str | Path) -> GridField:
         raise FieldFileError(f"{path}: values have shape {values.shape} but the header says {shape}")
     if not np.all(np.isfinite(values)):
         raise FieldFileError(f"{path}: values contain NaN or inf")
-    return GridField(values, Grid(float(header["resolution"]), shape), header["quantity"], header["units"],
+    resolution = header.get("resolution")
+    if isinstance(resolution, bool) or not isinstance(resolution, (int, float)) or not (
+            math.isfinite(resolution) and resolution > 0):
+        raise FieldFileError(f"{path}: header resolution must be a finite number > 0 m, got {resolution!r}")
+    missing = [k for k in ("quantity", "units") if not isinstance(header.get(k), str)]
+    if missing:
+        raise FieldFileError(f"{path}: header lacks {missing} (strings)")
+    return GridField(values, Grid(float(resolution), shape), header["quantity"], header["units"],
                      header.get("meta", {}))

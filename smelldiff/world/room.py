@@ -31,11 +31,13 @@ import numpy as np
 import yaml
 
 from smelldiff.config_files import load_yaml
+from smelldiff.versioned_files import checked_file
 from smelldiff.world.grid import Grid
 
 WALLS = {"west": (0, 0.0), "east": (0, 1.0), "south": (1, 0.0), "north": (1, 1.0)}
 """Wall name -> (axis normal to the wall, 0 = x / 1 = y; position as a fraction of that extent)."""
 
+MAX_WORLD_BYTES = 2**20  # a world file is a few hundred bytes; a larger one is refused before it is read
 _ROOM_KEYS = {"name", "size", "resolution", "obstacles", "inlets", "outlets", "robot_radius", "spawn"}
 _REQUIRED_KEYS = {"name", "size", "resolution"}
 _BOX_KEYS = {"min", "max"}
@@ -188,6 +190,22 @@ def _floats(value: Any, n: int, key: str) -> np.ndarray:
     return arr
 
 
+def _number(value: Any, key: str) -> float:
+    """One finite real number (not a bool, a string or a list)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not np.isfinite(value):
+        raise WorldFileError(f"{key}: expected one finite number, got {value!r}")
+    return float(value)
+
+
+def _entries(value: Any, key: str) -> list:
+    """A list of entries (None: none)."""
+    if value is None:
+        return []
+    if not isinstance(value, list):
+        raise WorldFileError(f"{key}: expected a list of entries, got {value!r}")
+    return value
+
+
 def _check_keys(entry: Any, allowed: set[str], required: set[str], key: str) -> None:
     if not isinstance(entry, dict):
         raise WorldFileError(f"{key}: expected a mapping, got {type(entry).__name__}")
@@ -268,8 +286,8 @@ def room_from_dict(data: Any, source: str = "<dict>") -> Room:
         size = _floats(data["size"], 3, "size")
         if np.any(size <= 0):
             raise WorldFileError(f"size: every extent must be > 0 m, got {size.tolist()}")
-        resolution = float(data["resolution"])
-        if not np.isfinite(resolution) or resolution <= 0:
+        resolution = _number(data["resolution"], "resolution")
+        if resolution <= 0:
             raise WorldFileError(f"resolution: must be a finite number > 0 m, got {resolution}")
         cells = float(np.prod(np.round(size / resolution)))
         if cells > MAX_CELLS:
@@ -279,11 +297,13 @@ def room_from_dict(data: Any, source: str = "<dict>") -> Room:
             Grid.for_extent(tuple(size), resolution)
         except ValueError as err:
             raise WorldFileError(f"resolution: {err}") from err
-        obstacles = tuple(_box(b, size, f"obstacles[{i}]") for i, b in enumerate(data.get("obstacles") or []))
-        inlets = tuple(_opening(o, size, f"inlets[{i}]") for i, o in enumerate(data.get("inlets") or []))
-        outlets = tuple(_opening(o, size, f"outlets[{i}]") for i, o in enumerate(data.get("outlets") or []))
+        obstacles = tuple(_box(b, size, f"obstacles[{i}]") for i, b in enumerate(_entries(data.get("obstacles"),
+                                                                                         "obstacles")))
+        inlets = tuple(_opening(o, size, f"inlets[{i}]") for i, o in enumerate(_entries(data.get("inlets"), "inlets")))
+        outlets = tuple(_opening(o, size, f"outlets[{i}]")
+                        for i, o in enumerate(_entries(data.get("outlets"), "outlets")))
         obstacles, inlets, outlets = _named(obstacles, inlets, outlets)
-        radius = float(data.get("robot_radius", 0.25))
+        radius = _number(data.get("robot_radius", 0.25), "robot_radius")
         if radius < 0:
             raise WorldFileError(f"robot_radius: must be >= 0 m, got {radius}")
         spawn = _floats(data.get("spawn", [1.0, 1.0, 0.0]), 3, "spawn")
@@ -311,8 +331,7 @@ def load_room(world: str | Path) -> Room:
         path = world_dir() / f"{world}.yaml"
         if not path.exists():
             raise WorldFileError(f"world {world!r}: no such committed world; known: {committed_worlds()}")
-    if not path.exists():
-        raise WorldFileError(f"world file {str(path)!r} does not exist")
+    checked_file(path, WorldFileError, "world", MAX_WORLD_BYTES)
     try:
         data = load_yaml(path.read_text())
     except yaml.YAMLError as err:

@@ -102,6 +102,20 @@ class Guidance:
         if self.recurrence < 1:
             raise ValueError(f"guidance recurrence must be >= 1, got {self.recurrence}")
 
+    def weight(self, t: int, n_steps: int) -> float:
+        """The schedule's factor at step t of ``n_steps``."""
+        if self.last_steps is not None and t >= self.last_steps:
+            return 0.0
+        return (n_steps - t) / n_steps if self.ramp else 1.0
+
+    def repeats(self, t: int, n_steps: int) -> int:
+        """How often the sampler does step t (``recurrence`` where step t is guided, else 1)."""
+        return self.recurrence if self.scale > 0.0 and self.weight(t, n_steps) > 0.0 else 1
+
+    def evaluations(self, steps: list[int], n_steps: int) -> int:
+        """Network evaluations of one proposal sampled on ``steps`` (the last step is never repeated)."""
+        return sum(self.repeats(t, n_steps) for t in steps[:-1]) + (1 if steps else 0)
+
     def for_map(self, clearance: np.ndarray, grid: Grid, n_steps: int) -> ClearanceGuidance | None:
         """The guide function for one map (None when the scale is 0)."""
         return None if self.scale == 0.0 else ClearanceGuidance(clearance, grid, self, n_steps)
@@ -141,14 +155,11 @@ class ClearanceGuidance:
 
     def weight(self, t: int) -> float:
         """The schedule's factor at step t."""
-        s = self.settings
-        if s.last_steps is not None and t >= s.last_steps:
-            return 0.0
-        return (self.n_steps - t) / self.n_steps if s.ramp else 1.0
+        return self.settings.weight(t, self.n_steps)
 
     def repeats(self, t: int) -> int:
         """How often the sampler does step t (``recurrence`` where step t is guided, else 1)."""
-        return self.settings.recurrence if self.scale > 0.0 and self.weight(t) > 0.0 else 1
+        return self.settings.repeats(t, self.n_steps)
 
     def smoother(self, horizon: int) -> np.ndarray:
         """(horizon - 2, horizon - 2) (K^T K + lambda I)^-1 of the inner waypoints, (0, 0) when off."""

@@ -12,11 +12,19 @@ from pathlib import Path
 import torch
 from safetensors.torch import load_file, save_file
 
+from smelldiff.diffusion.inputs import MAP_INPUTS
 from smelldiff.diffusion.models import MODELS
-from smelldiff.versioned_files import read_json
+from smelldiff.versioned_files import checked_file, read_json
 
 RELEASE_FORMAT = "smelldiff.denoiser"
 RELEASE_VERSION = 1
+# caps on what a release's metadata may ask for, checked before anything is allocated (the
+# releases use 64 steps, 60 x 100 maps, horizon 32 and at most 128 channels)
+MAX_STEPS = 1000
+MAX_MAP_SIDE = 512
+HORIZONS = (4, 256)
+MAX_WIDTH = 1024  # any integer network setting (channels, features, blocks, kernel, ...)
+MAX_WEIGHTS_BYTES = 2**30
 
 
 class CheckpointError(ValueError):
@@ -36,6 +44,40 @@ def save_release(folder: str | Path, model: torch.nn.Module, architecture: str, 
     return folder
 
 
+def _whole(value, lo: int, hi: int) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool) and lo <= value <= hi
+
+
+def check_metadata(meta: dict, meta_path: Path) -> None:
+    """Refuse metadata outside what a release can be (:data:`MAX_STEPS` and the other caps), each
+    error naming the file, the field and the cap."""
+    def refuse(field: str, value, allowed: str):
+        raise CheckpointError(f"{meta_path}: {field} {value!r:.80} is outside what a release may hold ({allowed})")
+
+    if "diffusion_steps" in meta and not _whole(meta["diffusion_steps"], 1, MAX_STEPS):
+        refuse("diffusion_steps", meta["diffusion_steps"], f"a whole number in [1, {MAX_STEPS}]")
+    betas = [meta.get(k, v) for k, v in (("beta_start", 1e-4), ("beta_end", 0.02))]
+    if not all(isinstance(b, (int, float)) and not isinstance(b, bool) for b in betas) or not (
+            0 < betas[0] <= betas[1] < 1):
+        refuse("beta_start / beta_end", betas, "0 < beta_start <= beta_end < 1")
+    size = meta.get("map_size", [60, 100])
+    if not (isinstance(size, list) and len(size) == 2 and all(_whole(v, 8, MAX_MAP_SIDE) for v in size)):
+        refuse("map_size", size, f"two whole numbers in [8, {MAX_MAP_SIDE}]")
+    inputs = meta.get("map_inputs", list(MAP_INPUTS[:3]))
+    if not (isinstance(inputs, list) and inputs and set(map(str, inputs)) <= set(MAP_INPUTS)):
+        refuse("map_inputs", inputs, f"a list drawn from {list(MAP_INPUTS)}")
+    network = meta.get("network", {})
+    if not isinstance(network, dict):
+        refuse("network", network, "a mapping of the architecture's settings")
+    if "horizon" in network and not _whole(network["horizon"], *HORIZONS):
+        refuse("network.horizon", network["horizon"], f"a whole number of waypoints in {list(HORIZONS)}")
+    for key, value in network.items():
+        values = value if isinstance(value, list) else [value]
+        if len(values) > 16 or any(isinstance(v, int) and not isinstance(v, bool) and not 0 <= v <= MAX_WIDTH
+                                   for v in values):
+            refuse(f"network.{key}", value, f"whole numbers in [0, {MAX_WIDTH}], at most 16 of them")
+
+
 def load_release(folder: str | Path) -> tuple[torch.nn.Module, dict]:
     """Rebuild the denoiser from ``metadata.json`` and load ``weights.safetensors``; (model, metadata)."""
     folder = Path(folder)
@@ -45,6 +87,8 @@ def load_release(folder: str | Path) -> tuple[torch.nn.Module, dict]:
     meta = read_json(meta_path, RELEASE_FORMAT, RELEASE_VERSION, CheckpointError, "checkpoint metadata")
     if meta.get("architecture") not in MODELS:
         raise CheckpointError(f"{meta_path}: unknown architecture {meta.get('architecture')!r}")
+    check_metadata(meta, meta_path)
+    checked_file(weights, CheckpointError, "checkpoint weights", MAX_WEIGHTS_BYTES)
     try:
         tensors = load_file(str(weights))
     except Exception as err:  # safetensors raises its own error types for corrupt files

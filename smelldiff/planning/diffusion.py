@@ -32,6 +32,7 @@ from smelldiff.world.segments import path_segment_validity
 
 RULES = ("max_exposure", "first", "shortest")
 MAX_SAMPLES = 1000  # proposals per request: beyond this a request takes minutes and gigabytes
+MAX_EVALUATIONS = 200_000  # proposals x network evaluations each, per request (about a minute on one core)
 BACKENDS = (AUTO, *STEP_BACKENDS)
 
 
@@ -109,6 +110,7 @@ class DiffusionPlanner:
         self.map_size = tuple(meta["map_size"])
         self.map_inputs = tuple(meta.get("map_inputs", PAPER_INPUTS))
         self.horizon = int(meta["network"].get("horizon", 32))
+        self.check_work(self.samples)
         self.stepper = STEP_BACKENDS[resolve_backend(self.backend)](net, self.threads)
         self.backend_ran = f"{self.stepper.name} ({precision_of(self.stepper)})"
 
@@ -149,10 +151,21 @@ class DiffusionPlanner:
             return lambda s, x, eps, t, tp: apply_step(ddpm_coefficients(s, t, tp), x, eps)
         return lambda s, x, eps, t, tp: apply_step(ddim_coefficients(s, t, tp, eta=self.eta), x, eps)
 
+    def check_work(self, samples: int) -> None:
+        """Refuse a request of more than :data:`MAX_EVALUATIONS` network evaluations."""
+        if not 1 <= samples <= MAX_SAMPLES:
+            raise ValueError(f"samples must be between 1 and {MAX_SAMPLES}, got {samples}")
+        each = self.guidance.evaluations(self._steps(), self.schedule.n_steps)
+        if samples * each > MAX_EVALUATIONS:
+            raise ValueError(f"{samples} proposals x {each} network evaluations each (sampler {self.sampler}, "
+                             f"guidance recurrence {self.guidance.recurrence}) is more than the {MAX_EVALUATIONS} "
+                             "a request may ask for; use fewer samples or steps")
+
     def propose(self, maps: PlanningMaps, start, goal, concentration=None, auxiliary=None,
                 samples: int | None = None, seed: int | None = None) -> tuple[np.ndarray, float]:
         """N raw proposals (N, horizon, 2) in m, and the sampling time in ms (denoising + guidance)."""
         n = self.samples if samples is None else samples
+        self.check_work(n)
         grid = maps.grid
         zeros = np.zeros(grid.shape)
         c = zeros if concentration is None else concentration

@@ -117,3 +117,21 @@ def test_release_metadata_that_disagrees_with_training_or_weights_is_refused(tmp
     meta_path.write_text(json.dumps({**meta, "network": {"horizon": 8}, "config": {"n_steps": 64}}))
     with pytest.raises(CheckpointError, match="does not fit the v1 network"):
         load_release(tmp_path / "rel")
+
+
+def test_release_metadata_beyond_the_caps_is_refused_before_anything_is_built(tmp_path):
+    import json
+
+    save_release(tmp_path / "rel", V1().eval(), "v1", {"horizon": 32}, {"diffusion_steps": 64})
+    meta_path = tmp_path / "rel" / "metadata.json"
+    meta = json.loads(meta_path.read_text())
+    for change, field in (({"diffusion_steps": 10**9}, "diffusion_steps"),
+                          ({"diffusion_steps": 6.5}, "diffusion_steps"),
+                          ({"map_size": [40000, 40000]}, "map_size"),
+                          ({"network": {"horizon": 4096}}, "network.horizon"),
+                          ({"network": {"channels": 10**6}}, "network.channels"),
+                          ({"beta_start": 0.5, "beta_end": 0.1}, "beta_start / beta_end"),
+                          ({"map_inputs": ["smell"]}, "map_inputs")):
+        meta_path.write_text(json.dumps(meta | change))
+        with pytest.raises(CheckpointError, match=f"{field} .* is outside what a release may hold"):
+            load_release(tmp_path / "rel")

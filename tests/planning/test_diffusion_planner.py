@@ -183,3 +183,18 @@ def test_eta_one_is_the_strided_ddpm_sampler(releases):
     for t, t_prev in ((63, 59), (20, 16), (4, 0), (3, -1)):  # DDIM at eta 1 is DDPM's strided posterior
         np.testing.assert_allclose(ddim_coefficients(schedule, t, t_prev, eta=1.0),
                                    ddpm_coefficients(schedule, t, t_prev), rtol=1e-9, atol=1e-12)
+
+
+def test_a_request_for_too_much_work_is_refused_by_name(releases):
+    from smelldiff.diffusion.guidance import Guidance
+    from smelldiff.planning.diffusion import MAX_EVALUATIONS
+
+    recurrent = Guidance(scale=0.5, last_steps=32, recurrence=64)
+    assert recurrent.evaluations(list(range(63, -1, -1)), 64) == 32 + 64 * 31 + 1
+    with pytest.raises(ValueError, match=f"1000 proposals x 2017 network evaluations .* {MAX_EVALUATIONS}"):
+        DiffusionPlanner(model=str(releases / "v1"), samples=1000, guidance=recurrent)
+    planner = DiffusionPlanner(model=str(releases / "v1"), samples=2, guidance=recurrent)
+    maps = PlanningMaps(load_room("planning_map"))
+    with pytest.raises(ValueError, match="network evaluations"):
+        planner.propose(maps, [1.0, 1.0], [9.0, 5.0], samples=500)
+    assert DiffusionPlanner(model=str(releases / "v1"), samples=1000, ddim_steps=16).samples == 1000

@@ -55,6 +55,10 @@ def train(cfg: DictConfig) -> dict:
         if "://" in str(ckpt) or not Path(ckpt).is_file():
             raise ValueError(f"ckpt_path {ckpt!r} must be a local checkpoint file; Lightning unpickles it, so "
                              "resume only from checkpoints you made")
+    if cfg.get("release_dir"):
+        from smelldiff.diffusion.release import check_release_dir
+
+        check_release_dir(cfg.release_dir)  # a release that cannot be written fails now, not after training
     L.seed_everything(int(cfg.seed), workers=True)
     torch.set_num_threads(int(cfg.get("threads") or torch.get_num_threads()))
     datamodule = hydra.utils.instantiate(cfg.loader, _convert_="all")

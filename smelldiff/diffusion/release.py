@@ -7,6 +7,7 @@ are read with safetensors.
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
 
 import torch
@@ -29,6 +30,37 @@ MAX_WEIGHTS_BYTES = 2**30
 
 class CheckpointError(ValueError):
     """A released checkpoint that is missing, corrupt, or inconsistent with its metadata."""
+
+
+def check_release_dir(folder: str | Path) -> Path:
+    """Before training: ``folder`` can take a release. It must be missing, empty, a release already
+    (its metadata.json says so) or a folder the project made, and writable (a probe file is written
+    and removed). :class:`CheckpointError` names the folder otherwise, before any work is done."""
+    from smelldiff.output_dirs import OutputFolderError, check_replaceable
+
+    folder = Path(folder)
+    meta = folder / "metadata.json"
+    released = False
+    if meta.is_file():
+        try:
+            read_json(meta, RELEASE_FORMAT, RELEASE_VERSION, CheckpointError, "checkpoint metadata")
+            released = True
+        except CheckpointError:
+            pass
+    if not released:
+        try:
+            check_replaceable(folder, "release_dir")
+        except OutputFolderError as err:
+            raise CheckpointError(str(err)) from None
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        probe = folder / f".write-probe-{os.getpid()}"
+        probe.write_bytes(b"")
+        probe.unlink()
+    except OSError as err:
+        raise CheckpointError(f"release_dir {folder} cannot be written ({err.strerror}): choose another folder "
+                              "before training, not after") from None
+    return folder
 
 
 def save_release(folder: str | Path, model: torch.nn.Module, architecture: str, network: dict, meta: dict) -> Path:

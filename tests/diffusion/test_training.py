@@ -108,3 +108,18 @@ def test_unbounded_or_remote_training_is_refused(tmp_path, override, message):
                            f"data.out_dir={tmp_path / 'data'}", f"hydra.run.dir={tmp_path / 'run'}", override],
                           cwd=ROOT, capture_output=True, text=True, timeout=300)
     assert proc.returncode != 0 and message in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_a_release_dir_that_cannot_take_the_release_is_refused_before_training(tmp_path):
+    foreign = tmp_path / "mine"
+    foreign.mkdir()
+    (foreign / "notes.txt").write_text("a user's file")
+    blocked = tmp_path / "a_file"
+    blocked.write_text("")
+    for release, message in ((foreign, "was not made by smelldiff"), (blocked / "release", "cannot be written")):
+        proc = subprocess.run([sys.executable, "train.py", "model=v3", "data=procedural_tiny",
+                               f"data.out_dir={tmp_path / 'data'}", f"hydra.run.dir={tmp_path / 'run'}",
+                               f"release_dir={release}"], cwd=ROOT, capture_output=True, text=True, timeout=300)
+        assert proc.returncode != 0 and message in proc.stderr and "Traceback" not in proc.stderr, proc.stderr[-2000:]
+        assert not (tmp_path / "run" / "checkpoints").exists()  # nothing trained
+    assert (foreign / "notes.txt").read_text() == "a user's file"

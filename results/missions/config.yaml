@@ -48,7 +48,7 @@ suite:
       model: v4_c128
       ddim_steps: 16
       eta: 1.0
-      backend: openvino_bf16
+      backend: auto
       snap: true
   _target_: smelldiff.eval.missions.MissionsSuite
   families:
@@ -92,7 +92,7 @@ suite:
   spawn_distance: 2.0
   success_radius: 0.5
   workers: 2
-  progress: false
+  progress: true
   seed: 0
 seed: 0
 out_dir: results/missions

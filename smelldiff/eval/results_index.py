@@ -26,6 +26,8 @@ SUITES = {
                        "python eval.py suite=learning_curve suite.run_dir=outputs/train/v4"),
     "flow_crosscheck": ("ours: built-in solver vs OpenFOAM", "python eval.py suite=flow_crosscheck"),
     "dispersion_agreement": ("ours: mean field vs filament model", "python eval.py suite=dispersion_agreement"),
+    "gaden_agreement": ("ours: our filament model against GADEN's own simulations (external data)",
+                        "python eval.py suite=gaden_agreement"),
     "benchmarks": ("speed, side by side with peers and baselines", "python -m benchmarks"),
 }
 

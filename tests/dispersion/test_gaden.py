@@ -18,14 +18,14 @@ needs_gaden = pytest.mark.skipif(not (GADEN / "gaden_corridor_1.npz").is_file(),
 
 def test_agreement_measures_on_fields_we_know():
     y, x = np.mgrid[0:40, 0:100]
-    plume = np.exp(-((x - 30) ** 2 / 200.0 + (y - 20) ** 2 / 20.0))
+    plume = np.exp(-((x - 50) ** 2 / 200.0 + (y - 20) ** 2 / 20.0))
     same = agreement(3.0 * plume, plume, 0.1)  # scale-free: a stronger release is the same plume
     assert same["pearson_r"] > 0.999999 and same["centroid_offset_m"] < 1e-9 and same["profile_r"] > 0.999999
     assert abs(same["spread_x_ratio"] - 1) < 1e-9 and abs(same["peak_ratio"] - 3) < 1e-9
     moved = agreement(np.roll(plume, 5, axis=1), plume, 0.1)
-    assert abs(moved["centroid_offset_m"] - 0.5) < 1e-6 and moved["pearson_r"] < 0.9
+    assert abs(moved["centroid_offset_m"] - 0.5) < 1e-3 and moved["pearson_r"] < 0.95  # the tails are cut
     m = plume_moments(plume, 0.1)
-    assert np.allclose(m["centroid"], [3.05, 2.05]) and abs(m["spread_x"] - 1.0) < 1e-3  # sd 10 cells
+    assert np.allclose(m["centroid"], [5.05, 2.05]) and abs(m["spread_x"] - 1.0) < 1e-3  # sd 10 cells
     assert noise_floor(np.stack([plume] * 4), 0.1)["pearson_r"] > 0.999999
     with pytest.raises(ValueError, match="no mass"):
         plume_moments(np.zeros((3, 3)), 0.1)

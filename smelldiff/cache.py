@@ -9,6 +9,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import warnings
 from collections.abc import Callable
 from pathlib import Path
 from typing import TypeVar
@@ -40,12 +41,32 @@ def cached(kind: str, key: str, compute: Callable[[], T], load: Callable[[Path],
                 return obj
         except (ValueError, FileNotFoundError):
             pass
-        path.unlink(missing_ok=True)  # another process may have removed it first
+        _remove(path)
     obj = compute()
     if hasattr(obj, "meta"):
         obj.meta["cache_key"] = key
     if enabled:
         tmp = path.with_name(f"{path.stem}.tmp{os.getpid()}{suffix}")  # one per process: writers may race
-        obj.save(tmp)
-        tmp.replace(path)
+        try:
+            obj.save(tmp)
+            tmp.replace(path)
+        except OSError as err:  # a read-only or full cache: keep what was computed, run uncached
+            warnings.warn(f"the cache entry {path} could not be written ({err.strerror or err}); the result is used "
+                          "without caching it (set SMELLDIFF_CACHE to a writable folder)", stacklevel=2)
+            if tmp.is_file():
+                tmp.unlink()
     return obj
+
+
+def _remove(path: Path) -> None:
+    """Remove a damaged entry, a file or anything else found under its name (another process may
+    have removed it first); an entry that cannot be removed is left, and recomputed each time."""
+    import shutil
+
+    try:
+        if path.is_dir() and not path.is_symlink():
+            shutil.rmtree(path)
+        else:
+            path.unlink(missing_ok=True)
+    except OSError as err:
+        warnings.warn(f"the damaged cache entry {path} could not be removed ({err.strerror or err})", stacklevel=3)

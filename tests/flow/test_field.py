@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from smelldiff.flow.backends import BuiltinFlow, UniformFlow
+from smelldiff.flow.backends import BuiltinFlow, PotentialFlow, UniformFlow
 from smelldiff.flow.field import FlowField, FlowFileError, load_flow
 from smelldiff.world import Grid, load_room, occupancy_3d
 
@@ -52,6 +52,35 @@ def test_builtin_flow_is_cached(tmp_path, monkeypatch):
     files[0].write_bytes(b"corrupt")  # a corrupt cache entry is recomputed, not fatal
     third = backend.solve(room)
     np.testing.assert_allclose(third.velocity, first.velocity)
+
+
+def test_damaged_or_unwritable_cache_entries_never_stop_a_run(tmp_path, monkeypatch):
+    import json
+    import warnings
+
+    monkeypatch.setenv("SMELLDIFF_CACHE", str(tmp_path / "cache"))
+    room = load_room("planning_map")
+    backend = PotentialFlow(speed=0.5)
+    first = backend.solve(room)
+    (entry,) = (tmp_path / "cache" / "flow").glob("*.npz")
+    for damage in ("header", "folder"):
+        if entry.is_file():
+            entry.unlink()
+        if damage == "header":  # a zip that unzips, with a header that is not an object
+            np.savez(entry, header=np.array(json.dumps([])), velocity=first.velocity, fluid=first.fluid)
+        else:
+            entry.mkdir()
+        again = backend.solve(room)
+        np.testing.assert_allclose(again.velocity, first.velocity)
+        assert entry.is_file()  # replaced by a good entry
+    blocked = tmp_path / "a_file"
+    blocked.write_text("")
+    monkeypatch.setenv("SMELLDIFF_CACHE", str(blocked))  # no folder can be made here
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        uncached = backend.solve(room)
+    np.testing.assert_allclose(uncached.velocity, first.velocity)
+    assert any("could not be written" in str(w.message) for w in caught)
 
 
 def test_uniform_flow_and_extrusion():

@@ -11,6 +11,7 @@ import hashlib
 import json
 import multiprocessing as mp
 import time
+import warnings
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -27,6 +28,7 @@ from smelldiff.data.store import (
     DATA_VERSION,
     DatasetFileError,
     content_hash,
+    damaged_shards,
     read_manifest,
     read_shard,
     sha256_file,
@@ -59,11 +61,20 @@ class DatasetSpec:
                         progress)
 
     def prepare(self, progress: bool = True) -> dict | None:
-        """Generate (or complete) the set unless ``out_dir`` already holds one made from this spec;
-        the new manifest, or None when the folder was left alone."""
+        """Generate (or complete) the set unless ``out_dir`` already holds one made from this spec
+        with every shard intact; a missing or damaged shard is removed and made again (the intact
+        ones are kept). The new manifest, or None when the folder was left alone."""
+        folder = Path(self.out_dir)
         try:
-            if read_manifest(Path(self.out_dir)).get("config_key") == self.key():
-                return None
+            manifest = read_manifest(folder)
+            if manifest.get("config_key") == self.key():
+                damaged = damaged_shards(folder, manifest)
+                if not damaged:
+                    return None
+                warnings.warn(f"data set {folder}: {len(damaged)} shard(s) missing or damaged "
+                              f"({', '.join(p.name for p in damaged[:3])}); making them again", stacklevel=2)
+                for path in damaged:
+                    path.unlink(missing_ok=True)
         except DatasetFileError:
             pass  # missing, unreadable or of another format: make it
         return self.generate(progress)

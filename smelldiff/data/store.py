@@ -61,6 +61,13 @@ def read_manifest(folder: Path) -> dict:
     return read_json(Path(folder) / "manifest.json", DATA_FORMAT, DATA_VERSION, DatasetFileError, "manifest")
 
 
+def damaged_shards(folder: str | Path, manifest: dict) -> list[Path]:
+    """The shards the manifest lists that are missing or whose SHA-256 differs from it."""
+    folder = Path(folder)
+    return [folder / s["file"] for s in manifest["shards"]
+            if not (folder / s["file"]).is_file() or sha256_file(folder / s["file"]) != s["sha256"]]
+
+
 def load_dataset(folder: str | Path, verify: bool = True) -> tuple[dict, dict[str, np.ndarray]]:
     """Manifest and all shards concatenated (maps per layout, trajectories with global layout index)."""
     folder = Path(folder)

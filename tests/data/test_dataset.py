@@ -192,6 +192,22 @@ def test_a_damaged_shard_is_detected_and_regenerated(tiny, tmp_path):
     assert again["dataset_hash"] == manifest["dataset_hash"] and again["reused_shards"] == 1  # the other one
 
 
+def test_prepare_remakes_a_damaged_shard_instead_of_failing_every_later_run(tmp_path):
+    import warnings
+
+    spec = replace(dataset_spec("procedural_tiny"), out_dir=str(tmp_path / "spec"), n_layouts=2, workers=1,
+                   shard_size=1)
+    first = spec.prepare(progress=False)
+    assert spec.prepare(progress=False) is None  # intact: left alone
+    damage_compressed_data(tmp_path / "spec" / first["shards"][1]["file"])
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        again = spec.prepare(progress=False)
+    assert any("1 shard(s) missing or damaged" in str(w.message) for w in caught)
+    assert again["dataset_hash"] == first["dataset_hash"] and again["reused_shards"] == 1
+    assert spec.prepare(progress=False) is None
+
+
 def test_a_damaged_cache_entry_is_removed_and_recomputed(tmp_path, monkeypatch):
     from smelldiff.flow.backends import UniformFlow
     from smelldiff.world import load_room

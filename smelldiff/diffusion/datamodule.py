@@ -76,17 +76,42 @@ class LayoutGroupSampler(Sampler):
     keeps data-set order; ``reshuffle=False`` draws the same order every epoch (validation:
     comparable losses over a subset that spans all layouts). Batches are consecutive runs of keys
     (:func:`layout_batches`), so a batch is made of whole groups when its size is a multiple of
-    ``group_size``."""
+    ``group_size``. Under distributed training each rank iterates its own disjoint share of whole
+    batches (:meth:`shard`), so Lightning's sampler replacement is off (``use_distributed_sampler:
+    false`` in the DDP trainer configs)."""
 
     def __init__(self, slots: torch.Tensor, group_size: int = 1, augment: bool = False, shuffle: bool = True,
-                 seed: int = 0, reshuffle: bool = True):
-        if group_size < 1:
-            raise ValueError(f"group_size must be >= 1, got {group_size}")
+                 seed: int = 0, reshuffle: bool = True, block: int = 1, replicas: tuple[int, int] | None = None):
+        if group_size < 1 or block < 1:
+            raise ValueError(f"group_size and block must be >= 1, got {group_size} and {block}")
         self.slots = np.asarray(slots)
         self.group_size, self.augment, self.shuffle, self.seed = int(group_size), augment, shuffle, int(seed)
         self.reshuffle = reshuffle
+        self.block = int(block)  # keys per batch: a rank's share is made of whole batches
+        self._replicas = replicas  # (world size, rank); None: torch.distributed's, when it runs
         self.epoch = 0
         self.skip = 0  # leading keys the next iteration leaves out (a resumed epoch), then reset
+
+    def replicas(self) -> tuple[int, int]:
+        """(world size, rank) this sampler shards for: (1, 0) outside distributed training."""
+        if self._replicas is not None:
+            return self._replicas
+        import torch.distributed as dist
+
+        if dist.is_available() and dist.is_initialized():
+            return dist.get_world_size(), dist.get_rank()
+        return 1, 0
+
+    def shard(self, keys: list) -> list:
+        """This rank's share of an epoch's keys: with W ranks, rank r takes blocks (batches) r, r + W,
+        ...; every rank takes the same number of whole blocks, and the few keys beyond the last
+        round of W blocks are left out of the epoch (a different few each epoch when shuffled). The
+        shares are disjoint and, on one process, the share is every key."""
+        world, rank = self.replicas()
+        if world == 1:
+            return keys
+        rounds = len(keys) // (self.block * world)
+        return [k for b in range(rank, rounds * world, world) for k in keys[b * self.block:(b + 1) * self.block]]
 
     def set_epoch(self, epoch: int) -> None:
         """Called by Lightning before each epoch (through ``batch_sampler.sampler``)."""
@@ -108,21 +133,24 @@ class LayoutGroupSampler(Sampler):
 
     def __iter__(self):
         first, self.skip = self.skip, 0
-        return iter(self.keys()[first:])
+        return iter(self.shard(self.keys())[first:])
 
     def __len__(self) -> int:
-        return len(self.slots)
+        world, _ = self.replicas()
+        return len(self.slots) if world == 1 else len(self.slots) // (self.block * world) * self.block
 
 
 def layout_batches(slots: torch.Tensor, batch_size: int, group_size: int = 1, augment: bool = False,
                    shuffle: bool = True, seed: int = 0, drop_last: bool = False,
-                   reshuffle: bool = True) -> BatchSampler:
+                   reshuffle: bool = True, shard_block: int | None = None) -> BatchSampler:
     """Batches of ``batch_size`` keys of a :class:`LayoutGroupSampler` (torch's BatchSampler: Lightning
-    sets the epoch of its ``sampler`` before each epoch)."""
+    sets the epoch of its ``sampler`` before each epoch); ranks share the keys in blocks of
+    ``shard_block`` (None: whole batches)."""
     if batch_size < 1:
         raise ValueError(f"batch_size must be >= 1, got {batch_size}")
-    return BatchSampler(LayoutGroupSampler(slots, group_size, augment, shuffle, seed, reshuffle), int(batch_size),
-                        drop_last)
+    block = int(batch_size if shard_block is None else shard_block)
+    return BatchSampler(LayoutGroupSampler(slots, group_size, augment, shuffle, seed, reshuffle, block),
+                        int(batch_size), drop_last)
 
 
 class ResumableLoader(DataLoader):
@@ -253,6 +281,6 @@ class ProceduralDataModule(L.LightningDataModule):
 
     def val_dataloader(self):
         sampler = layout_batches(self.val_set.slot, self.batch_size, self.group_size, seed=self.seed + 1,
-                                 reshuffle=False)
+                                 reshuffle=False, shard_block=1)  # a small validation set still reaches every rank
         return DataLoader(self.val_set, batch_sampler=sampler, collate_fn=self.val_set.collate,
                           num_workers=self.num_workers)

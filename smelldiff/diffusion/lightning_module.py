@@ -68,7 +68,8 @@ class DiffusionPlannerModule(L.LightningModule):
             raise NonFiniteLossError(
                 f"non-finite training loss ({loss.item()}) at epoch {self.current_epoch}, step {self.global_step}: "
                 "training stopped; the last checkpoint written before this step is the last good one")
-        self.log("train/loss", loss, prog_bar=True, on_step=True, on_epoch=True, batch_size=batch["x0"].shape[0])
+        self.log("train/loss", loss, prog_bar=True, on_step=True, on_epoch=True, batch_size=batch["x0"].shape[0],
+                 sync_dist=True)
         return loss
 
     def optimizer_step(self, *args, **kwargs):
@@ -83,7 +84,7 @@ class DiffusionPlannerModule(L.LightningModule):
     def validation_step(self, batch, batch_idx):
         g = torch.Generator(device=batch["x0"].device).manual_seed(1000 + batch_idx)  # fixed noise: comparable
         loss = self._loss(self.ema, batch, g)
-        self.log("val/loss", loss, prog_bar=True, on_epoch=True, batch_size=batch["x0"].shape[0])
+        self.log("val/loss", loss, prog_bar=True, on_epoch=True, batch_size=batch["x0"].shape[0], sync_dist=True)
 
     def on_validation_epoch_end(self):
         every = self.hparams.sample_every_n_epochs

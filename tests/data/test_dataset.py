@@ -143,6 +143,25 @@ def test_layout_batches_cover_each_trajectory_once_and_repeat_per_epoch(tiny):
     assert batch["maps"].shape[0] < len(first[0])
 
 
+def test_ranks_take_disjoint_shares_of_whole_batches():
+    from smelldiff.diffusion.datamodule import LayoutGroupSampler
+
+    slots = np.repeat(np.arange(10), 13)  # 130 trajectories of 10 layouts
+    whole = LayoutGroupSampler(slots, 4, True, True, seed=5, block=8)
+    whole.set_epoch(2)
+    everything = list(whole)
+    shares = []
+    for rank in (0, 1):
+        sampler = LayoutGroupSampler(slots, 4, True, True, seed=5, block=8, replicas=(2, rank))
+        sampler.set_epoch(2)
+        shares.append(list(sampler))
+        assert len(shares[-1]) == len(sampler) == 64  # 8 batches of 8 each: 130 // 16 rounds
+    assert set(shares[0]).isdisjoint(shares[1])
+    blocks = [everything[b * 8:(b + 1) * 8] for b in range(16)]
+    assert shares[0] == [k for b in blocks[0::2] for k in b] and shares[1] == [k for b in blocks[1::2] for k in b]
+    assert len(set(shares[0]) | set(shares[1])) == 128  # all but the 2 keys beyond the last round
+
+
 def test_frame_and_adapter():
     xy = np.array([[0.0, 0.0], [10.0, 6.0], [5.0, 3.0]])
     np.testing.assert_allclose(to_normalised(xy, [10, 6]), [[-1, -1], [1, 1], [0, 0]])

@@ -1,6 +1,7 @@
 """Training through train.py on the tiny data set: fast_dev_run, resume, NaN handling, composition."""
 
 import csv
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -108,6 +109,21 @@ def test_unbounded_or_remote_training_is_refused(tmp_path, override, message):
                            f"data.out_dir={tmp_path / 'data'}", f"hydra.run.dir={tmp_path / 'run'}", override],
                           cwd=ROOT, capture_output=True, text=True, timeout=300)
     assert proc.returncode != 0 and message in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_ddp_on_the_cpu_trains_each_rank_on_its_own_share(tmp_path):
+    # two processes (gloo) against one: an epoch of half the steps, as each rank takes every other batch
+    common = ["model=v1", "trainer.max_epochs=1", "model.sample_every_n_epochs=0", "+trainer.limit_val_batches=1"]
+    train(tmp_path / "one", *common, f"data.out_dir={tmp_path / 'data'}")
+    train(tmp_path / "ddp", *common, "trainer=ddp_cpu", f"data.out_dir={tmp_path / 'data'}",
+          "release_dir=" + str(tmp_path / "ddp" / "release"), timeout=900)
+    steps = {}
+    for run in ("one", "ddp"):
+        state = torch.load(tmp_path / run / "run" / "checkpoints" / "last.ckpt", map_location="cpu", weights_only=False)
+        steps[run] = state["global_step"]
+    assert steps["one"] >= 4 and steps["ddp"] == steps["one"] // 2, steps
+    meta = json.loads((tmp_path / "ddp" / "release" / "metadata.json").read_text())
+    assert meta["hardware"]["devices"] == 2 and meta["hardware"]["accelerator"] == "CPUAccelerator"
 
 
 def test_a_release_dir_that_cannot_take_the_release_is_refused_before_training(tmp_path):

@@ -5,3 +5,4 @@ accelerator: gpu
 devices: -1
 strategy: ddp
 sync_batchnorm: false
+use_distributed_sampler: false   # the loader shards by rank itself (LayoutGroupSampler.shard)

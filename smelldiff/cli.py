@@ -257,12 +257,16 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return args.func(args)
     except InstantiationException as err:  # a config's object refused its input: report that error
-        cause = err.__cause__ or err
-        print(f"smelldiff {args.command}: error: {cause}", file=sys.stderr)
+        print(f"smelldiff {args.command}: error: {one_line(err.__cause__ or err)}", file=sys.stderr)
         return 2
     except (ValueError, KeyError, OSError, UnicodeError, FlowSolverError) as err:  # OSError names its path
-        print(f"smelldiff {args.command}: error: {err}", file=sys.stderr)
+        print(f"smelldiff {args.command}: error: {one_line(err)}", file=sys.stderr)
         return 2
+
+
+def one_line(err: BaseException) -> str:
+    """An error's message on one line (a YAML parser's, for one, spans several)."""
+    return " ".join(str(err).split())
 
 
 if __name__ == "__main__":

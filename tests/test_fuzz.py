@@ -4,8 +4,8 @@ metadata and the plan / query / ground arguments.
 Oracle: every run either succeeds with a result that passes independent checks (a route inside
 the room, valid for the robot, from the start to the goal; a goal inside the room), or exits 2
 with one line naming the problem. Never a traceback (an exception out of ``main``), never a wrong
-success. ``SMELLDIFF_FUZZ_EXAMPLES`` sets the examples per property (default 20; the long run in
-the notes used 2,000).
+success. ``SMELLDIFF_FUZZ_EXAMPLES`` sets the examples per property (default 20; e.g. 2000 for a
+longer run).
 """
 
 import contextlib

@@ -70,6 +70,8 @@ def test_plan_diffusion_with_either_backend(capsys):
                      "--guidance-config", "paper", "--json"])
         result = json.loads(capsys.readouterr().out)
         assert code == 0 and result["success"], result
+        assert result["model"] == "v3" and result["architecture"] == "v3" and result["backend"].startswith(backend)
+        assert result["guidance_settings"]["activation"] == 0.9  # the paper's guidance, told apart by its settings
         routes[backend] = result
     maps = PlanningMaps(load_room("planning_map"))
     assert path_valid(maps.inflated, maps.grid.resolution, np.array(routes["openvino"]["path"]))

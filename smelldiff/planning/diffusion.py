@@ -9,7 +9,7 @@ is segment-valid, the one with the fewest invalid segments is taken (then by the
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
@@ -223,8 +223,9 @@ class DiffusionPlanner:
         raw = proposals[best]
         info = {"raw_path": raw.round(6).tolist(), "selected": best, "samples": len(proposals),
                 "raw_valid": bool(sel["raw_invalid_segments"][best] == 0), **sel,
-                "start_snapped": s_snap, "goal_snapped": g_snap, "model": self.meta["architecture"],
-                "guidance": self.guidance.scale, "ddim_steps": self.ddim_steps,
+                "start_snapped": s_snap, "goal_snapped": g_snap, "model": self.model,
+                "architecture": self.meta["architecture"], "guidance": self.guidance.scale,
+                "guidance_settings": asdict(self.guidance), "ddim_steps": self.ddim_steps,
                 "sampler": self.sampler, "backend": self.backend_ran}
         if not self.repair:
             return PlanResult(self.name, info["raw_valid"], "ok" if info["raw_valid"] else "raw route invalid",

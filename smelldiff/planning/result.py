@@ -53,5 +53,5 @@ class PlanResult:
             "exposure": m["exposure"],
             "clearance": m["clearance"],
             "runtime_ms": self.runtime_ms,
-            **{k: v for k, v in self.info.items() if isinstance(v, (bool, int, float, str, list))},
+            **{k: v for k, v in self.info.items() if isinstance(v, (bool, int, float, str, list, dict))},
         }

@@ -44,7 +44,8 @@ def run(argv: list[str]) -> tuple[int, str, str]:
 
 
 def refused_in_one_line(code: int, err: str, command: str) -> bool:
-    lines = [line for line in err.strip().splitlines() if line.strip()]
+    # a text encoder's loading bar ("Loading weights ... it/s]") is progress, not the error
+    lines = [line for line in err.strip().replace("\r", "\n").splitlines() if line.strip() and "it/s]" not in line]
     return code == 2 and len(lines) == 1 and lines[0].startswith(f"smelldiff {command}: error:")
 
 
@@ -73,7 +74,8 @@ def mutated_world(base: dict, data) -> dict:
             world[key] = data.draw(values)
         elif choice == 1:
             world.pop(key, None)
-        elif key in ("obstacles", "inlets", "outlets") and isinstance(world.get(key), list) and world[key]:
+        elif key in ("obstacles", "inlets", "outlets") and isinstance(world.get(key), list) and world[key] and all(
+                isinstance(e, dict) for e in world[key]):
             entries = [dict(e) for e in world[key]]
             i = data.draw(st.integers(0, len(entries) - 1))
             entries[i][data.draw(st.sampled_from(sorted(entries[i]) + ["name"]))] = data.draw(values)

@@ -27,7 +27,7 @@ from smelldiff.graph.relations import parse_where, resolve_where, zone_relations
 from smelldiff.mapping.estimators import SourceEstimate
 from smelldiff.mapping.zones import Zone
 from smelldiff.versioned_files import read_json_document
-from smelldiff.world.room import Place, Room
+from smelldiff.world.room import WALLS, Place, Room
 
 GRAPH_SCHEMA = "smelldiff.olfactory_graph"
 GRAPH_VERSION = 1
@@ -210,6 +210,14 @@ def _require(cond: bool, path, msg: str) -> None:
         raise GraphFileError(f"{path}: {msg}")
 
 
+def _numbers(value, shape: tuple[int, ...]) -> bool:
+    """``value`` is finite real numbers (no bools) of ``shape`` (() for one number)."""
+    if not shape:
+        return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+    return (isinstance(value, list) and len(value) == shape[0]
+            and all(_numbers(v, shape[1:]) for v in value))
+
+
 def load_graph(path: str | Path) -> OlfactoryGraph:
     """Read and validate a graph JSON; :class:`GraphFileError` names the file and the problem."""
     path = Path(path)
@@ -225,12 +233,31 @@ def load_graph(path: str | Path) -> OlfactoryGraph:
         isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and v > 0 for v in size), path,
         f"environment.size must be the room's 2 or 3 extents in m (finite, > 0), got {size!r:.80}")
     enc = data["encoder"]
-    _require(isinstance(enc, dict) and {"name", "dim"} <= set(enc), path, "encoder needs name and dim")
+    _require(isinstance(enc, dict) and {"name", "dim"} <= set(enc) and isinstance(enc["name"], str)
+             and isinstance(enc["dim"], int) and not isinstance(enc["dim"], bool) and enc["dim"] > 0, path,
+             "encoder needs a name (text) and a dim (a whole number > 0)")
+    places = env.get("places", {})
+    _require(isinstance(places, dict), path, f"environment.places must map names to places, got {places!r:.80}")
+    for name, place in places.items():
+        _require(isinstance(place, dict) and isinstance(place.get("kind"), str)
+                 and _numbers(place.get("footprint"), (2, 2)) and place.get("wall") in (None, *WALLS), path,
+                 f"environment.places[{name!r}] needs a kind, a 2 x 2 footprint of finite numbers (m) and a wall "
+                 f"(null or one of {list(WALLS)}), got {place!r:.80}")
+    _require("spawn" not in env or _numbers(env["spawn"], (2,)) or _numbers(env["spawn"], (3,)), path,
+             f"environment.spawn must be 2 or 3 finite numbers (m), got {env.get('spawn')!r:.80}")
+    _require(isinstance(data["zones"], list), path, "zones must be a list")
     zones = []
     for i, z in enumerate(data["zones"]):
         needed = {"id", "gas", "cells", "area", "peak", "peak_position", "mean", "description", "embedding", "source"}
-        _require(isinstance(z, dict) and needed <= set(z), path, f"zones[{i}] lacks {sorted(needed - set(z))}")
+        _require(isinstance(z, dict) and needed <= set(z), path,
+                 f"zones[{i}] lacks {sorted(needed - set(z)) if isinstance(z, dict) else sorted(needed)}")
+        _require(isinstance(z["id"], str) and isinstance(z["gas"], str) and isinstance(z["description"], str), path,
+                 f"zones[{i}]: id, gas and description must be text")
+        _require(all(_numbers(z[k], ()) for k in ("area", "peak", "mean")) and _numbers(z["peak_position"], (2,)),
+                 path, f"zones[{i}]: area, peak, mean and peak_position must be finite numbers")
+        _require(isinstance(z.get("relations") or {}, dict), path, f"zones[{i}].relations must be a mapping")
         emb = z["embedding"]
+        _require(isinstance(emb, list), path, f"zones[{i}].embedding must be a list of numbers")
         _require(len(emb) == enc["dim"], path, f"zones[{i}].embedding has {len(emb)} values, encoder dim is "
                                                 f"{enc['dim']}")
         _require(all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in emb), path,

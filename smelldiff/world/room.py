@@ -241,7 +241,7 @@ def _box(entry: Any, size: np.ndarray, key: str) -> Box:
 def _opening(entry: Any, size: np.ndarray, key: str) -> Opening:
     _check_keys(entry, _OPENING_KEYS | {"name"}, {"wall", "span"}, key)
     wall = entry["wall"]
-    if wall not in WALLS:
+    if not isinstance(wall, str) or wall not in WALLS:
         raise WorldFileError(f"{key}.wall: {wall!r} is not a wall; choose one of {sorted(WALLS)}")
     along = 1 - WALLS[wall][0]  # the axis running along the wall
     span = _floats(entry["span"], 2, f"{key}.span")

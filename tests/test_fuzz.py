@@ -158,7 +158,7 @@ def test_query_on_fuzzed_graphs(graph_file, tmp_path, data):
         assert refused_in_one_line(code, err, "query"), err
 
 
-@FUZZ
+@settings(FUZZ, max_examples=max(1, EXAMPLES // 2))  # each run builds the grounder's command afresh
 @given(text=st.text(max_size=200), grounding=st.sampled_from(["default", "paper", "../encoder/minilm", "x"]))
 def test_ground_on_fuzzed_requests(text, grounding):
     try:

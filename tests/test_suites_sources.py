@@ -2,9 +2,11 @@
 
 import csv
 
+import pytest
 from suite_runs import run_eval, table_rows
 
 
+@pytest.mark.slow  # three minutes even on its small study: make test-all
 def test_source_correction_suite_on_a_small_study(tmp_path):
     out = tmp_path / "sc"
     run_eval("source_correction", out, "suite.study.inlets=[0.5,1.0]", "suite.study.spacing=1.5",

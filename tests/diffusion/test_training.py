@@ -112,16 +112,21 @@ def test_unbounded_or_remote_training_is_refused(tmp_path, override, message):
 
 
 def test_ddp_on_the_cpu_trains_each_rank_on_its_own_share(tmp_path):
-    # two processes (gloo) against one: an epoch of half the steps, as each rank takes every other batch
-    common = ["model=v1", "trainer.max_epochs=1", "model.sample_every_n_epochs=0", "+trainer.limit_val_batches=1"]
-    train(tmp_path / "one", *common, f"data.out_dir={tmp_path / 'data'}")
-    train(tmp_path / "ddp", *common, "trainer=ddp_cpu", f"data.out_dir={tmp_path / 'data'}",
+    # two processes (gloo): an epoch of half a single process's steps, as each rank takes every other batch
+    from dataclasses import replace
+
+    from smelldiff.data.generate import dataset_spec
+    from smelldiff.diffusion.datamodule import ProceduralDataModule
+
+    train(tmp_path / "ddp", "model=v1", "trainer.max_epochs=1", "model.sample_every_n_epochs=0",
+          "+trainer.limit_val_batches=1", "trainer=ddp_cpu", f"data.out_dir={tmp_path / 'data'}",
           "release_dir=" + str(tmp_path / "ddp" / "release"), timeout=900)
-    steps = {}
-    for run in ("one", "ddp"):
-        state = torch.load(tmp_path / run / "run" / "checkpoints" / "last.ckpt", map_location="cpu", weights_only=False)
-        steps[run] = state["global_step"]
-    assert steps["one"] >= 4 and steps["ddp"] == steps["one"] // 2, steps
+    spec = dataset_spec("procedural_tiny", tmp_path)
+    one = ProceduralDataModule(replace(spec, out_dir=str(tmp_path / "data")), batch_size=16)
+    one.setup()
+    single = len(one.train_dataloader())  # the batches of an epoch on one process
+    state = torch.load(tmp_path / "ddp" / "run" / "checkpoints" / "last.ckpt", map_location="cpu", weights_only=False)
+    assert single >= 4 and state["global_step"] == single // 2, (single, state["global_step"])
     meta = json.loads((tmp_path / "ddp" / "release" / "metadata.json").read_text())
     assert meta["hardware"]["devices"] == 2 and meta["hardware"]["accelerator"] == "CPUAccelerator"
 
@@ -132,10 +137,13 @@ def test_a_release_dir_that_cannot_take_the_release_is_refused_before_training(t
     (foreign / "notes.txt").write_text("a user's file")
     blocked = tmp_path / "a_file"
     blocked.write_text("")
-    for release, message in ((foreign, "was not made by smelldiff"), (blocked / "release", "cannot be written")):
-        proc = subprocess.run([sys.executable, "train.py", "model=v3", "data=procedural_tiny",
-                               f"data.out_dir={tmp_path / 'data'}", f"hydra.run.dir={tmp_path / 'run'}",
-                               f"release_dir={release}"], cwd=ROOT, capture_output=True, text=True, timeout=300)
-        assert proc.returncode != 0 and message in proc.stderr and "Traceback" not in proc.stderr, proc.stderr[-2000:]
-        assert not (tmp_path / "run" / "checkpoints").exists()  # nothing trained
+    from smelldiff.diffusion.release import CheckpointError, check_release_dir
+
+    proc = subprocess.run([sys.executable, "train.py", "model=v3", "data=procedural_tiny",
+                           f"data.out_dir={tmp_path / 'data'}", f"hydra.run.dir={tmp_path / 'run'}",
+                           f"release_dir={foreign}"], cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert proc.returncode != 0 and "was not made by smelldiff" in proc.stderr and "Traceback" not in proc.stderr
+    assert not (tmp_path / "run" / "checkpoints").exists()  # nothing trained
     assert (foreign / "notes.txt").read_text() == "a user's file"
+    with pytest.raises(CheckpointError, match="cannot be written"):
+        check_release_dir(blocked / "release")

@@ -59,6 +59,7 @@ def test_a_spawn_inside_an_obstacle_is_refused(arena):
         execute_route(arena, np.array([[6.5, 5.0], [8.0, 5.0]]), np.array([6.5, 5.0, 0.0]))
 
 
+@pytest.mark.slow  # two minutes of MuJoCo runs on 2 cores: make test-all
 def test_execution_suite_decomposition_holds_on_every_run(tmp_path):
     import subprocess
     import sys

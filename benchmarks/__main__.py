@@ -3,8 +3,8 @@
 import importlib
 import sys
 
-BENCHMARKS = ["astar", "astar_movingai", "flow", "dispersion", "language", "dataset", "diffusion", "execution",
-              "source_correction", "mission"]
+BENCHMARKS = ["astar", "astar_movingai", "flow", "dispersion", "language", "dataset", "diffusion", "diffusion_deployed",
+              "execution", "source_correction", "mission"]
 
 
 def main(names: list[str]) -> None:

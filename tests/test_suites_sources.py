@@ -45,6 +45,7 @@ def test_source_correction_suite_on_a_small_study(tmp_path):
     assert (out / "correction_sweep_smoothed.png").exists() and "paper" in (out / "paper_vs_ours.md").read_text()
 
 
+@pytest.mark.slow  # a minute of single-worker study and calibration: make test-all
 def test_source_inference_suite_on_a_small_study(tmp_path):
     out = tmp_path / "si"
     run_eval("source_inference", out, "suite.study.inlets=[0.5]", "suite.study.spacing=2.0",

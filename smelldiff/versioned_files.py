@@ -8,6 +8,7 @@ so a wrong, old or corrupt file always gets an error that names the file and the
 from __future__ import annotations
 
 import json
+import math
 import zipfile
 import zlib
 from pathlib import Path
@@ -16,6 +17,11 @@ import numpy as np
 
 MAX_NPZ_BYTES = 4 * 2**30  # a project array file larger than this is refused (the largest it writes are MiB)
 MAX_JSON_BYTES = 256 * 2**20  # and a JSON document
+
+
+def is_finite_number(value) -> bool:
+    """A finite int or float read from a file (not a bool, a string or a list)."""
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
 
 
 def checked_file(path: str | Path, error: type[Exception], what: str, max_bytes: int) -> Path:

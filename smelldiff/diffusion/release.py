@@ -15,7 +15,7 @@ from safetensors.torch import load_file, save_file
 
 from smelldiff.diffusion.inputs import MAP_INPUTS
 from smelldiff.diffusion.models import MODELS
-from smelldiff.versioned_files import checked_file, read_json
+from smelldiff.versioned_files import checked_file, is_finite_number, read_json
 
 RELEASE_FORMAT = "smelldiff.denoiser"
 RELEASE_VERSION = 1
@@ -89,8 +89,7 @@ def check_metadata(meta: dict, meta_path: Path) -> None:
     if "diffusion_steps" in meta and not _whole(meta["diffusion_steps"], 1, MAX_STEPS):
         refuse("diffusion_steps", meta["diffusion_steps"], f"a whole number in [1, {MAX_STEPS}]")
     betas = [meta.get(k, v) for k, v in (("beta_start", 1e-4), ("beta_end", 0.02))]
-    if not all(isinstance(b, (int, float)) and not isinstance(b, bool) for b in betas) or not (
-            0 < betas[0] <= betas[1] < 1):
+    if not all(is_finite_number(b) for b in betas) or not 0 < betas[0] <= betas[1] < 1:
         refuse("beta_start / beta_end", betas, "0 < beta_start <= beta_end < 1")
     size = meta.get("map_size", [60, 100])
     if not (isinstance(size, list) and len(size) == 2 and all(_whole(v, 8, MAX_MAP_SIDE) for v in size)):

@@ -23,10 +23,12 @@ from __future__ import annotations
 
 import io
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 
 import numpy as np
 
+from smelldiff.dispersion.domain import DispersionDomain
 from smelldiff.flow.field import FlowField
 from smelldiff.world.room import Box, Opening, Room
 
@@ -52,10 +54,15 @@ class GadenCase:
     gas: str
     plane_z: float
 
-    @property
+    @cached_property
     def mean(self) -> np.ndarray:
         """(ny, nx) the mean of the snapshots, ppm."""
         return self.snapshots.mean(axis=0)
+
+    @cached_property
+    def domain(self) -> DispersionDomain:
+        """Our dispersion domain of the case: its room with GADEN's wind."""
+        return DispersionDomain.build(self.room, self.flow)
 
 
 def _runs(row: np.ndarray) -> list[tuple[int, int]]:

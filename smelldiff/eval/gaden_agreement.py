@@ -31,7 +31,6 @@ from pathlib import Path
 
 import numpy as np
 
-from smelldiff.dispersion.domain import DispersionDomain
 from smelldiff.dispersion.filaments import FilamentConfig, as_filament_config
 from smelldiff.dispersion.gaden_case import GadenCase, GadenCaseError, load_gaden_case
 from smelldiff.dispersion.plume_agreement import agreement, axis_profile, noise_floor
@@ -74,9 +73,8 @@ class GadenAgreementSuite:
 
     def ours(self, case: GadenCase, config: FilamentConfig) -> GridField:
         """Our time-averaged plane at the case's layer."""
-        domain = DispersionDomain.build(case.room, case.flow)
         averaging = AveragingConfig(**(self.averaging | {"z": case.plane_z}))
-        return time_averaged_plane(domain, case.gas, case.source, config, averaging, self.seed)
+        return time_averaged_plane(case.domain, case.gas, case.source, config, averaging, self.seed)
 
     def run(self, out_dir: str | Path) -> dict:
         out_dir = Path(out_dir)
@@ -155,8 +153,7 @@ class GadenAgreementSuite:
             "sensor_height": case.plane_z, "heights": tuple(round(case.plane_z + h, 9) for h in
                                                             self.heights_above_layer)}))
         zone_config = ZoneConfig(**self.mission.zones)
-        domain = DispersionDomain.build(case.room, case.flow)
-        posteriors = locate(sweep, domain, filament, term, LocaliseConfig(**self.mission.localise), zone_config)
+        posteriors = locate(sweep, case.domain, filament, term, LocaliseConfig(**self.mission.localise), zone_config)
         zones, _ = extract_zones(sweep, zone_config)
         truth = case.source[:2]
         out = {"cells swept": int((sweep.count > 0).sum()), "zones": len(zones)}

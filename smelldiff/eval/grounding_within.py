@@ -18,7 +18,6 @@ twins and flatten the trade-off the threshold is chosen on).
 from __future__ import annotations
 
 import itertools
-from dataclasses import replace
 
 import numpy as np
 
@@ -33,12 +32,17 @@ def rooms(gases: list[str]) -> list[frozenset[str]]:
     return [frozenset(c) for k in ROOM_SIZES for c in itertools.combinations(gases, k)]
 
 
-def contiguous_fold_scores(grounder: Grounder, dev: list[Request], folds: int) -> np.ndarray:
-    """The development split's decision scores, each of ``folds`` contiguous folds scored by a
-    classifier fitted without it."""
+def fold_scores(grounder: Grounder, dev: list[Request], folds: int, contiguous: bool) -> np.ndarray:
+    """The development split's decision scores, out of sample: each of ``folds`` folds is scored by
+    a classifier fitted without it; folds are runs of consecutive requests (``contiguous``) or
+    every folds-th request. A decision without a classifier (``margin``) is scored as it is."""
     queries = [r.query for r in dev]
+    if grounder.config.decision == "margin":
+        return grounder.decision_scores(queries)
+    parts = np.array_split(np.arange(len(dev)), folds) if contiguous else [np.arange(k, len(dev), folds)
+                                                                            for k in range(folds)]
     out = None
-    for idx in np.array_split(np.arange(len(dev)), folds):
+    for idx in parts:
         held = [queries[i] for i in idx]
         scores = Grounder(grounder.encoder, grounder.config, holdout=held).decision_scores(held)
         out = np.zeros((len(dev), scores.shape[1])) if out is None else out
@@ -52,14 +56,10 @@ class RoomDecisions:
     that any ``held_threshold`` is one comparison."""
 
     def __init__(self, grounder: Grounder, pairs: list[tuple[Request, Grounding]], gases: list[str]):
-        at_zero = grounder_with(grounder, 0.0)
+        at_zero = grounder.with_settings(held_threshold=0.0)
         self.rows = []  # (request index, is a gas request, room holds its gas, expected, catalogue, candidate, p)
-        self.requests = []
-        for request, answer in pairs:
-            if answer.named:
-                continue
-            i = len(self.requests)
-            self.requests.append(request)
+        unnamed = [(r, a) for r, a in pairs if not a.named]
+        for i, (request, answer) in enumerate(unnamed):
             for room in rooms(gases):
                 catalogue = answer.gas if answer.accepted and answer.gas in room else None
                 inside = None if catalogue is not None else at_zero.within(answer, room)
@@ -105,11 +105,3 @@ class RoomDecisions:
             raise ValueError(f"no held_threshold keeps the development split's false accepts within {max_false_rate}")
         return round(best[2], 4)
 
-
-def grounder_with(grounder: Grounder, held_threshold: float | None) -> Grounder:
-    """The same fitted grounder with another ``held_threshold``."""
-    import copy
-
-    out = copy.copy(grounder)
-    out.config = replace(grounder.config, held_threshold=held_threshold)
-    return out

@@ -39,7 +39,7 @@ import numpy as np
 from smelldiff.dispersion.domain import DispersionDomain
 from smelldiff.dispersion.filaments import FilamentConfig, as_filament_config
 from smelldiff.dispersion.gases import gas_catalogue
-from smelldiff.eval.grounding_within import RoomDecisions, contiguous_fold_scores
+from smelldiff.eval.grounding_within import RoomDecisions, fold_scores
 from smelldiff.eval.tables import markdown_table, write_csv, write_table
 from smelldiff.flow.backends import BuiltinFlow
 from smelldiff.graph.encoders import EncoderError, build_encoder
@@ -242,15 +242,7 @@ class LanguageSuite:
     def dev_scores(self, encoder, cfg: GroundingConfig, grounder: Grounder, dev: list[Request]) -> np.ndarray:
         """The development split's decision scores, out of sample: with the classifier, each of
         ``folds`` folds (every folds-th request) is scored by a classifier fitted without it."""
-        queries = [r.query for r in dev]
-        if cfg.decision == "margin":
-            return grounder.decision_scores(queries)
-        out = np.zeros((len(dev), len(grounder.names) * (2 if cfg.decision == "verifier" else 1) + 1))
-        for k in range(self.folds):
-            idx = np.arange(k, len(dev), self.folds)
-            held = [queries[i] for i in idx]
-            out[idx] = Grounder(encoder, cfg, holdout=held).decision_scores(held)
-        return out
+        return fold_scores(grounder, dev, self.folds, contiguous=False)
 
     def evaluate(self, encoder, cfg: GroundingConfig, dev: list[Request], test: list[Request]) -> dict:
         grounder = Grounder(encoder, cfg)
@@ -383,7 +375,7 @@ class LanguageSuite:
         calibrated ``held_threshold``, which is returned."""
         grounder = Grounder(encoder, cfg)
         gases = [n for n in grounder.names if n != AIR]
-        scored = {"development": contiguous_fold_scores(grounder, dev, self.folds),
+        scored = {"development": fold_scores(grounder, dev, self.folds, contiguous=True),
                   "test": grounder.decision_scores([r.query for r in test])}
         decisions = {split: RoomDecisions(grounder, list(zip(rs, grounder.ground_many([r.query for r in rs],
                                                                                      scored[split]), strict=True)),

@@ -254,10 +254,15 @@ class Grounder:
 
     def with_threshold(self, accept_threshold: float) -> Grounder:
         """The same grounder (shared embeddings) with another acceptance threshold."""
+        return self.with_settings(accept_threshold=float(accept_threshold))
+
+    def with_settings(self, **changes) -> Grounder:
+        """The same fitted grounder (embeddings, classifier) with settings that only the decision
+        reads changed (``accept_threshold``, ``held_threshold``)."""
         import copy
 
         out = copy.copy(self)
-        out.config = replace(self.config, accept_threshold=float(accept_threshold))
+        out.config = replace(self.config, **changes)
         return out
 
     def _dense(self, emb: np.ndarray) -> np.ndarray:

@@ -26,7 +26,7 @@ from smelldiff.graph.grounding import AIR, Grounder
 from smelldiff.graph.relations import parse_where, resolve_where, zone_relations
 from smelldiff.mapping.estimators import SourceEstimate
 from smelldiff.mapping.zones import Zone
-from smelldiff.versioned_files import read_json_document
+from smelldiff.versioned_files import is_finite_number, read_json_document
 from smelldiff.world.room import WALLS, Place, Room
 
 GRAPH_SCHEMA = "smelldiff.olfactory_graph"
@@ -213,7 +213,7 @@ def _require(cond: bool, path, msg: str) -> None:
 def _numbers(value, shape: tuple[int, ...]) -> bool:
     """``value`` is finite real numbers (no bools) of ``shape`` (() for one number)."""
     if not shape:
-        return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+        return is_finite_number(value)
     return (isinstance(value, list) and len(value) == shape[0]
             and all(_numbers(v, shape[1:]) for v in value))
 

@@ -6,13 +6,12 @@ and units, and a format version. Loading validates all of it and names the file 
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from smelldiff.versioned_files import read_npz, write_npz
+from smelldiff.versioned_files import is_finite_number, read_npz, write_npz
 from smelldiff.world.grid import Grid
 
 FIELD_FORMAT = "smelldiff.grid_field"
@@ -63,8 +62,7 @@ def load_field(path: str | Path) -> GridField:
     if not np.all(np.isfinite(values)):
         raise FieldFileError(f"{path}: values contain NaN or inf")
     resolution = header.get("resolution")
-    if isinstance(resolution, bool) or not isinstance(resolution, (int, float)) or not (
-            math.isfinite(resolution) and resolution > 0):
+    if not (is_finite_number(resolution) and resolution > 0):
         raise FieldFileError(f"{path}: header resolution must be a finite number > 0 m, got {resolution!r}")
     missing = [k for k in ("quantity", "units") if not isinstance(header.get(k), str)]
     if missing:

@@ -31,7 +31,7 @@ import numpy as np
 import yaml
 
 from smelldiff.config_files import load_yaml
-from smelldiff.versioned_files import checked_file
+from smelldiff.versioned_files import checked_file, is_finite_number
 from smelldiff.world.grid import Grid
 
 WALLS = {"west": (0, 0.0), "east": (0, 1.0), "south": (1, 0.0), "north": (1, 1.0)}
@@ -192,7 +192,7 @@ def _floats(value: Any, n: int, key: str) -> np.ndarray:
 
 def _number(value: Any, key: str) -> float:
     """One finite real number (not a bool, a string or a list)."""
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not np.isfinite(value):
+    if not is_finite_number(value):
         raise WorldFileError(f"{key}: expected one finite number, got {value!r}")
     return float(value)
 

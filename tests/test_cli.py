@@ -140,6 +140,28 @@ def test_multirun_on_the_local_parallel_launcher_and_slurm_config(tmp_path):
     assert cfg.hydra.launcher._target_.endswith("SlurmLauncher") and cfg.hydra.launcher.partition == "gpu"
 
 
+@pytest.mark.parametrize("launcher, trace", [("ray_local", "Ray Launcher is launching 2 jobs"),
+                                             ("submitit_local", "Submitit 'local' sweep output dir")])
+def test_a_two_job_multirun_runs_on_ray_and_on_submitit(tmp_path, launcher, trace):
+    # ray_local starts a Ray instance on this machine; submitit_local is submitit's local executor
+    out, sweep = tmp_path / "mr", tmp_path / "sweep"
+    proc = subprocess.run(
+        [sys.executable, "eval.py", "-m", f"hydra/launcher={launcher}", "suite=world_maps",
+         "suite.worlds=[reference_room]", "suite.lane_spacing=0.4,0.6", f"out_dir={out}", f"hydra.sweep.dir={sweep}"],
+        cwd=ROOT, capture_output=True, text=True, timeout=300,
+    )
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert trace in proc.stdout + proc.stderr
+    for job, spacing in ((0, "0.4"), (1, "0.6")):
+        assert f"suite.lane_spacing={spacing}" in (out / f"job_{job}" / "overrides.txt").read_text()
+        png = (out / f"job_{job}" / "reference_room_maps.png").read_bytes()
+        assert png.startswith(b"\x89PNG") and png.endswith(b"IEND\xaeB`\x82")
+    maps = [(out / f"job_{j}" / "reference_room_maps.png").read_bytes() for j in (0, 1)]
+    assert maps[0] != maps[1]  # each job ran its own lane spacing
+    if launcher == "submitit_local":
+        assert len([p for p in (sweep / ".submitit").iterdir() if p.name.isdigit()]) == 2  # two submitit jobs
+
+
 def test_ray_launcher_config_composes_over_the_plugins_own_node():
     # conf/hydra/launcher/ray_cluster.yaml extends the plugin's `ray` config: it composes only with the plugin
     from hydra import compose, initialize_config_dir

@@ -1,6 +1,8 @@
 """A* on the MovingAI benchmark (../shared/external/movingai): optimal answers and total time per
 map, ours (numba) against pyastar2d (C++) and tcod's A* (libtcod, C), over the same scenarios in
-one run.
+one run. "ours" is what the planner runs on a uniform-cost map (jump point search,
+:class:`~smelldiff.planning.jump_point.JumpPointGrid`, each map prepared once as pyastar2d's
+weights are); "ours A*" is the plain A* it runs on the planner's non-uniform costs, beside it.
 
 Each map's scenarios are spread over its buckets (``PER_MAP`` of them). An answer is optimal when
 its octile length (straight 1, diagonal sqrt 2) equals the listed optimal length within 1e-6.
@@ -19,6 +21,7 @@ import numpy as np
 from benchmarks.common import write
 from smelldiff.eval.tables import markdown_table
 from smelldiff.planning.astar import astar_grid
+from smelldiff.planning.jump_point import JumpPointGrid
 from smelldiff.planning.movingai import octile_length, read_map, read_scenarios, spread
 
 DATA = Path(__file__).resolve().parents[2] / "shared" / "external" / "movingai"
@@ -26,11 +29,19 @@ PER_MAP = 40
 
 
 def _ours(free: np.ndarray):
+    prepared = JumpPointGrid(free)  # the map prepared once, as pyastar2d's weights below
+
+    def search(start, goal):
+        return prepared.search(start[::-1], goal[::-1], 1.0)[0]
+
+    return search
+
+
+def _ours_astar(free: np.ndarray):
     cost = np.ones(free.shape)
 
     def search(start, goal):
-        cells, _, _ = astar_grid(free, cost, np.array(start[::-1]), np.array(goal[::-1]), 1.0, 1.0)
-        return cells
+        return astar_grid(free, cost, np.array(start[::-1]), np.array(goal[::-1]), 1.0, 1.0)[0]
 
     return search
 
@@ -59,7 +70,8 @@ def _tcod(free: np.ndarray):
     return search
 
 
-PLANNERS = {"ours": _ours, "pyastar2d": _pyastar2d, "tcod": _tcod}
+PLANNERS = {"ours": _ours, "ours A*": _ours_astar, "pyastar2d": _pyastar2d,
+            "tcod": _tcod}
 
 
 def main() -> None:
@@ -90,7 +102,9 @@ def main() -> None:
     columns = list(dict.fromkeys(k for r in rows for k in r))
     text = ("# A* on the MovingAI benchmark: ours vs pyastar2d and tcod, same scenarios, same run\n\n"
             f"{PER_MAP} scenarios per map spread over its buckets; optimal = the listed octile length without corner "
-            "cutting (within 1e-6); total = the sum of one search per scenario (one thread).\n\n"
+            "cutting (within 1e-6); total = the sum of one search per scenario (one thread). ours: jump point "
+            "search (what the planner runs where every cell costs the same); ours A*: without the pruning (what it "
+            "runs on its clearance and gas costs).\n\n"
             + markdown_table(rows, columns))
     write("astar_movingai", rows, text)
 

@@ -5,6 +5,8 @@ move costs its step length times the cost of the entered cell (``planning.costs.
 The heuristic is the octile distance times the smallest cell cost on the map, which is
 admissible and consistent, so the first expansion of the goal is optimal. The core is compiled
 with numba and uses an indexed binary heap with decrease-key (each open cell sits in the heap once).
+Where every free cell costs the same, :func:`grid_search` runs jump point search instead
+(:mod:`smelldiff.planning.jump_point`): the same optimal cost, far fewer expansions.
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ import numba
 import numpy as np
 
 from smelldiff.planning.costs import cell_cost
+from smelldiff.planning.jump_point import jump_point_grid
 from smelldiff.planning.metrics import PathEvaluator
 from smelldiff.planning.result import PlanningInputError, PlanResult
 from smelldiff.planning.shortcut import shortcut_path
@@ -159,6 +162,17 @@ def astar_grid(free, cost, start, goal, resolution, h_scale):
     return cells, g[t], expanded
 
 
+def grid_search(free: np.ndarray, cost: np.ndarray, start: np.ndarray, goal: np.ndarray, resolution: float,
+                h_scale: float) -> tuple[np.ndarray, float, int]:
+    """:func:`astar_grid`'s answer (same arguments and returns): jump point search when every free
+    cell costs ``h_scale`` (the path then costs its length times that), A* otherwise."""
+    if np.all(cost[free] == h_scale):
+        cells, length, expanded = jump_point_grid(free, np.asarray(start, dtype=np.int64),
+                                                  np.asarray(goal, dtype=np.int64), resolution)
+        return cells, length * h_scale, expanded
+    return astar_grid(free, cost, start, goal, resolution, h_scale)
+
+
 def check_endpoint(name: str, point: np.ndarray, maps: PlanningMaps, snap: bool) -> tuple[np.ndarray, bool]:
     """Cell of a start/goal point; snap to the nearest free cell or raise when it is blocked."""
     grid = maps.grid
@@ -213,6 +227,7 @@ class AStarPlanner:
         """Load or compile the numba core so that the first timed plan measures search only."""
         free = np.ones((3, 3), dtype=np.bool_)
         astar_grid(free, np.ones((3, 3)), np.array([0, 0]), np.array([2, 2]), 1.0, 1.0)
+        jump_point_grid(free, np.array([0, 0]), np.array([2, 2]), 1.0)
         shortcut_path(~free, 1.0, np.array([[0.5, 0.5], [1.5, 1.5], [2.5, 2.5]]))
 
     def cost_map(self, maps: PlanningMaps, concentration: np.ndarray | None) -> np.ndarray:
@@ -237,7 +252,7 @@ class AStarPlanner:
         grid = maps.grid
         r = grid.resolution
         t0 = time.perf_counter()
-        cells, path_cost, expanded = astar_grid(free, cost, s_cell, g_cell, r, h_scale)
+        cells, path_cost, expanded = grid_search(free, cost, s_cell, g_cell, r, h_scale)
         if len(cells) == 0:
             runtime = (time.perf_counter() - t0) * 1e3
             return PlanResult(self.name, False, f"goal {goal.tolist()} is unreachable from start {start.tolist()}",

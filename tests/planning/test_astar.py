@@ -8,7 +8,7 @@ from hypothesis.extra.numpy import arrays
 from scipy.sparse import csgraph
 
 from smelldiff.cli import main
-from smelldiff.planning import AStarPlanner, PlanningInputError, astar_grid, cell_cost
+from smelldiff.planning import AStarPlanner, PlanningInputError, astar_grid, cell_cost, grid_search
 from smelldiff.world import Grid, PlanningMaps, load_room, motion_graph, path_valid
 from smelldiff.world.fields import GridField
 
@@ -47,6 +47,41 @@ def test_astar_cost_equals_dijkstra(case):
         assert free[tuple(c + [dy, dx])]
         if dy and dx:
             assert free[c[0] + dy, c[1]] and free[c[0], c[1] + dx]
+
+
+@st.composite
+def uniform_maps(draw):
+    ny, nx = draw(st.integers(2, 24)), draw(st.integers(2, 24))
+    density = draw(st.sampled_from([0.0, 0.1, 0.25, 0.4]))
+    rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
+    free = rng.random((ny, nx)) >= density
+    free[0, 0] = free[-1, -1] = True
+    cells = np.argwhere(free)
+    i, j = draw(st.integers(0, len(cells) - 1)), draw(st.integers(0, len(cells) - 1))
+    return free, cells[i], cells[j], draw(st.sampled_from([0.1, 1.0])), draw(st.sampled_from([1.0, 1.3]))
+
+
+@given(uniform_maps())
+@settings(max_examples=400, deadline=None)
+def test_jump_point_search_on_uniform_costs_equals_dijkstra(case):
+    # grid_search runs jump point search when every free cell costs the same
+    free, s, g, r, c = case
+    cost = np.full(free.shape, c)
+    cells, path_cost, _ = grid_search(free, cost, s, g, r, c)
+    nx = free.shape[1]
+    dist = csgraph.dijkstra(motion_graph(free, r, cost), indices=s[0] * nx + s[1])[g[0] * nx + g[1]]
+    if np.isinf(dist):
+        assert len(cells) == 0 and np.isinf(path_cost)
+        return
+    assert abs(path_cost - dist) <= 1e-9 * max(1.0, dist)
+    assert (cells[0] == s).all() and (cells[-1] == g).all()
+    steps = np.diff(cells, axis=0)
+    assert np.abs(steps).max(initial=0) <= 1 and (np.abs(steps).sum(axis=1) > 0).all()
+    assert abs(r * c * np.hypot(steps[:, 0], steps[:, 1]).sum() - path_cost) <= 1e-9 * max(1.0, dist)
+    for (dy, dx), cell in zip(steps, cells[:-1], strict=True):
+        assert free[tuple(cell + [dy, dx])]
+        if dy and dx:
+            assert free[cell[0] + dy, cell[1]] and free[cell[0], cell[1] + dx]
 
 
 def test_no_corner_cutting_through_a_diagonal_gap():

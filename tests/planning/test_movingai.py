@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from smelldiff.planning.astar import astar_grid
+from smelldiff.planning.astar import astar_grid, grid_search
 from smelldiff.planning.movingai import MovingAIFileError, octile_length, read_map, read_scenarios, spread
 
 DATA = Path(__file__).resolve().parents[3] / "shared" / "external" / "movingai"
@@ -15,16 +15,19 @@ MAPS = sorted(DATA.glob("*.map")) if DATA.is_dir() else []
 
 @pytest.mark.skipif(not MAPS, reason=f"the MovingAI data is not at {DATA} (../shared/external/movingai)")
 @pytest.mark.parametrize("map_path", MAPS, ids=[p.stem for p in MAPS])
-def test_astar_finds_the_listed_optimal_length(map_path):
+@pytest.mark.parametrize("search", [astar_grid, grid_search], ids=["astar", "jump_point"])
+def test_astar_finds_the_listed_optimal_length(map_path, search):
     free = read_map(map_path)
     cost = np.ones(free.shape)
     scenarios = spread(read_scenarios(map_path.with_name(map_path.name + ".scen")), 8)
     assert len(scenarios) == 8 and scenarios[-1].bucket > scenarios[0].bucket
     for s in scenarios:
-        cells, length, _ = astar_grid(free, cost, np.array(s.start[::-1]), np.array(s.goal[::-1]), 1.0, 1.0)
+        cells, length, _ = search(free, cost, np.array(s.start[::-1]), np.array(s.goal[::-1]), 1.0, 1.0)
         assert length == pytest.approx(s.optimal, abs=1e-6), (s, length)
         assert octile_length(cells) == pytest.approx(length, abs=1e-9)
         assert free[cells[:, 0], cells[:, 1]].all()
+        steps = np.diff(cells, axis=0)
+        assert (np.abs(steps).max(axis=1) == 1).all()  # every cell of the path, one move apart
 
 
 def test_the_readers_name_a_bad_file(tmp_path):

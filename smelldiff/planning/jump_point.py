@@ -1,0 +1,280 @@
+"""Jump point search: optimal 8-connected search without corner cutting on a uniform-cost grid.
+
+Jump point search (Harabor and Grastien, 2011) is A* that expands only the cells where an
+optimal path may turn (jump points) and skips the symmetric paths between them. With the
+movement rule of :func:`~smelldiff.planning.astar.astar_grid` (a diagonal move needs both side
+cells free; the rule of the MovingAI benchmark and of Harabor and Grastien, 2014):
+
+- a straight move stops at a cell with a forced neighbour: a free side cell whose cell behind it
+  (against the move) is blocked, so that only the path through the jump point reaches it
+  optimally;
+- a diagonal move has no forced neighbours (both side cells are free by the rule), and stops where
+  a straight move along either of its components finds a jump point;
+- a straight jump point's successors are its own direction and, for each forced side, that side
+  and the diagonal between; a diagonal one's are its direction and its two components.
+
+Costs between jump points are octile distances, so on a uniform-cost grid the search returns a
+path of the same cost as A*'s, with far fewer expansions on open maps. Only that case applies:
+:func:`~smelldiff.planning.astar.grid_search` dispatches to it when every free cell costs the same.
+The open list is a binary heap with lazy deletion (a cell may sit in it more than once; stale
+entries are skipped when popped), and the cells of the grid carry a one-cell blocked border so
+the scans need no bounds checks. :class:`JumpPointGrid` prepares a map once (the padded grid and
+the work arrays, reused by every search through a generation stamp, so a search touches only the
+cells it reaches).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+_SQRT2 = math.sqrt(2.0)
+
+
+@numba.njit(cache=True, inline="always")
+def _straight(freep, n, d, side, t):
+    """The jump point from flat cell ``n`` along flat step ``d`` (``side``: the perpendicular
+    step), the goal ``t`` when passed, or -1 at a blocked cell."""
+    while True:
+        n += d
+        if freep[n] == 0:
+            return -1
+        if n == t:
+            return n
+        if (freep[n + side] != 0 and freep[n + side - d] == 0) or (freep[n - side] != 0 and freep[n - side - d] == 0):
+            return n
+
+
+@numba.njit(cache=True)
+def _diagonal(freep, n, dx, dy, t):
+    """The jump point from ``n`` along the flat steps ``dx + dy`` (each move needs both side cells
+    free), or -1."""
+    while True:
+        if freep[n + dx] == 0 or freep[n + dy] == 0 or freep[n + dx + dy] == 0:
+            return -1
+        n += dx + dy
+        if n == t:
+            return n
+        if _straight(freep, n, dx, dy, t) >= 0 or _straight(freep, n, dy, dx, t) >= 0:
+            return n
+
+
+@numba.njit(cache=True)
+def _search(freep, nxp, s, t, g, parent, state, gen, hf, hn):
+    """Jump point search from flat cell ``s`` to ``t`` of the padded grid ``freep`` (row length
+    ``nxp``). ``state[c]`` is ``gen`` for a cell opened by this search and ``gen + 1`` for a closed
+    one (anything else: unseen, so ``g`` and ``parent`` are only read where this search wrote
+    them); ``parent`` maps each jump point to its predecessor. Returns (found, cost in cells,
+    expanded, the heap arrays, which may have grown)."""
+    opened = gen
+    closed = gen + 1
+    ty = t // nxp
+    tx = t - ty * nxp
+    state[s] = opened
+    g[s] = 0.0
+    parent[s] = -1
+    hf[0] = 0.0
+    hn[0] = s
+    size = 1
+    expanded = 0
+    succ = np.empty(8, dtype=np.int64)
+    while size > 0:
+        node = hn[0]
+        size -= 1
+        if size > 0:  # sift the last entry down from the root
+            lf = hf[size]
+            ln = hn[size]
+            i = 0
+            while True:
+                c = 2 * i + 1
+                if c >= size:
+                    break
+                if c + 1 < size and hf[c + 1] < hf[c]:
+                    c += 1
+                if lf <= hf[c]:
+                    break
+                hf[i] = hf[c]
+                hn[i] = hn[c]
+                i = c
+            hf[i] = lf
+            hn[i] = ln
+        if state[node] == closed:
+            continue  # a stale entry
+        state[node] = closed
+        expanded += 1
+        if node == t:
+            return True, g[t], expanded, hf, hn
+        y = node // nxp
+        x = node - y * nxp
+        p = parent[node]
+        ns = 0
+        if p < 0:  # the start: every direction
+            for sy in (-1, 1):
+                for sx in (-1, 1):
+                    j = _diagonal(freep, node, sx, sy * nxp, t)
+                    if j >= 0:
+                        succ[ns] = j
+                        ns += 1
+            for d, side in ((1, nxp), (-1, nxp), (nxp, 1), (-nxp, 1)):
+                j = _straight(freep, node, d, side, t)
+                if j >= 0:
+                    succ[ns] = j
+                    ns += 1
+        else:
+            py = p // nxp
+            px = p - py * nxp
+            sx = (x > px) - (x < px)
+            sy = (y > py) - (y < py)
+            if sx != 0 and sy != 0:  # reached diagonally: on, and along both components
+                j = _diagonal(freep, node, sx, sy * nxp, t)
+                if j >= 0:
+                    succ[ns] = j
+                    ns += 1
+                j = _straight(freep, node, sx, nxp, t)
+                if j >= 0:
+                    succ[ns] = j
+                    ns += 1
+                j = _straight(freep, node, sy * nxp, 1, t)
+                if j >= 0:
+                    succ[ns] = j
+                    ns += 1
+            else:  # reached straight: on, and towards each forced side
+                d = sx + sy * nxp
+                side = nxp if sy == 0 else 1
+                along = 1 if sy == 0 else nxp
+                j = _straight(freep, node, d, side, t)
+                if j >= 0:
+                    succ[ns] = j
+                    ns += 1
+                for sign in (-1, 1):
+                    o = sign * side
+                    if freep[node + o] != 0 and freep[node + o - d] == 0:
+                        j = _straight(freep, node, o, along, t)
+                        if j >= 0:
+                            succ[ns] = j
+                            ns += 1
+                        j = _diagonal(freep, node, d, o, t)
+                        if j >= 0:
+                            succ[ns] = j
+                            ns += 1
+        g_node = g[node]
+        for q in range(ns):
+            m = succ[q]
+            seen = state[m]
+            if seen == closed:
+                continue
+            my = m // nxp
+            mx = m - my * nxp
+            ay = abs(my - y)
+            ax = abs(mx - x)
+            ng = g_node + max(ay, ax) + (_SQRT2 - 1.0) * min(ay, ax)
+            if seen != opened or ng < g[m]:
+                state[m] = opened
+                g[m] = ng
+                parent[m] = node
+                by = abs(ty - my)
+                bx = abs(tx - mx)
+                f = ng + max(by, bx) + (_SQRT2 - 1.0) * min(by, bx)
+                if size == hf.shape[0]:  # grow the heap
+                    hf2 = np.empty(2 * size)
+                    hn2 = np.empty(2 * size, dtype=np.int32)
+                    hf2[:size] = hf
+                    hn2[:size] = hn
+                    hf, hn = hf2, hn2
+                i = size
+                size += 1
+                while i > 0:
+                    up = (i - 1) >> 1
+                    if hf[up] <= f:
+                        break
+                    hf[i] = hf[up]
+                    hn[i] = hn[up]
+                    i = up
+                hf[i] = f
+                hn[i] = m
+    return False, np.inf, expanded, hf, hn
+
+
+@numba.njit(cache=True)
+def _cells(parent, t, nxp):
+    """(K, 2) [iy, ix] cells of the unpadded grid from the start to ``t``, every cell of the
+    straight or diagonal segments between consecutive jump points."""
+    count = 1
+    node = t
+    while parent[node] != -1:
+        p = parent[node]
+        count += max(abs(node // nxp - p // nxp), abs(node % nxp - p % nxp))
+        node = p
+    out = np.empty((count, 2), dtype=np.int64)
+    i = count - 1
+    node = t
+    y = node // nxp
+    x = node - y * nxp
+    out[i, 0] = y - 1
+    out[i, 1] = x - 1
+    while parent[node] != -1:
+        p = parent[node]
+        py = p // nxp
+        px = p - py * nxp
+        sy = (py > y) - (py < y)
+        sx = (px > x) - (px < x)
+        while y != py or x != px:
+            y += sy
+            x += sx
+            i -= 1
+            out[i, 0] = y - 1
+            out[i, 1] = x - 1
+        node = p
+    return out
+
+
+class JumpPointGrid:
+    """A map prepared for jump point search: ``free`` (ny, nx) bool, padded with a blocked border."""
+
+    def __init__(self, free: np.ndarray):
+        free = np.asarray(free, dtype=bool)
+        if free.ndim != 2:
+            raise ValueError(f"free must be a 2-D grid, got shape {free.shape}")
+        self.shape = free.shape
+        self.nxp = free.shape[1] + 2
+        padded = np.zeros((free.shape[0] + 2, self.nxp), dtype=np.uint8)
+        padded[1:-1, 1:-1] = free
+        self.freep = padded.ravel()
+        n = self.freep.shape[0]
+        self.g = np.empty(n)
+        self.parent = np.empty(n, dtype=np.int32)
+        self.state = np.zeros(n, dtype=np.int32)
+        self.gen = 0
+        self.hf = np.empty(1024)
+        self.hn = np.empty(1024, dtype=np.int32)
+
+    def search(self, start, goal, resolution: float) -> tuple[np.ndarray, float, int]:
+        """Optimal 8-connected path without corner cutting between cells ``start`` and ``goal``
+        ([iy, ix]) where every free cell costs 1.
+
+        Returns
+        -------
+        cells : (K, 2) int64 path from start to goal, every cell ([0, 2] when unreachable)
+        length : float, path length in m (inf when unreachable)
+        expanded : int, number of expanded jump points
+        """
+        s = (int(start[0]) + 1) * self.nxp + int(start[1]) + 1
+        t = (int(goal[0]) + 1) * self.nxp + int(goal[1]) + 1
+        if self.freep[s] == 0 or self.freep[t] == 0:
+            return np.zeros((0, 2), dtype=np.int64), np.inf, 0
+        if self.gen >= 2**31 - 4:  # the stamp would overflow: start the stamps again
+            self.state[:] = 0
+            self.gen = 0
+        self.gen += 2
+        found, length, expanded, self.hf, self.hn = _search(self.freep, self.nxp, s, t, self.g, self.parent,
+                                                            self.state, self.gen, self.hf, self.hn)
+        if not found:
+            return np.zeros((0, 2), dtype=np.int64), np.inf, expanded
+        return _cells(self.parent, t, self.nxp), length * resolution, expanded
+
+
+def jump_point_grid(free: np.ndarray, start, goal, resolution: float) -> tuple[np.ndarray, float, int]:
+    """One search on a map prepared for it alone (:meth:`JumpPointGrid.search`)."""
+    return JumpPointGrid(free).search(start, goal, resolution)

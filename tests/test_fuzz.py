@@ -201,9 +201,12 @@ def test_diffusion_plan_on_fuzzed_release_metadata(release, tmp_path, data):
     argv = ["plan", "--world", "planning_map", "--start", "1", "1", "--goal", "9", "5", "--planner", "diffusion",
             "--model", str(folder), "--samples", "2", "--ddim-steps", "8", *extra, "--json"]
     code, out, err = run(argv)
-    if code == 0:
+    if code in (0, 1) and out.strip():  # a plan that ran: 0 success, 1 a failure its JSON names
         result = json.loads(out)
+        assert result["success"] == (code == 0), result
         if result["success"]:
             check_route("planning_map", [1.0, 1.0], [9.0, 5.0], result)
+        else:
+            assert result["reason"], result
     else:
         assert refused_in_one_line(code, err, "plan"), err

@@ -178,7 +178,8 @@ def repair_stats(diff: DiffusionPlanner, maps: PlanningMaps, start, goal, seed: 
     return {"projected": r.info["projected_waypoints"], "repaired_grid_los": r.info["repaired_segments_grid_los"],
             "repaired_continuous": r.info["repaired_segments"],
             "raw_valid_segments": segments - r.info["raw_invalid_segments"][r.info["selected"]],
-            "segments": segments, "deployed_valid": bool(r.success and r.metrics.valid), "sample_ms": r.runtime_ms}
+            "segments": segments, "deployed_valid": bool(r.info.get("deployed_valid", False)),
+            "sample_ms": r.runtime_ms}
 
 
 @dataclass

@@ -25,6 +25,7 @@ from smelldiff.planning.astar import AStarPlanner, check_endpoint
 from smelldiff.planning.metrics import PathEvaluator
 from smelldiff.planning.repair import RouteRepairer
 from smelldiff.planning.result import PlanResult
+from smelldiff.versioned_files import is_finite_number
 from smelldiff.world.frame import from_normalised, to_normalised
 from smelldiff.world.occupancy import PlanningMaps
 from smelldiff.world.paths import path_length
@@ -64,7 +65,9 @@ class DiffusionPlanner:
     :attr:`sampler` names the result), ``selection`` rule, ``seed``, ``repair`` (projection + A* repair),
     ``margin`` (m of keep-off room beyond the robot radius that the deployed route keeps where the
     map allows, :class:`~smelldiff.planning.repair.RouteRepairer`; 0 = the paper's repair), ``snap``,
-    ``backend``: where :func:`~smelldiff.diffusion.sampling.sample_loop` runs the step: ``torch``
+    ``max_length_ratio`` (a deployed route longer than this many times plain A*'s between the same
+    points is a failure, named as such; None: no check), ``backend``: where
+    :func:`~smelldiff.diffusion.sampling.sample_loop` runs the step: ``torch``
     (eager, the reference), ``onnx`` (ONNX Runtime), ``compile`` (``torch.compile``), ``openvino``
     (OpenVINO, float32), ``openvino_bf16`` (OpenVINO with bfloat16 convolutions and products,
     where the CPU has them) or ``auto`` (``openvino_bf16`` where the CPU has bfloat16 units, else
@@ -87,6 +90,7 @@ class DiffusionPlanner:
     name: str = "diffusion"
     threads: int | None = None
     backend: str = "torch"
+    max_length_ratio: float | None = 2.0
 
     def __post_init__(self):
         if not isinstance(self.guidance, Guidance):
@@ -95,6 +99,10 @@ class DiffusionPlanner:
             raise ValueError(f"selection must be one of {RULES}, got {self.selection!r}")
         if self.backend not in BACKENDS:
             raise ValueError(f"backend must be one of {BACKENDS}, got {self.backend!r}")
+        if self.max_length_ratio is not None and not (is_finite_number(self.max_length_ratio)
+                                                      and self.max_length_ratio >= 1.0):
+            raise ValueError(f"max_length_ratio must be null or a number >= 1 (times A*'s length), "
+                             f"got {self.max_length_ratio!r}")
         if not 1 <= self.samples <= MAX_SAMPLES:
             raise ValueError(f"samples must be between 1 and {MAX_SAMPLES}, got {self.samples}")
         if not (isinstance(self.eta, (int, float)) and not isinstance(self.eta, bool) and 0.0 <= self.eta <= 1.0):
@@ -239,5 +247,18 @@ class DiffusionPlanner:
         if route is None:
             return PlanResult(self.name, False, reason, raw, evaluator(raw), ms, info)
         metrics = evaluator(route)
-        return PlanResult(self.name, metrics.valid, "ok" if metrics.valid else "repaired route invalid", route,
-                          metrics, ms, info)
+        info["deployed_valid"] = bool(metrics.valid)  # the route itself, whatever its length
+        if not metrics.valid:
+            return PlanResult(self.name, False, "repaired route invalid", route, metrics, ms, info)
+        status = "ok" if info["raw_valid_proposals"] else (
+            f"ok, repaired: none of the {len(proposals)} raw proposals was valid")
+        if self.max_length_ratio is not None:
+            reference = AStarPlanner(snap=True).plan(maps, start, goal)
+            if reference.success:
+                ratio = metrics.length / max(reference.metrics.length, 1e-9)
+                info.update(astar_length=reference.metrics.length, length_ratio=ratio)
+                if ratio > self.max_length_ratio:
+                    return PlanResult(self.name, False, f"route {metrics.length:.2f} m is {ratio:.2f} times A*'s "
+                                      f"{reference.metrics.length:.2f} m, over max_length_ratio "
+                                      f"{self.max_length_ratio}", route, metrics, ms, info)
+        return PlanResult(self.name, True, status, route, metrics, ms, info)

@@ -83,8 +83,8 @@ def test_batched_best_of_n_seeded_and_rules(releases):
     np.testing.assert_array_equal(a, b)
     assert a.shape == (4, 32, 2) and np.allclose(a[:, 0], [1.0, 1.0], atol=1e-5)
     for rule in ("max_exposure", "first", "shortest"):
-        r = DiffusionPlanner(model=str(releases / "v1"), samples=4, seed=5, selection=rule).plan(
-            maps, [1.0, 1.0], [9.0, 5.0], c)
+        r = DiffusionPlanner(model=str(releases / "v1"), samples=4, seed=5, selection=rule,
+                             max_length_ratio=None).plan(maps, [1.0, 1.0], [9.0, 5.0], c)  # untrained: detours
         assert r.success and path_valid(maps.inflated, 0.1, r.path) and r.info["samples"] == 4
         if rule == "first":
             assert r.info["selected"] == 0
@@ -103,12 +103,28 @@ def test_repaired_routes_are_always_valid(releases, kind, seed, scale, model):
     rng = np.random.default_rng(seed)
     free = maps.grid.centre_of(np.argwhere(~maps.inflated))
     a, b = free[rng.integers(len(free), size=2)]
-    r = DiffusionPlanner(model=str(releases / model), samples=2, guidance=scale, seed=seed).plan(maps, a, b)
+    r = DiffusionPlanner(model=str(releases / model), samples=2, guidance=scale, seed=seed,
+                         max_length_ratio=None).plan(maps, a, b)  # validity alone: untrained nets detour
     assert r.success, r.reason
     assert path_valid(maps.inflated, maps.grid.resolution, r.path)
     np.testing.assert_allclose(r.path[0], a, atol=1e-5)
     np.testing.assert_allclose(r.path[-1], b, atol=1e-5)
     assert 0 <= r.info["repaired_segments"] <= 31 and 0 <= r.info["projected_waypoints"] <= 32
+
+
+def test_a_detour_or_a_route_from_invalid_proposals_only_is_reported_as_such(releases):
+    # the untrained network's proposals are noise: none is valid, and the repaired route detours
+    maps = PlanningMaps(load_room("planning_map"))
+    planner = DiffusionPlanner(model=str(releases / "v1"), samples=2, seed=0)
+    r = planner.plan(maps, [1.0, 1.0], [9.0, 5.0])
+    assert r.info["raw_valid_proposals"] == 0 and r.info["length_ratio"] > 2.0
+    assert not r.success and "times A*'s" in r.reason and "over max_length_ratio 2.0" in r.reason
+    lenient = DiffusionPlanner(model=str(releases / "v1"), samples=2, seed=0, max_length_ratio=None)
+    r = lenient.plan(maps, [1.0, 1.0], [9.0, 5.0])
+    assert r.success and r.reason == "ok, repaired: none of the 2 raw proposals was valid"
+    for bad in (0.5, float("nan"), "2"):
+        with pytest.raises(ValueError, match="max_length_ratio must be null or a number >= 1"):
+            DiffusionPlanner(model=str(releases / "v1"), max_length_ratio=bad)
 
 
 @pytest.mark.parametrize("model", ["v1", "v3", "v4"])

@@ -149,7 +149,8 @@ def _mission_rows(job: tuple) -> list[dict]:
     for label, (goal, correct, result) in goals.items():
         times = {} if result is None else {f"{k}_s": round(v, 3) for k, v in result.times.items()}
         info = {"grounded": common["gas"] if result is None else result.answer["gas"], "correct_gas": correct,
-                "looked_twice": bool(result is not None and result.looked)}
+                "looked_twice": bool(result is not None and result.looked),
+                "looks": 0 if result is None else result.looks}
         if goal is None:
             rows += [common | info | {"goal": label, "planner": name, "status": "no goal", "success": False}
                      | times for name in planners]

@@ -37,12 +37,18 @@ from smelldiff.world.room import Room, load_room
 @dataclass(frozen=True)
 class SecondLook:
     """When and how the robot looks twice: if the requested gas's credible radius exceeds ``when``
-    m, it dwells ``dwell`` s at stations ``spacing`` m apart within ``radius`` m of the mode."""
+    m, it dwells ``dwell`` s at stations ``spacing`` m apart within ``radius`` m of the mode; and
+    again around the new mode, up to ``looks`` looks in all, while the radius stays over ``when``."""
 
     when: float = 0.3  # m
     radius: float = 0.8  # m
     spacing: float = 0.2  # m
     dwell: float = 3.0  # s
+    looks: int = 1
+
+    def __post_init__(self):
+        if int(self.looks) != self.looks or self.looks < 1:
+            raise ValueError(f"second_look.looks must be a whole number >= 1, got {self.looks!r}")
 
     def look(self) -> LocalLookConfig:
         return LocalLookConfig(self.radius, self.spacing, self.dwell)
@@ -62,6 +68,7 @@ class MissionResult:
     execution: object | None  # ExecutionRecord
     looked: bool
     times: dict = field(default_factory=dict)
+    looks: int = 0  # second looks taken (up to second_look.looks)
 
     def truth(self) -> np.ndarray | None:
         """The true leak of the answered zone: the nearest leak of its gas to the goal (m)."""
@@ -74,7 +81,7 @@ class MissionResult:
         out = {"request": self.request, "gas": self.answer["gas"], "accepted": self.answer["accepted"],
                "absent": self.answer["absent"], "reason": self.answer["reason"], "zone": self.answer["zone"],
                "zones": self.answer["zones"], "goal": None if self.goal is None else self.goal.tolist(),
-               "looked_twice": self.looked, "times_s": self.times,
+               "looked_twice": self.looked, "looks": self.looks, "times_s": self.times,
                "leaks": [{"gas": k.gas, "position": list(k.position), "rate": k.rate} for k in self.leaks]}
         zone = next((z for z in self.graph.zones if z.id == self.answer["zone"]), None)
         out["estimate"] = None if zone is None else {"position": zone.source.estimate, "method": zone.source.method,
@@ -182,7 +189,8 @@ class Mission:
             path = serpentine_path(room, lane_spacing=self.lane_spacing)
             sweeps, record = run_sweep(domain, by_gas(leaks), path, self.sweep_config, self.filament_config,
                                        self.seed, None if self.look is None else self.look.look(),
-                                       None if self.look is None else second_look_centre, rates_by_gas(leaks))
+                                       None if self.look is None else second_look_centre, rates_by_gas(leaks),
+                                       1 if self.look is None else self.look.looks)
         times["sweep"] -= times.get("inference", 0.0)
         looked = "looked" in record
         if looked:
@@ -215,7 +223,8 @@ class Mission:
                 with _timed(times, "execute", progress):
                     executed = execute_route(room, plan.path, np.asarray(room.spawn, dtype=float),
                                             FollowerConfig(**self.follower))
-        return MissionResult(leaks, request, answer, graph, sweeps, goal, plan, executed, looked, times)
+        return MissionResult(leaks, request, answer, graph, sweeps, goal, plan, executed, looked, times,
+                             int(record.get("looks", 0)))
 
 
 def locate(sweep, domain: DispersionDomain, filament: FilamentConfig = FilamentConfig(),

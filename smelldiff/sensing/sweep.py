@@ -151,7 +151,7 @@ def run_sweep(domain: DispersionDomain, sources: dict[str, np.ndarray], path: np
               config: SweepConfig = SweepConfig(), filament: FilamentConfig = FilamentConfig(),
               seed: int = 0, look: LocalLookConfig | None = None,
               centre: Callable[[dict[str, SweepMap]], np.ndarray] | None = None,
-              rates: dict[str, np.ndarray] | None = None) -> tuple[dict[str, SweepMap], dict]:
+              rates: dict[str, np.ndarray] | None = None, looks: int = 1) -> tuple[dict[str, SweepMap], dict]:
     """Time-resolved sweep: one SweepMap per gas in ``sources`` ({gas: (S, 3) m}, released at
     ``rates`` {gas: (S,)} times the filament model's rate; default 1 each).
 
@@ -159,9 +159,13 @@ def run_sweep(domain: DispersionDomain, sources: dict[str, np.ndarray], path: np
     With ``look``, the robot then takes a second look (:mod:`smelldiff.sensing.local_look`) around
     ``centre(maps)`` (2,) m in the same plume (``centre`` may return None: no look is taken, and
     the record is the sweep's alone); the record's "looked" holds the maps of the sweep's
-    and the dwelling readings together and "stations" the (S, 2) m stations. The returned maps stay
-    the sweep's alone, identical to a sweep without the look.
+    and the dwelling readings together and "stations" the (S, 2) m stations. Up to ``looks`` looks
+    are taken in turn, each around ``centre`` of the maps so far (sweep and earlier looks), until
+    ``centre`` returns None; "looks" counts them. The returned maps stay the sweep's alone,
+    identical to a sweep without the look.
     """
+    if int(looks) != looks or looks < 1:
+        raise ValueError(f"looks must be a whole number >= 1, got {looks!r}")
     maps = PlanningMaps(domain.room)
     check_sweep_path(path, maps)
     if (look is None) != (centre is None):
@@ -178,14 +182,24 @@ def run_sweep(domain: DispersionDomain, sources: dict[str, np.ndarray], path: np
     where = centre(out)
     if where is None:  # the caller saw enough in the sweep: no second look
         return out, record
-    stations = look_stations(where, maps, look)
-    more, dwelling = look_trajectory(positions[-1], stations, config.speed, config.sample_rate, look.dwell)
-    more_ppm = sampler.sample(more)
-    true_ppm = {gas: np.concatenate([v, more_ppm[gas]]) for gas, v in true_ppm.items()}
-    positions = np.concatenate([positions, more])
-    used = np.concatenate([np.ones(len(times), dtype=bool), dwelling])
-    looked, _ = sensor_maps(true_ppm, positions, config, grid, seed, meta | {"look_stations": len(stations)}, used)
-    return out, record | {"looked": looked, "stations": stations, "look_positions": more, "dwelling": dwelling}
+    used = np.ones(len(times), dtype=bool)
+    stations, travel, dwell, taken = [], [], [], 0
+    while where is not None and taken < looks:
+        here = look_stations(where, maps, look)
+        more, dwelling = look_trajectory(positions[-1], here, config.speed, config.sample_rate, look.dwell)
+        more_ppm = sampler.sample(more)
+        true_ppm = {gas: np.concatenate([v, more_ppm[gas]]) for gas, v in true_ppm.items()}
+        positions = np.concatenate([positions, more])
+        used = np.concatenate([used, dwelling])
+        stations.append(here)
+        travel.append(more)
+        dwell.append(dwelling)
+        taken += 1
+        looked, _ = sensor_maps(true_ppm, positions, config, grid, seed,
+                                meta | {"look_stations": int(sum(len(x) for x in stations)), "looks": taken}, used)
+        where = centre(looked) if taken < looks else None
+    return out, record | {"looked": looked, "looks": taken, "stations": np.concatenate(stations),
+                          "look_positions": np.concatenate(travel), "dwelling": np.concatenate(dwell)}
 
 
 def fast_sweep(fields: dict[str, GridField], path: np.ndarray, maps: PlanningMaps,

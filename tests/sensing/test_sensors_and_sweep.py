@@ -148,3 +148,35 @@ def test_a_second_look_dwells_at_free_stations_around_the_peak_and_leaves_the_sw
     assert np.all(np.hypot(*(rec["stations"] - [2.6, 5.0]).T) <= 0.4 + 1e-9)
     new = looked.observed & ~plain["ethanol"].observed
     assert new.sum() >= 8 and looked.mean[new].max() > 0  # off the lane, between lane and source: gas seen
+
+
+def test_further_looks_follow_the_centre_of_the_maps_so_far_and_stop_when_it_says_so():
+    room = load_room("planning_map")
+    domain = DispersionDomain.build(room, UniformFlow((0.5, 0.0)).solve(room))
+    lane = np.array([[3.0, 0.6, 0.5], [3.0, 5.4, 0.5]])
+    source = {"ethanol": np.array([[1.0, 5.0, 0.5]])}
+    config, look = SweepConfig(spin_up=20.0, noise_std=0.3), LocalLookConfig(radius=0.4, spacing=0.2, dwell=2.0)
+    seen, where = [], [np.array([2.6, 5.0]), np.array([1.8, 5.0]), np.array([1.2, 5.0])]
+
+    def centre(maps):
+        seen.append(int(maps["ethanol"].count.sum()))
+        return where[len(seen) - 1] if len(seen) <= len(where) else None
+
+    one, rec1 = run_sweep(domain, source, lane, config, FilamentConfig(), seed=2, look=look,
+                          centre=lambda m: where[0])
+    sweep, rec = run_sweep(domain, source, lane, config, FilamentConfig(), seed=2, look=look, centre=centre, looks=3)
+    np.testing.assert_array_equal(sweep["ethanol"].mean, one["ethanol"].mean)
+    assert rec["looks"] == 3 and rec1["looks"] == 1 and len(seen) == 3  # the third look asks no further
+    swept = int(sweep["ethanol"].count.sum())
+    sizes = [len(look_stations(w, PlanningMaps(room), look)) for w in where]
+    assert len(rec["stations"]) == sum(sizes) and rec["dwelling"].sum() == 4 * sum(sizes)  # 2 s at 2 Hz each
+    np.testing.assert_array_equal(rec["stations"][:sizes[0]], rec1["stations"])  # the first look as alone
+    assert np.all(np.hypot(*(rec["stations"][sizes[0]:sizes[0] + sizes[1]] - where[1]).T) <= 0.4 + 1e-9)
+    # each further look is placed from the maps so far: the sweep and the earlier looks' dwelling readings
+    assert seen == [swept, swept + 4 * sizes[0], swept + 4 * (sizes[0] + sizes[1])]
+    assert rec["looked"]["ethanol"].count.sum() == swept + rec["dwelling"].sum()
+    stop = run_sweep(domain, source, lane, config, FilamentConfig(), seed=2, look=look, looks=3,
+                     centre=lambda m, calls=[]: calls.append(1) or (where[0] if len(calls) == 1 else None))[1]
+    assert stop["looks"] == 1 and len(stop["stations"]) == sizes[0]  # no centre after the first: one look
+    with pytest.raises(ValueError, match="looks must be a whole number >= 1"):
+        run_sweep(domain, source, lane, config, FilamentConfig(), seed=2, look=look, centre=centre, looks=0)

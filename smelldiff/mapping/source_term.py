@@ -224,6 +224,7 @@ def source_receptor_model(domain: DispersionDomain, gas: str, filament: Filament
     def compute() -> SourceReceptorModel:
         from concurrent.futures import ThreadPoolExecutor
 
+        from threadpoolctl import threadpool_limits
         from tqdm import tqdm
 
         solver = forward_solver(domain, gas, filament, config)
@@ -259,7 +260,9 @@ def source_receptor_model(domain: DispersionDomain, gas: str, filament: Filament
             table[kept + start : kept + start + len(block)] = (plane @ solver.unit_solutions(block)).T.reshape(
                 (len(block),) + grid2.shape)
 
-        with ThreadPoolExecutor(int(threads)) as pool:
+        # one BLAS thread per worker: SuperLU's solves call BLAS, and a multi-threaded BLAS inside
+        # each of several workers oversubscribes the cores (measured: the arena's inference 4.5 x slower)
+        with threadpool_limits(1 if int(threads) > 1 else None), ThreadPoolExecutor(int(threads)) as pool:
             list(tqdm(pool.map(fill, range(0, len(cells), chunk)), total=-(-len(cells) // chunk),
                       desc=f"forward model {gas}", disable=not progress))
         if base is not None:

@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from smelldiff.dispersion.domain import DispersionDomain
 from smelldiff.dispersion.filaments import FilamentConfig, as_filament_config
@@ -199,7 +200,8 @@ class Mission:
             zones, estimates = {}, {}
             # gases are independent: with several threads one's factorisation and likelihood overlap
             # another's back-substitutions (each result lands under its own key)
-            with ThreadPoolExecutor(self.localise_config.threads) as pool:
+            threads = self.localise_config.threads
+            with threadpool_limits(1 if threads > 1 else None), ThreadPoolExecutor(threads) as pool:
                 done = dict(zip(sweeps, pool.map(lambda item: inferred(*item), sweeps.items()), strict=True))
             for gas, (zones[gas], found) in done.items():
                 if found:

@@ -61,7 +61,8 @@ def hardware_header(threads: int | str) -> tuple[str, dict]:
     lacks = [e for e in ("AVX2", "AVX-512", "AVX-512 BF16", "AMX") if e not in c["extensions"]]
     ext = ", ".join(c["extensions"]) or "none of AVX2 / AVX-512 / AMX"
     line = (f"CPU: {c['model']} ({ext}" + (f"; no {', '.join(lacks)}" if lacks and c["extensions"] else "") +
-            f"), {c['cores']} cores, {threads} thread(s) used; Python {platform.python_version()}, "
+            f"), {c['cores']} cores, " + (f"{threads} thread(s)" if isinstance(threads, int) else str(threads))
+            + f" used; Python {platform.python_version()}, "
             + ", ".join(f"{k} {val}" for k, val in v.items() if val))
     return line, {"machine": platform.machine(), "processor": platform.processor(), "python": platform.python_version(),
                   "cpu": c, "threads": threads, "versions": v}

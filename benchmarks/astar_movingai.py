@@ -70,8 +70,7 @@ def _tcod(free: np.ndarray):
     return search
 
 
-PLANNERS = {"ours": _ours, "ours A*": _ours_astar, "pyastar2d": _pyastar2d,
-            "tcod": _tcod}
+PLANNERS = {"ours": _ours, "ours A*": _ours_astar, "pyastar2d": _pyastar2d, "tcod": _tcod}
 
 
 def main() -> None:

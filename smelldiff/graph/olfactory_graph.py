@@ -230,7 +230,7 @@ def load_graph(path: str | Path) -> OlfactoryGraph:
     env = data["environment"]
     size = env.get("size") if isinstance(env, dict) else None
     _require(isinstance(size, list) and len(size) in (2, 3) and all(
-        isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and v > 0 for v in size), path,
+        is_finite_number(v) and v > 0 for v in size), path,
         f"environment.size must be the room's 2 or 3 extents in m (finite, > 0), got {size!r:.80}")
     enc = data["encoder"]
     _require(isinstance(enc, dict) and {"name", "dim"} <= set(enc) and isinstance(enc["name"], str)
@@ -260,7 +260,7 @@ def load_graph(path: str | Path) -> OlfactoryGraph:
         _require(isinstance(emb, list), path, f"zones[{i}].embedding must be a list of numbers")
         _require(len(emb) == enc["dim"], path, f"zones[{i}].embedding has {len(emb)} values, encoder dim is "
                                                 f"{enc['dim']}")
-        _require(all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in emb), path,
+        _require(all(is_finite_number(v) for v in emb), path,
                  f"zones[{i}].embedding has non-numeric or non-finite values")
         norm = math.sqrt(sum(v * v for v in emb))
         _require(abs(norm - 1.0) <= 1e-3, path, f"zones[{i}].embedding has norm {norm:.6g}; encoders write unit "
@@ -269,7 +269,7 @@ def load_graph(path: str | Path) -> OlfactoryGraph:
         _require(isinstance(s, dict) and {"estimate", "method"} <= set(s), path, f"zones[{i}].source is incomplete")
         est = s["estimate"]
         _require(isinstance(est, list) and len(est) in (2, 3)
-                 and all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in est),
+                 and all(is_finite_number(v) for v in est),
                  path, f"zones[{i}].source.estimate must be 2 or 3 finite numbers (m), got {est!r:.80}")
         _require(all(0 <= v <= lim for v, lim in zip(est[:2], size[:2], strict=False)), path,
                  f"zones[{i}].source.estimate {est[:2]} lies outside the room {size[:2]} m")

@@ -35,6 +35,7 @@ from __future__ import annotations
 
 import threading
 from collections import OrderedDict
+from contextlib import contextmanager
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
@@ -197,6 +198,20 @@ def forward_solver(domain: DispersionDomain, gas: str, filament: FilamentConfig,
     return solver
 
 
+@contextmanager
+def worker_threads(threads: int):
+    """A pool of ``threads`` worker threads for the forward model's solves and likelihoods, with
+    BLAS held to one thread while it runs when there are several workers: SuperLU's solves call
+    BLAS, and a multi-threaded BLAS inside each worker oversubscribes the cores (measured: the
+    arena mission's inference 4.5 times slower on 2 cores)."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(1 if threads > 1 else None), ThreadPoolExecutor(threads) as pool:
+        yield pool
+
+
 def source_receptor_model(domain: DispersionDomain, gas: str, filament: FilamentConfig = FilamentConfig(),
                           config: SourceTermConfig = SourceTermConfig(), region: np.ndarray | None = None,
                           cache: bool = True, progress: bool = False, threads: int = 1,
@@ -222,9 +237,6 @@ def source_receptor_model(domain: DispersionDomain, gas: str, filament: Filament
         raise ValueError("the base source model is of another room, flow, gas or forward setting")
 
     def compute() -> SourceReceptorModel:
-        from concurrent.futures import ThreadPoolExecutor
-
-        from threadpoolctl import threadpool_limits
         from tqdm import tqdm
 
         solver = forward_solver(domain, gas, filament, config)
@@ -260,9 +272,7 @@ def source_receptor_model(domain: DispersionDomain, gas: str, filament: Filament
             table[kept + start : kept + start + len(block)] = (plane @ solver.unit_solutions(block)).T.reshape(
                 (len(block),) + grid2.shape)
 
-        # one BLAS thread per worker: SuperLU's solves call BLAS, and a multi-threaded BLAS inside
-        # each of several workers oversubscribes the cores (measured: the arena's inference 4.5 x slower)
-        with threadpool_limits(1 if int(threads) > 1 else None), ThreadPoolExecutor(int(threads)) as pool:
+        with worker_threads(int(threads)) as pool:
             list(tqdm(pool.map(fill, range(0, len(cells), chunk)), total=-(-len(cells) // chunk),
                       desc=f"forward model {gas}", disable=not progress))
         if base is not None:

@@ -13,18 +13,16 @@ the spawn to that goal, projected out of obstacles) and execute (MuJoCo, optiona
 from __future__ import annotations
 
 import time
-from concurrent.futures import ThreadPoolExecutor
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from functools import lru_cache
 
 import numpy as np
-from threadpoolctl import threadpool_limits
 
 from smelldiff.dispersion.domain import DispersionDomain
 from smelldiff.dispersion.filaments import FilamentConfig, as_filament_config
 from smelldiff.graph.olfactory_graph import OlfactoryGraph
-from smelldiff.mapping.source_term import SourceTermConfig
+from smelldiff.mapping.source_term import SourceTermConfig, worker_threads
 from smelldiff.mapping.zones import ZoneConfig, extract_zones
 from smelldiff.mission.leaks import Leak, by_gas, parse_leaks, rates_by_gas
 from smelldiff.mission.localise import LocaliseConfig, localise_gas
@@ -67,9 +65,13 @@ class MissionResult:
     goal: np.ndarray | None
     plan: object | None  # PlanResult
     execution: object | None  # ExecutionRecord
-    looked: bool
+    looks: int  # second looks taken (up to second_look.looks)
     times: dict = field(default_factory=dict)
-    looks: int = 0  # second looks taken (up to second_look.looks)
+
+    @property
+    def looked(self) -> bool:
+        """Whether the robot took a second look."""
+        return self.looks > 0
 
     def truth(self) -> np.ndarray | None:
         """The true leak of the answered zone: the nearest leak of its gas to the goal (m)."""
@@ -193,22 +195,21 @@ class Mission:
                                        None if self.look is None else second_look_centre, rates_by_gas(leaks),
                                        1 if self.look is None else self.look.looks)
         times["sweep"] -= times.get("inference", 0.0)
-        looked = "looked" in record
-        if looked:
+        looks = int(record.get("looks", 0))
+        if looks:
             sweeps = sweeps | {target: record["looked"][target]}
         with _timed(times, "inference", progress):
             zones, estimates = {}, {}
             # gases are independent: with several threads one's factorisation and likelihood overlap
             # another's back-substitutions (each result lands under its own key)
-            threads = self.localise_config.threads
-            with threadpool_limits(1 if threads > 1 else None), ThreadPoolExecutor(threads) as pool:
+            with worker_threads(self.localise_config.threads) as pool:
                 done = dict(zip(sweeps, pool.map(lambda item: inferred(*item), sweeps.items()), strict=True))
             for gas, (zones[gas], found) in done.items():
                 if found:
                     estimates[gas] = [est for est, _ in found]
         with _timed(times, "graph", progress):
             provenance = {"world": room.name, "flow": flow.meta.get("backend"), "seed": self.seed,
-                          "estimator": self.localise_config.estimator, "looked_twice": looked}
+                          "estimator": self.localise_config.estimator, "looked_twice": looks > 0}
             graph = OlfactoryGraph.build(room, zones, estimates, self.grounder().encoder, provenance)
         with _timed(times, "query", progress):
             answer = graph.query(request, self.grounder())
@@ -225,8 +226,7 @@ class Mission:
                 with _timed(times, "execute", progress):
                     executed = execute_route(room, plan.path, np.asarray(room.spawn, dtype=float),
                                             FollowerConfig(**self.follower))
-        return MissionResult(leaks, request, answer, graph, sweeps, goal, plan, executed, looked, times,
-                             int(record.get("looks", 0)))
+        return MissionResult(leaks, request, answer, graph, sweeps, goal, plan, executed, looks, times)
 
 
 def locate(sweep, domain: DispersionDomain, filament: FilamentConfig = FilamentConfig(),

@@ -49,10 +49,11 @@ def checkpoint_dir(model: str) -> Path:
     return RELEASES / model
 
 
-def deploy_route(maps: PlanningMaps, raw: np.ndarray, margin: float = 0.0):
+def deploy_route(maps: PlanningMaps, raw: np.ndarray, margin: float = 0.0, cost: np.ndarray | None = None):
     """Projection and A* repair of a raw route (H, 2) m with plain A*'s cost and a keep-off
     ``margin`` m: (route or None, report, reason)."""
-    return RouteRepairer(maps, AStarPlanner().cost_map(maps, None), margin).repair(raw)
+    cost = AStarPlanner().cost_map(maps, None) if cost is None else cost
+    return RouteRepairer(maps, cost, margin).repair(raw)
 
 
 @dataclass
@@ -209,10 +210,10 @@ class DiffusionPlanner:
             best = int(pool[np.argmax(exposure[pool])])
         return best, {"raw_valid_proposals": int((invalid == 0).sum()), "raw_invalid_segments": invalid.tolist()}
 
-    def deploy(self, maps: PlanningMaps, raw: np.ndarray):
-        """Projection and A* repair of a raw route with plain A*'s cost and the planner's keep-off
-        margin: (route or None, report, reason)."""
-        return deploy_route(maps, raw, self.margin)
+    def deploy(self, maps: PlanningMaps, raw: np.ndarray, cost: np.ndarray | None = None):
+        """Projection and A* repair of a raw route with plain A*'s cost (``cost``, when already
+        computed for ``maps``) and the planner's keep-off margin: (route or None, report, reason)."""
+        return deploy_route(maps, raw, self.margin, cost)
 
     def plan(self, maps: PlanningMaps, start, goal, concentration: np.ndarray | None = None,
              auxiliary: np.ndarray | None = None, samples: int | None = None, seed: int | None = None) -> PlanResult:
@@ -239,7 +240,8 @@ class DiffusionPlanner:
             return PlanResult(self.name, info["raw_valid"], "ok" if info["raw_valid"] else "raw route invalid",
                               raw, evaluator(raw), ms, info)
         t0 = time.perf_counter()
-        route, report, reason = self.deploy(maps, raw)
+        cost = AStarPlanner().cost_map(maps, None)  # plain A*'s: the repair's, and the length check's reference
+        route, report, reason = self.deploy(maps, raw, cost)
         info.update(projected_waypoints=report.projected, repaired_segments=report.invalid_continuous,
                     repaired_segments_grid_los=report.invalid_grid_los, segments=report.segments,
                     margin_repaired_segments=report.margin_repaired,
@@ -253,7 +255,7 @@ class DiffusionPlanner:
         status = "ok" if info["raw_valid_proposals"] else (
             f"ok, repaired: none of the {len(proposals)} raw proposals was valid")
         if self.max_length_ratio is not None:
-            reference = AStarPlanner(snap=True).plan(maps, start, goal)
+            reference = AStarPlanner(snap=True).plan(maps, start, goal, cost=cost)
             if reference.success:
                 ratio = metrics.length / max(reference.metrics.length, 1e-9)
                 info.update(astar_length=reference.metrics.length, length_ratio=ratio)

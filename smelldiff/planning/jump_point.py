@@ -16,11 +16,12 @@ cells free; the rule of the MovingAI benchmark and of Harabor and Grastien, 2014
 Costs between jump points are octile distances, so on a uniform-cost grid the search returns a
 path of the same cost as A*'s, with far fewer expansions on open maps. Only that case applies:
 :func:`~smelldiff.planning.astar.grid_search` dispatches to it when every free cell costs the same.
-The open list is a binary heap with lazy deletion (a cell may sit in it more than once; stale
-entries are skipped when popped), and the cells of the grid carry a one-cell blocked border so
-the scans need no bounds checks. :class:`JumpPointGrid` prepares a map once (the padded grid and
-the work arrays, reused by every search through a generation stamp, so a search touches only the
-cells it reaches).
+The open list is a binary heap with lazy deletion: a cell may sit in it more than once, and stale
+entries are skipped when popped. (:func:`~smelldiff.planning.astar.astar_grid` keeps an indexed
+heap with decrease-key instead; the expert data set depends on its order among equal keys.) The
+cells of the grid carry a one-cell blocked border, so the scans need no bounds checks.
+:class:`JumpPointGrid` prepares a map once (the padded grid and the work arrays, reused by every
+search through a generation stamp, so a search touches only the cells it reaches).
 """
 
 from __future__ import annotations
@@ -61,13 +62,105 @@ def _diagonal(freep, n, dx, dy, t):
             return n
 
 
+@numba.njit(cache=True, inline="always")
+def _octile(dy, dx):
+    """Octile distance in cells of a (dy, dx) >= 0 offset."""
+    return max(dy, dx) + (_SQRT2 - 1.0) * min(dy, dx)
+
+
+@numba.njit(cache=True, inline="always")
+def _keep(succ, ns, j):
+    """Append jump point ``j`` to ``succ`` unless it is -1 (none); returns the new count."""
+    if j >= 0:
+        succ[ns] = j
+        ns += 1
+    return ns
+
+
+@numba.njit(cache=True, inline="always")
+def _successors(freep, nxp, node, p, t, succ):
+    """The jump points reached from ``node`` (its predecessor ``p``, -1 at the start) into
+    ``succ``; returns how many (the pruning rules of the module docstring)."""
+    ns = 0
+    if p < 0:  # the start: every direction
+        for sy in (-1, 1):
+            for sx in (-1, 1):
+                ns = _keep(succ, ns, _diagonal(freep, node, sx, sy * nxp, t))
+        for d, side in ((1, nxp), (-1, nxp), (nxp, 1), (-nxp, 1)):
+            ns = _keep(succ, ns, _straight(freep, node, d, side, t))
+        return ns
+    y = node // nxp
+    x = node - y * nxp
+    py = p // nxp
+    px = p - py * nxp
+    sx = (x > px) - (x < px)
+    sy = (y > py) - (y < py)
+    if sx != 0 and sy != 0:  # reached diagonally: on, and along both components
+        ns = _keep(succ, ns, _diagonal(freep, node, sx, sy * nxp, t))
+        ns = _keep(succ, ns, _straight(freep, node, sx, nxp, t))
+        return _keep(succ, ns, _straight(freep, node, sy * nxp, 1, t))
+    d = sx + sy * nxp  # reached straight: on, and towards each forced side
+    side = nxp if sy == 0 else 1
+    along = 1 if sy == 0 else nxp
+    ns = _keep(succ, ns, _straight(freep, node, d, side, t))
+    for sign in (-1, 1):
+        o = sign * side
+        if freep[node + o] != 0 and freep[node + o - d] == 0:
+            ns = _keep(succ, ns, _straight(freep, node, o, along, t))
+            ns = _keep(succ, ns, _diagonal(freep, node, d, o, t))
+    return ns
+
+
+@numba.njit(cache=True, inline="always")
+def _pop(hf, hn, size):
+    """Remove the smallest key's entry of the heap (keys ``hf``, cells ``hn``, ``size`` entries);
+    returns (its cell, the new size)."""
+    top = hn[0]
+    size -= 1
+    if size > 0:  # sift the last entry down from the root
+        lf = hf[size]
+        ln = hn[size]
+        i = 0
+        while True:
+            c = 2 * i + 1
+            if c >= size:
+                break
+            if c + 1 < size and hf[c + 1] < hf[c]:
+                c += 1
+            if lf <= hf[c]:
+                break
+            hf[i] = hf[c]
+            hn[i] = hn[c]
+            i = c
+        hf[i] = lf
+        hn[i] = ln
+    return top, size
+
+
+@numba.njit(cache=True, inline="always")
+def _push(hf, hn, size, f, m):
+    """Add (key ``f``, cell ``m``) to a heap with room for it; returns the new size."""
+    i = size
+    while i > 0:
+        up = (i - 1) >> 1
+        if hf[up] <= f:
+            break
+        hf[i] = hf[up]
+        hn[i] = hn[up]
+        i = up
+    hf[i] = f
+    hn[i] = m
+    return size + 1
+
+
 @numba.njit(cache=True)
 def _search(freep, nxp, s, t, g, parent, state, gen, hf, hn):
     """Jump point search from flat cell ``s`` to ``t`` of the padded grid ``freep`` (row length
     ``nxp``). ``state[c]`` is ``gen`` for a cell opened by this search and ``gen + 1`` for a closed
     one (anything else: unseen, so ``g`` and ``parent`` are only read where this search wrote
-    them); ``parent`` maps each jump point to its predecessor. Returns (found, cost in cells,
-    expanded, the heap arrays, which may have grown)."""
+    them); ``parent`` maps each jump point to its predecessor. The open list is a binary heap
+    with lazy deletion (keys ``hf``, cells ``hn``). Returns (found, cost in cells, expanded, the
+    heap arrays, which may have grown)."""
     opened = gen
     closed = gen + 1
     ty = t // nxp
@@ -81,25 +174,7 @@ def _search(freep, nxp, s, t, g, parent, state, gen, hf, hn):
     expanded = 0
     succ = np.empty(8, dtype=np.int64)
     while size > 0:
-        node = hn[0]
-        size -= 1
-        if size > 0:  # sift the last entry down from the root
-            lf = hf[size]
-            ln = hn[size]
-            i = 0
-            while True:
-                c = 2 * i + 1
-                if c >= size:
-                    break
-                if c + 1 < size and hf[c + 1] < hf[c]:
-                    c += 1
-                if lf <= hf[c]:
-                    break
-                hf[i] = hf[c]
-                hn[i] = hn[c]
-                i = c
-            hf[i] = lf
-            hn[i] = ln
+        node, size = _pop(hf, hn, size)
         if state[node] == closed:
             continue  # a stale entry
         state[node] = closed
@@ -108,92 +183,26 @@ def _search(freep, nxp, s, t, g, parent, state, gen, hf, hn):
             return True, g[t], expanded, hf, hn
         y = node // nxp
         x = node - y * nxp
-        p = parent[node]
-        ns = 0
-        if p < 0:  # the start: every direction
-            for sy in (-1, 1):
-                for sx in (-1, 1):
-                    j = _diagonal(freep, node, sx, sy * nxp, t)
-                    if j >= 0:
-                        succ[ns] = j
-                        ns += 1
-            for d, side in ((1, nxp), (-1, nxp), (nxp, 1), (-nxp, 1)):
-                j = _straight(freep, node, d, side, t)
-                if j >= 0:
-                    succ[ns] = j
-                    ns += 1
-        else:
-            py = p // nxp
-            px = p - py * nxp
-            sx = (x > px) - (x < px)
-            sy = (y > py) - (y < py)
-            if sx != 0 and sy != 0:  # reached diagonally: on, and along both components
-                j = _diagonal(freep, node, sx, sy * nxp, t)
-                if j >= 0:
-                    succ[ns] = j
-                    ns += 1
-                j = _straight(freep, node, sx, nxp, t)
-                if j >= 0:
-                    succ[ns] = j
-                    ns += 1
-                j = _straight(freep, node, sy * nxp, 1, t)
-                if j >= 0:
-                    succ[ns] = j
-                    ns += 1
-            else:  # reached straight: on, and towards each forced side
-                d = sx + sy * nxp
-                side = nxp if sy == 0 else 1
-                along = 1 if sy == 0 else nxp
-                j = _straight(freep, node, d, side, t)
-                if j >= 0:
-                    succ[ns] = j
-                    ns += 1
-                for sign in (-1, 1):
-                    o = sign * side
-                    if freep[node + o] != 0 and freep[node + o - d] == 0:
-                        j = _straight(freep, node, o, along, t)
-                        if j >= 0:
-                            succ[ns] = j
-                            ns += 1
-                        j = _diagonal(freep, node, d, o, t)
-                        if j >= 0:
-                            succ[ns] = j
-                            ns += 1
         g_node = g[node]
-        for q in range(ns):
+        for q in range(_successors(freep, nxp, node, parent[node], t, succ)):
             m = succ[q]
             seen = state[m]
             if seen == closed:
                 continue
             my = m // nxp
             mx = m - my * nxp
-            ay = abs(my - y)
-            ax = abs(mx - x)
-            ng = g_node + max(ay, ax) + (_SQRT2 - 1.0) * min(ay, ax)
+            ng = g_node + _octile(abs(my - y), abs(mx - x))
             if seen != opened or ng < g[m]:
                 state[m] = opened
                 g[m] = ng
                 parent[m] = node
-                by = abs(ty - my)
-                bx = abs(tx - mx)
-                f = ng + max(by, bx) + (_SQRT2 - 1.0) * min(by, bx)
                 if size == hf.shape[0]:  # grow the heap
                     hf2 = np.empty(2 * size)
                     hn2 = np.empty(2 * size, dtype=np.int32)
                     hf2[:size] = hf
                     hn2[:size] = hn
                     hf, hn = hf2, hn2
-                i = size
-                size += 1
-                while i > 0:
-                    up = (i - 1) >> 1
-                    if hf[up] <= f:
-                        break
-                    hf[i] = hf[up]
-                    hn[i] = hn[up]
-                    i = up
-                hf[i] = f
-                hn[i] = m
+                size = _push(hf, hn, size, ng + _octile(abs(ty - my), abs(tx - mx)), m)
     return False, np.inf, expanded, hf, hn
 
 

@@ -183,8 +183,8 @@ def run_sweep(domain: DispersionDomain, sources: dict[str, np.ndarray], path: np
     if where is None:  # the caller saw enough in the sweep: no second look
         return out, record
     used = np.ones(len(times), dtype=bool)
-    stations, travel, dwell, taken = [], [], [], 0
-    while where is not None and taken < looks:
+    stations, travel, dwell = [], [], []
+    while where is not None and len(stations) < looks:
         here = look_stations(where, maps, look)
         more, dwelling = look_trajectory(positions[-1], here, config.speed, config.sample_rate, look.dwell)
         more_ppm = sampler.sample(more)
@@ -194,11 +194,11 @@ def run_sweep(domain: DispersionDomain, sources: dict[str, np.ndarray], path: np
         stations.append(here)
         travel.append(more)
         dwell.append(dwelling)
-        taken += 1
         looked, _ = sensor_maps(true_ppm, positions, config, grid, seed,
-                                meta | {"look_stations": int(sum(len(x) for x in stations)), "looks": taken}, used)
-        where = centre(looked) if taken < looks else None
-    return out, record | {"looked": looked, "looks": taken, "stations": np.concatenate(stations),
+                                meta | {"look_stations": int(sum(len(x) for x in stations)), "looks": len(stations)},
+                                used)
+        where = centre(looked) if len(stations) < looks else None
+    return out, record | {"looked": looked, "looks": len(stations), "stations": np.concatenate(stations),
                           "look_positions": np.concatenate(travel), "dwelling": np.concatenate(dwell)}
 
 

@@ -31,22 +31,33 @@ def cost_maps(draw):
 def test_astar_cost_equals_dijkstra(case):
     free, cost, s, g, r = case
     cells, path_cost, _ = astar_grid(free, cost, s, g, r, float(cost[free].min()))
+    checked = check_against_dijkstra(free, cost, s, g, r, cells, path_cost)
+    if checked is None:
+        return
+    steps, dist = checked
+    # the reported cost is the cost of the returned cell path
+    recomputed = sum(r * np.hypot(*d) * cost[tuple(c)] for d, c in zip(steps, cells[1:], strict=True))
+    assert abs(recomputed - path_cost) <= 1e-9 * max(1.0, dist)
+
+
+def check_against_dijkstra(free, cost, s, g, r, cells, path_cost):
+    """Dijkstra's cost from s to g on the motion graph equals ``path_cost``; the cell path runs from
+    s to g in single moves, none into a blocked cell or cutting a corner. Returns (the moves,
+    Dijkstra's cost), or None when g is unreachable (and the search said so)."""
     nx = free.shape[1]
     dist = csgraph.dijkstra(motion_graph(free, r, cost), indices=s[0] * nx + s[1])[g[0] * nx + g[1]]
     if np.isinf(dist):
         assert len(cells) == 0 and np.isinf(path_cost)
-        return
+        return None
     assert abs(path_cost - dist) <= 1e-9 * max(1.0, dist)
     assert (cells[0] == s).all() and (cells[-1] == g).all()
     steps = np.diff(cells, axis=0)
     assert np.abs(steps).max(initial=0) <= 1
-    # the reported cost is the cost of the returned cell path, and no move cuts a corner
-    recomputed = sum(r * np.hypot(*d) * cost[tuple(c)] for d, c in zip(steps, cells[1:], strict=True))
-    assert abs(recomputed - path_cost) <= 1e-9 * max(1.0, dist)
     for (dy, dx), c in zip(steps, cells[:-1], strict=True):
         assert free[tuple(c + [dy, dx])]
         if dy and dx:
             assert free[c[0] + dy, c[1]] and free[c[0], c[1] + dx]
+    return steps, dist
 
 
 @st.composite
@@ -68,20 +79,12 @@ def test_jump_point_search_on_uniform_costs_equals_dijkstra(case):
     free, s, g, r, c = case
     cost = np.full(free.shape, c)
     cells, path_cost, _ = grid_search(free, cost, s, g, r, c)
-    nx = free.shape[1]
-    dist = csgraph.dijkstra(motion_graph(free, r, cost), indices=s[0] * nx + s[1])[g[0] * nx + g[1]]
-    if np.isinf(dist):
-        assert len(cells) == 0 and np.isinf(path_cost)
+    checked = check_against_dijkstra(free, cost, s, g, r, cells, path_cost)
+    if checked is None:
         return
-    assert abs(path_cost - dist) <= 1e-9 * max(1.0, dist)
-    assert (cells[0] == s).all() and (cells[-1] == g).all()
-    steps = np.diff(cells, axis=0)
-    assert np.abs(steps).max(initial=0) <= 1 and (np.abs(steps).sum(axis=1) > 0).all()
+    steps, dist = checked
+    assert (np.abs(steps).sum(axis=1) > 0).all()  # every cell once: no zero moves between jump points
     assert abs(r * c * np.hypot(steps[:, 0], steps[:, 1]).sum() - path_cost) <= 1e-9 * max(1.0, dist)
-    for (dy, dx), cell in zip(steps, cells[:-1], strict=True):
-        assert free[tuple(cell + [dy, dx])]
-        if dy and dx:
-            assert free[cell[0] + dy, cell[1]] and free[cell[0], cell[1] + dx]
 
 
 def test_no_corner_cutting_through_a_diagonal_gap():

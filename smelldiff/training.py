@@ -84,7 +84,8 @@ def train(cfg: DictConfig) -> dict:
                              "accelerator": type(trainer.accelerator).__name__, "devices": int(trainer.num_devices)},
                 "final_val_loss": metrics.get("val/loss"), "final_raw_segment_validity":
                 metrics.get("val/raw_segment_validity"), "history": _history(trainer),
-                "config": OmegaConf.to_container(cfg.model, resolve=True)}
+                "config": OmegaConf.to_container(cfg.model, resolve=True),
+                **(model.release_metadata() if hasattr(model, "release_metadata") else {})}
         save_release(cfg.release_dir, model.ema, m.architecture, OmegaConf.to_container(m.network, resolve=True), meta)
         from smelldiff.eval.training_figures import plot_training_history
 

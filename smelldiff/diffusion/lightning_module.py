@@ -18,7 +18,7 @@ import numpy as np
 import torch
 
 from smelldiff.diffusion.models import MODELS
-from smelldiff.diffusion.sampling import inpaint, sample_loop
+from smelldiff.diffusion.sampling import ddim_step, ddpm_step, inpaint, sample_loop
 from smelldiff.diffusion.schedule import DDPMSchedule
 from smelldiff.world.frame import from_normalised
 from smelldiff.world.segments import path_segment_validity
@@ -43,6 +43,7 @@ class DiffusionPlannerModule(L.LightningModule):
         self.ema = copy.deepcopy(self.model).requires_grad_(False)
         self.schedule = DDPMSchedule(n_steps, beta_start, beta_end)
         self.horizon = self.model.horizon
+        self.sampling_steps: list[int] | None = None  # raw_validity's steps (None: all, ancestral DDPM)
 
     def forward(self, x, t, start, goal, maps):
         return self.model(x, t, start, goal, maps)
@@ -95,7 +96,8 @@ class DiffusionPlannerModule(L.LightningModule):
 
     @torch.no_grad()
     def raw_validity(self, dm) -> float:
-        """Fraction of valid segments (continuous checker, inflated map) of unguided EMA samples on
+        """Fraction of valid segments (continuous checker, inflated map) of unguided EMA samples (all
+        steps, ancestral; or deterministic DDIM on ``sampling_steps`` where a subclass sets them) on
         ``val_sample_size`` validation requests spread evenly over the validation set (so over its
         layouts), sampled on the module's device and checked on the CPU at the data set's resolution."""
         n = min(self.hparams.val_sample_size, len(dm.val_set))
@@ -103,8 +105,9 @@ class DiffusionPlannerModule(L.LightningModule):
         batch = dm.val_set.collate([dm.val_set[int(i)] for i in picks])
         maps = batch["maps"][batch["map_index"]].to(self.device)
         g = torch.Generator(device=self.device).manual_seed(self.hparams.seed)
+        step_fn = ddpm_step if self.sampling_steps is None else ddim_step
         x = sample_loop(self.ema, self.schedule, batch["start"].to(self.device), batch["goal"].to(self.device), maps,
-                        self.horizon, g).cpu().numpy()
+                        self.horizon, g, self.sampling_steps, step_fn).cpu().numpy()
         slot = {int(k): i for i, k in enumerate(dm.arrays["layout_index"])}
         resolution = float(dm.manifest["config"]["resolution"])
         valid = []

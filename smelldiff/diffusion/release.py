@@ -97,6 +97,12 @@ def check_metadata(meta: dict, meta_path: Path) -> None:
     inputs = meta.get("map_inputs", list(MAP_INPUTS[:3]))
     if not (isinstance(inputs, list) and inputs and set(map(str, inputs)) <= set(MAP_INPUTS)):
         refuse("map_inputs", inputs, f"a list drawn from {list(MAP_INPUTS)}")
+    if "sampling_steps" in meta:
+        n = meta.get("diffusion_steps", 64) if _whole(meta.get("diffusion_steps", 64), 1, MAX_STEPS) else 64
+        own = meta["sampling_steps"]
+        if not (isinstance(own, list) and 1 <= len(own) <= n and all(_whole(v, 0, n - 1) for v in own)
+                and all(a > b for a, b in zip(own[:-1], own[1:], strict=True))):
+            refuse("sampling_steps", own, f"a descending list of distinct step indices in [0, {n - 1}]")
     network = meta.get("network", {})
     if not isinstance(network, dict):
         refuse("network", network, "a mapping of the architecture's settings")

@@ -6,7 +6,9 @@ each step calls the model, then ``step_fn`` (DDPM ancestral or DDIM) for the den
 the noise scale, then the optional ``guide_fn`` (after the denoising update, before the noise is
 added, as in the paper), then adds the scheduled noise. Steps are plain functions. A guide with
 ``repeats(t)`` > 1 has step t done that many times, the sample taken back to t by the forward
-process between them (self-recurrence; never at the last step, which no noise follows).
+process between them (self-recurrence; never at the last step, which no noise follows). The last step is guided as
+step 0 whatever its index (a distilled student's last step jumps from t > 0 to x0), so a guide's
+final iterations run after it.
 """
 
 from __future__ import annotations
@@ -121,8 +123,8 @@ def sample_loop(model, schedule: DDPMSchedule, start: torch.Tensor, goal: torch.
                 x = conditioning(a**0.5 * x + (1.0 - a) ** 0.5 * noise, start, goal)
             eps = model.denoise(x, t_batch[t], cond)
             mean, std = step_fn(schedule, x, eps, t, t_prev)
-            if guide_fn is not None:
-                mean = guide_fn(mean, t)
+            if guide_fn is not None:  # the last step, which no noise follows, is guided as step 0
+                mean = guide_fn(mean, t if t_prev >= 0 else 0)
             if isinstance(std, float) and std == 0.0:
                 x = conditioning(mean, start, goal)
             else:

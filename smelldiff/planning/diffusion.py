@@ -112,7 +112,13 @@ class DiffusionPlanner:
         net, meta = load_release(checkpoint_dir(self.model))
         self.net, self.meta = net, meta
         steps = int(meta["diffusion_steps"])
-        if self.ddim_steps is not None and not 1 <= self.ddim_steps <= steps:
+        self.student_steps = meta.get("sampling_steps")
+        if self.student_steps is not None:
+            if self.ddim_steps not in (None, len(self.student_steps)):
+                raise ValueError(f"the {self.model} release is a student distilled for its {len(self.student_steps)} "
+                                 f"steps {self.student_steps}; ddim_steps must be null or {len(self.student_steps)}, "
+                                 f"got {self.ddim_steps}")
+        elif self.ddim_steps is not None and not 1 <= self.ddim_steps <= steps:
             raise ValueError(f"ddim_steps must be between 1 and the {self.model} release's {steps} diffusion steps, "
                              f"got {self.ddim_steps}")
         self.schedule = DDPMSchedule(meta["diffusion_steps"], meta["beta_start"], meta["beta_end"])
@@ -139,12 +145,17 @@ class DiffusionPlanner:
                            map_index=torch.zeros(n, dtype=torch.long))
 
     def _steps(self) -> list[int]:
+        """The sampler's descending step indices: a student's own (release metadata
+        ``sampling_steps``), else ``ddim_steps`` evenly spaced ones (None: all)."""
+        if self.student_steps is not None:
+            return list(self.student_steps)
         return timesteps(self.schedule.n_steps, self.ddim_steps)
 
     @property
     def ancestral(self) -> bool:
-        """Whether sampling is DDPM's ancestral step (all steps, or strided with eta 1)."""
-        return self.ddim_steps is None or self.eta == 1.0
+        """Whether sampling is DDPM's ancestral step (all steps, or strided with eta 1; a student's
+        steps are DDIM's, at ``eta``)."""
+        return self.student_steps is None and (self.ddim_steps is None or self.eta == 1.0)
 
     @property
     def sampler(self) -> str:
@@ -152,7 +163,8 @@ class DiffusionPlanner:
         n = len(self._steps())
         if self.ancestral:
             return f"DDPM-{n}"
-        return f"DDIM-{n}" + (f" eta {self.eta:g}" if self.eta else "")
+        return f"DDIM-{n}" + (f" eta {self.eta:g}" if self.eta else "") + (
+            " (distilled)" if self.student_steps is not None else "")
 
     def _step_fn(self):
         """The sampler's step: DDPM's posterior coefficients (ancestral) or DDIM's at ``eta``."""

@@ -23,18 +23,18 @@ def _demo(args: argparse.Namespace) -> int:
 
 
 def _plan(args: argparse.Namespace) -> int:
-    from smelldiff.planning.requests import plan_request
+    from smelldiff.planning.requests import plan_request, planner_config
 
     given = {k: v for k, v in {"model": args.model, "samples": args.samples, "guidance.scale": args.guidance,
                                "ddim_steps": args.ddim_steps, "eta": args.eta, "seed": args.seed,
                                "backend": args.backend}.items() if v is not None}
-    if args.planner != "diffusion" and (given or args.guidance_config is not None):
+    diffusion = planner_config(args.planner)["_target_"].endswith(".DiffusionPlanner")
+    if not diffusion and (given or args.guidance_config is not None):
         options = sorted(given) + (["guidance_config"] if args.guidance_config is not None else [])
         raise ValueError(f"--planner {args.planner} takes no diffusion options (given: {', '.join(options)}); "
-                         "use --planner diffusion")
-    overrides = given if args.planner == "diffusion" else {}
-    result = plan_request(args.world, args.start, args.goal, args.planner, args.field, overrides,
-                          args.guidance_config if args.planner == "diffusion" else None)
+                         "use --planner diffusion or diffusion_fast")
+    result = plan_request(args.world, args.start, args.goal, args.planner, args.field, given if diffusion else {},
+                          args.guidance_config if diffusion else None)
     if args.json:
         print(json.dumps(result.to_json()))
     else:
@@ -174,7 +174,8 @@ def build_parser() -> argparse.ArgumentParser:
     plan.add_argument("--world", required=True, help="committed world name or world YAML path")
     plan.add_argument("--start", nargs=2, type=float, required=True, metavar=("X", "Y"), help="m")
     plan.add_argument("--goal", nargs=2, type=float, required=True, metavar=("X", "Y"), help="m")
-    plan.add_argument("--planner", default="astar", help="planner config in conf/planner (astar, gas_astar, diffusion)")
+    plan.add_argument("--planner", default="astar",
+                      help="planner config in conf/planner (astar, gas_astar, diffusion, diffusion_fast)")
     plan.add_argument("--model", default=None,
                       help="diffusion: released checkpoint (v1, v3, v4, v4_c128, ...) or a folder")
     plan.add_argument("--samples", type=int, default=None, help="diffusion: proposals N (best-of-N)")
@@ -214,7 +215,8 @@ def build_parser() -> argparse.ArgumentParser:
                               "filament model's (default 1); repeat for more")
     mission.add_argument("--speed", type=float, default=0.5, help="inlet speed, m/s")
     mission.add_argument("--request", required=True, help="what to find, e.g. 'the swimming-pool smell'")
-    mission.add_argument("--planner", default=None, help="conf/planner/ entry (astar, gas_astar, diffusion)")
+    mission.add_argument("--planner", default=None,
+                         help="conf/planner/ entry (astar, gas_astar, diffusion, diffusion_fast)")
     mission.add_argument("--seed", type=int, default=0)
     mission.add_argument("--execute", action="store_true", help="follow the route in MuJoCo")
     mission.add_argument("--config", default="default", help="conf/mission/ entry")

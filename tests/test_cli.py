@@ -95,6 +95,10 @@ def test_bad_diffusion_planner_input_is_a_named_error(capsys):
     astar = base[:-1] + ["astar", "--samples", "5", "--eta", "0.5"]  # diffusion options are not silently dropped
     assert main(astar) == 2
     assert "--planner astar takes no diffusion options (given: eta, samples)" in capsys.readouterr().err
+    fast = base[:-1] + ["diffusion_fast", "--samples", "2", "--json"]  # a diffusion config of another name
+    assert main(fast) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert result["sampler"] == "DDPM-4" and result["samples"] == 2 and result["model"] == "v4_c128"
 
 
 def test_config_names_do_not_leave_their_group(capsys):

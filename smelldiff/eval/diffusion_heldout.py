@@ -121,11 +121,13 @@ class DiffusionHeldOutSuite:
     best_of: int
     best_of_guidance: str
     map_ablation: bool
-    samplers: list  # extra rows with best_of_guidance: DiffusionPlanner sampling fields, e.g. {ddim_steps: 16, eta: 1}
+    samplers: list  # extra rows with best_of_guidance: DiffusionPlanner sampling fields, e.g. {ddim_steps: 16, eta: 1},
+    # and optionally models: [...], the models the row is for (default: every model)
     requests: int
     seed: int
 
     def __post_init__(self):
+        self.guidance = {name: g for name, g in self.guidance.items() if g is not None}  # null: left out
         if self.best_of_guidance not in self.guidance:
             raise ValueError(f"best_of_guidance {self.best_of_guidance!r} is not one of the suite's guidance "
                              f"{sorted(self.guidance)}")
@@ -170,6 +172,8 @@ class DiffusionHeldOutSuite:
                     record("one proposal, map withheld", model, name, 1, stats)
             for fields in [{}, *self.samplers]:
                 sampling = dict(fields)
+                if model not in sampling.pop("models", [model]):
+                    continue
                 diff = DiffusionPlanner(model=model, samples=self.best_of, seed=self.seed,
                                         guidance=self.guidance[self.best_of_guidance], **sampling)
                 named = ([diff.sampler] if sampling else []) + ([diff.backend] if "backend" in sampling else [])

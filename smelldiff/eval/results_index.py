@@ -22,6 +22,8 @@ SUITES = {
     "source_inference": ("ours: source-term estimation on the reference room's 600 configurations, no library",
                          "python eval.py suite=source_inference"),
     "diffusion_heldout": ("ours: raw proposals on held-out layouts", "python eval.py suite=diffusion_heldout"),
+    "diffusion_few_steps": ("ours: the deployed release at 2 to 16 network evaluations and its distilled 4-step "
+                            "student", "python eval.py suite=diffusion_few_steps"),
     "learning_curve": ("ours: v4 held-out validity against training steps",
                        "python eval.py suite=learning_curve suite.run_dir=outputs/train/v4"),
     "flow_crosscheck": ("ours: built-in solver vs OpenFOAM", "python eval.py suite=flow_crosscheck"),

@@ -126,7 +126,7 @@ def test_a_student_trained_by_train_py_is_planned_on_its_own_steps(tmp_path):
     proc = subprocess.run(
         [sys.executable, "train.py", "experiment=v4_c128_student4", "data=procedural_tiny",
          f"data.out_dir={tmp_path / 'data'}", f"hydra.run.dir={tmp_path / 'run'}", "trainer.enable_progress_bar=false",
-         "loader.batch_size=16", "trainer.max_epochs=1", "+trainer.limit_train_batches=2",
+         "loader.batch_size=16", "trainer.max_epochs=1", "trainer.limit_train_batches=2",
          "trainer.limit_val_batches=1",
          "trainer.val_check_interval=1.0", "model.sample_every_n_epochs=0", f"release_dir={release}"],
         cwd=ROOT, capture_output=True, text=True, timeout=600)

@@ -4,7 +4,7 @@ import importlib
 import sys
 
 BENCHMARKS = ["astar", "astar_movingai", "flow", "dispersion", "language", "dataset", "diffusion", "diffusion_deployed",
-              "execution", "source_correction", "mission"]
+              "execution", "source_correction", "mission", "training"]
 
 
 def main(names: list[str]) -> None:

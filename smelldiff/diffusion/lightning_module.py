@@ -34,13 +34,16 @@ class DiffusionPlannerModule(L.LightningModule):
 
     def __init__(self, architecture: str, network: dict, n_steps: int, beta_start: float, beta_end: float,
                  lr: float, weight_decay: float, warmup_steps: int, ema_decay: float, inpaint_training: bool,
-                 sample_every_n_epochs: int, val_sample_size: int, seed: int, map_size: tuple, map_inputs: tuple):
+                 sample_every_n_epochs: int, val_sample_size: int, seed: int, map_size: tuple, map_inputs: tuple,
+                 compile: bool):
         super().__init__()
         self.save_hyperparameters()
         if architecture not in MODELS:
             raise ValueError(f"architecture {architecture!r} is unknown; choose one of {sorted(MODELS)}")
         self.model = MODELS[architecture](**network)
         self.ema = copy.deepcopy(self.model).requires_grad_(False)
+        if compile:  # in place: parameter names, state_dict and checkpoints are the eager module's
+            self.model.compile()
         self.schedule = DDPMSchedule(n_steps, beta_start, beta_end)
         self.horizon = self.model.horizon
         self.sampling_steps: list[int] | None = None  # raw_validity's steps (None: all, ancestral DDPM)

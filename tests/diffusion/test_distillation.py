@@ -33,7 +33,7 @@ def student_of(teacher: Path, teacher_steps=8, student_steps=2) -> DistillationM
         teacher=str(teacher), teacher_steps=teacher_steps, student_steps=student_steps, architecture="v4",
         network=NETWORK, n_steps=64, beta_start=1e-4, beta_end=0.02, lr=1e-4, weight_decay=0.0, warmup_steps=1,
         ema_decay=0.999, inpaint_training=True, sample_every_n_epochs=0, val_sample_size=4, seed=0,
-        map_size=MAP_SIZE, map_inputs=["concentration", "auxiliary", "occupancy", "clearance"])
+        map_size=MAP_SIZE, map_inputs=["concentration", "auxiliary", "occupancy", "clearance"], compile=False)
 
 
 def test_the_student_grid_takes_every_kth_teacher_step():

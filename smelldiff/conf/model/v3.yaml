@@ -18,3 +18,4 @@ inpaint_training: true
 sample_every_n_epochs: 1
 val_sample_size: 64
 seed: ${seed}
+compile: false         # torch.compile the training network (nn.Module.compile; the EMA copy stays eager)

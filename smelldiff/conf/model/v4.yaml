@@ -22,3 +22,4 @@ inpaint_training: true
 sample_every_n_epochs: 1
 val_sample_size: 128
 seed: ${seed}
+compile: false         # torch.compile the training network (nn.Module.compile; the EMA copy stays eager)

@@ -5,6 +5,7 @@
 defaults:
   - diffusion_heldout
   - _self_
+_target_: smelldiff.eval.diffusion_heldout.DiffusionHeldOutSuite
 models: [v4_c128, v4_c128_student4]
 map_ablation: false
 guidance:

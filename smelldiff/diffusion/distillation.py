@@ -79,7 +79,6 @@ class DistillationModule(DiffusionPlannerModule):
         self.ema.load_state_dict(net.state_dict())
         self.teacher_grid, self.student_steps = student_grid(self.schedule.n_steps, teacher_steps, student_steps)
         self.sampling_steps = self.student_steps
-        self.eta = 0.0
         self.teacher_name = teacher
 
     def state_dict(self, *args, **kwargs):

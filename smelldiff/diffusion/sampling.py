@@ -6,9 +6,9 @@ each step calls the model, then ``step_fn`` (DDPM ancestral or DDIM) for the den
 the noise scale, then the optional ``guide_fn`` (after the denoising update, before the noise is
 added, as in the paper), then adds the scheduled noise. Steps are plain functions. A guide with
 ``repeats(t)`` > 1 has step t done that many times, the sample taken back to t by the forward
-process between them (self-recurrence; never at the last step, which no noise follows). The last step is guided as
-step 0 whatever its index (a distilled student's last step jumps from t > 0 to x0), so a guide's
-final iterations run after it.
+process between them (self-recurrence; never at the last step, which no noise follows). The
+last step is guided as step 0 whatever its index (a distilled student's last step jumps from
+t > 0 to x0), so a guide's final iterations run after it.
 """
 
 from __future__ import annotations

@@ -61,8 +61,10 @@ class DiffusionPlanner:
     """Parameters: ``model`` (released checkpoint name under checkpoints/ or a folder), ``samples`` N,
     ``guidance`` (a :class:`~smelldiff.diffusion.guidance.Guidance`, ``conf/guidance/``; a number is
     the paper's guidance at that scale, 0 = off), ``ddim_steps`` (None = DDPM over all steps, else
-    that many evenly spaced steps), ``eta`` (DDIM noise: 0 deterministic DDIM; 1 is the ancestral DDPM
-    sampler on the strided steps, Song et al. 2021, and is run with DDPM's posterior coefficients;
+    that many evenly spaced steps; a release distilled for its own steps, metadata ``sampling_steps``,
+    is sampled on them, and ``ddim_steps`` must be None or their count), ``eta`` (DDIM noise: 0
+    deterministic DDIM; 1 is the ancestral DDPM sampler on the strided steps, Song et al. 2021, and
+    is run with DDPM's posterior coefficients;
     :attr:`sampler` names the result), ``selection`` rule, ``seed``, ``repair`` (projection + A* repair),
     ``margin`` (m of keep-off room beyond the robot radius that the deployed route keeps where the
     map allows, :class:`~smelldiff.planning.repair.RouteRepairer`; 0 = the paper's repair), ``snap``,

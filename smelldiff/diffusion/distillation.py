@@ -24,7 +24,7 @@ from __future__ import annotations
 import torch
 
 from smelldiff.diffusion.lightning_module import DiffusionPlannerModule
-from smelldiff.diffusion.release import load_release
+from smelldiff.diffusion.release import checkpoint_dir, load_release
 from smelldiff.diffusion.sampling import inpaint, timesteps
 
 
@@ -59,8 +59,6 @@ class DistillationModule(DiffusionPlannerModule):
 
     def __init__(self, teacher: str, teacher_steps: int, student_steps: int, **settings):
         super().__init__(**settings)
-        from smelldiff.planning.diffusion import checkpoint_dir
-
         net, meta = load_release(checkpoint_dir(teacher))
         for key, ours, theirs in (("architecture", settings["architecture"], meta["architecture"]),
                                   ("network", dict(settings["network"]), meta["network"]),

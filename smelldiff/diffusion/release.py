@@ -28,6 +28,18 @@ MAX_WIDTH = 1024  # any integer network setting (channels, features, blocks, ker
 MAX_WEIGHTS_BYTES = 2**30
 
 
+RELEASES = Path(__file__).resolve().parents[1] / "checkpoints"  # shipped with the package
+
+
+def checkpoint_dir(model: str) -> Path:
+    """The released checkpoint named ``model`` (``smelldiff/checkpoints/<model>``, shipped with the
+    package; a folder of that name in the working directory does not shadow it), or, for a path
+    (one with a separator), that folder."""
+    if "/" in model or "\\" in model or model.startswith("."):
+        return Path(model)
+    return RELEASES / model
+
+
 class CheckpointError(ValueError):
     """A released checkpoint that is missing, corrupt, or inconsistent with its metadata."""
 

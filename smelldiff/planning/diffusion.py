@@ -10,14 +10,13 @@ from __future__ import annotations
 
 import time
 from dataclasses import asdict, dataclass
-from pathlib import Path
 
 import numpy as np
 import torch
 
 from smelldiff.diffusion.guidance import ClearanceGuidance, Guidance, warm_up_guidance
 from smelldiff.diffusion.inputs import PAPER_INPUTS, map_tensor
-from smelldiff.diffusion.release import load_release
+from smelldiff.diffusion.release import checkpoint_dir, load_release
 from smelldiff.diffusion.sampling import apply_step, ddim_coefficients, ddpm_coefficients, sample_loop, timesteps
 from smelldiff.diffusion.schedule import DDPMSchedule
 from smelldiff.diffusion.step_backends import AUTO, STEP_BACKENDS, precision_of, resolve_backend
@@ -35,18 +34,6 @@ RULES = ("max_exposure", "first", "shortest")
 MAX_SAMPLES = 1000  # proposals per request: beyond this a request takes minutes and gigabytes
 MAX_EVALUATIONS = 200_000  # proposals x network evaluations each, per request (about a minute on one core)
 BACKENDS = (AUTO, *STEP_BACKENDS)
-
-
-RELEASES = Path(__file__).resolve().parents[1] / "checkpoints"  # shipped with the package
-
-
-def checkpoint_dir(model: str) -> Path:
-    """The released checkpoint named ``model`` (``smelldiff/checkpoints/<model>``, shipped with the
-    package; a folder of that name in the working directory does not shadow it), or, for a path
-    (one with a separator), that folder."""
-    if "/" in model or "\\" in model or model.startswith("."):
-        return Path(model)
-    return RELEASES / model
 
 
 def deploy_route(maps: PlanningMaps, raw: np.ndarray, margin: float = 0.0, cost: np.ndarray | None = None):

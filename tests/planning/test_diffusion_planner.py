@@ -169,7 +169,7 @@ def test_auto_backend_follows_the_cpu_and_the_plan_names_what_ran(releases):
 
 
 def test_a_folder_in_the_working_directory_does_not_shadow_a_release(tmp_path, monkeypatch):
-    from smelldiff.planning.diffusion import RELEASES, checkpoint_dir
+    from smelldiff.diffusion.release import RELEASES, checkpoint_dir
 
     monkeypatch.chdir(tmp_path)
     (tmp_path / "v3").mkdir()

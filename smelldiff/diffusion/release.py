@@ -181,13 +181,3 @@ def load_training_checkpoint(path: str | Path) -> tuple[torch.nn.Module, dict, i
         raise CheckpointError(f"{path}: EMA tensors do not match the {hp['architecture']} architecture "
                               f"(missing {missing[:3]}, unexpected {unexpected[:3]})")
     return model.eval(), hp, step
-
-
-def release_training_checkpoint(path: str | Path, folder: str | Path, meta: dict | None = None) -> Path:
-    """Write the EMA weights of a training checkpoint as a release (for an intermediate step)."""
-    model, hp, step = load_training_checkpoint(path)
-    base = {"diffusion_steps": int(hp["n_steps"]), "beta_start": float(hp["beta_start"]),
-            "beta_end": float(hp["beta_end"]), "map_size": list(hp["map_size"]),
-            "map_inputs": list(hp.get("map_inputs") or ()), "training_steps": step,
-            "source_checkpoint": str(path), "config": hp}
-    return save_release(folder, model, hp["architecture"], dict(hp.get("network") or {}), {**base, **(meta or {})})

@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from smelldiff.diffusion.datamodule import ProceduralDataModule
 from smelldiff.diffusion.release import load_release
@@ -18,6 +19,7 @@ from smelldiff.world import path_segment_validity
 ROOT = Path(__file__).resolve().parents[2]
 
 
+@pytest.mark.slow  # 90 s of training: make test-all
 def test_short_training_beats_the_straight_line_on_training_layouts(tmp_path):
     release = tmp_path / "release"
     proc = subprocess.run(

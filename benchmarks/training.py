@@ -80,6 +80,7 @@ def main() -> None:
             print(name, f"{np.diff(results[name]['times'])[WARM:].mean():.3f} s a step", flush=True)
     base = next(iter(results))
     base_mean, base_se = windows(results[base]["losses"])
+    base_step = float(np.diff(results[base]["times"])[WARM:].mean())
     rows = []
     for name, r in results.items():
         steps = np.diff(r["times"])
@@ -89,7 +90,7 @@ def main() -> None:
         rows.append({"setting": name, "steps / s": round(1.0 / float(steps[WARM:].mean()), 3),
                      "s a step": round(float(steps[WARM:].mean()), 3),
                      "first step (s)": round(float(steps[0]), 1),
-                     "speed-up": round(float(np.diff(results[base]["times"])[WARM:].mean() / steps[WARM:].mean()), 2),
+                     "speed-up": round(base_step / float(steps[WARM:].mean()), 2),
                      f"loss, steps {STEPS - WINDOW}-{STEPS}": round(float(mean[-1]), 5),
                      "largest window shift / s.e.": round(float(shift.max()), 2),
                      "largest step loss difference": f"{largest:.2e}"})

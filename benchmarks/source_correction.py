@@ -24,7 +24,7 @@ TARGETED = ("paper", "best gate")  # the chains the 15 min target applies to
 
 
 def main() -> None:
-    from smelldiff.correction.study import generate_study, source_positions, study_folder
+    from smelldiff.eval.correction.study import generate_study, source_positions, study_folder
     from smelldiff.eval.runner import compose_suite
     from smelldiff.flow.backends import BuiltinFlow
     from smelldiff.world.room import load_room

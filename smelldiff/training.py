@@ -87,7 +87,7 @@ def train(cfg: DictConfig) -> dict:
                 "config": OmegaConf.to_container(cfg.model, resolve=True),
                 **(model.release_metadata() if hasattr(model, "release_metadata") else {})}
         save_release(cfg.release_dir, model.ema, m.architecture, OmegaConf.to_container(m.network, resolve=True), meta)
-        from smelldiff.eval.training_figures import plot_training_history
+        from smelldiff.training_curves import plot_training_history
 
         plot_training_history(meta["history"], Path(cfg.release_dir) / "training_curves.png",
                               f"{m.architecture}: {meta['trajectories']} trajectories, {meta['training_steps']} steps")

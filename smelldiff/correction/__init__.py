@@ -1,1 +1,1 @@
-"""Selective source correction: the geometry study, its analysis, the peak-local gate and forward matching."""
+"""Selective source correction as deployed: the peak-local gate, forward matching and the fitted model."""

@@ -14,8 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from smelldiff.correction.analysis import forward_match, ray_distance
-from smelldiff.correction.study import FLOW_RADIUS, mean_flow_near
+from smelldiff.correction.gate import FLOW_RADIUS, forward_match, mean_flow_near, ray_distance
 
 MODEL_SCHEMA = "smelldiff.correction_model"
 MODEL_VERSION = 1

@@ -26,6 +26,7 @@ from smelldiff.diffusion.schedule import DDPMSchedule
 from smelldiff.eval.diffusion_heldout import held_out_requests
 from smelldiff.eval.tables import write_csv, write_table
 from smelldiff.training import logged_metrics
+from smelldiff.training_curves import loss_panel
 from smelldiff.world.frame import from_normalised, to_normalised
 from smelldiff.world.segments import path_segment_validity
 
@@ -89,14 +90,7 @@ class LearningCurveSuite:
         import matplotlib.pyplot as plt
 
         fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 3.6), constrained_layout=True)
-        for key, label in (("val/loss", "validation loss (EMA)"), ("train/loss_epoch", "train loss (epoch)")):
-            if metrics.get(key):
-                s, v = zip(*metrics[key], strict=True)
-                ax.plot(s, v, marker=".", label=label)
-        ax.set_xlabel("training step")
-        ax.set_ylabel("noise-prediction MSE")
-        ax.set_yscale("log")
-        ax.legend()
+        loss_panel(ax, metrics)
         bx.plot([r["step"] for r in rows], [r["held-out raw segment-valid rate"] for r in rows], marker="o",
                 color="tab:green", label="model, unguided")
         bx.axhline(line, color="grey", ls="--", label="straight line")

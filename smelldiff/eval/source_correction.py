@@ -12,17 +12,17 @@ from pathlib import Path
 
 import numpy as np
 
-from smelldiff.correction.analysis import (
+from smelldiff.correction.gate import ray_distance
+from smelldiff.correction.model import CorrectionModel, released_model_path
+from smelldiff.eval.correction.analysis import (
     DISPLACED_M,
     displaced_counts,
     method_rows,
-    ray_distance,
     source_referenced_fit,
     study_arrays,
 )
-from smelldiff.correction.map_matching import MapLibrary
-from smelldiff.correction.model import CorrectionModel, released_model_path
-from smelldiff.correction.study import StudyConfig, generate_study, load_maps, study_folder
+from smelldiff.eval.correction.map_matching import MapLibrary
+from smelldiff.eval.correction.study import StudyConfig, generate_study, load_maps, study_folder
 from smelldiff.eval.tables import markdown_table, write_csv, write_table
 from smelldiff.world.room import load_room
 

@@ -27,8 +27,8 @@ from pathlib import Path
 
 import numpy as np
 
-from smelldiff.correction.analysis import TRAIN_PERCENT
-from smelldiff.correction.study import StudyConfig, flow_backend, generate_study, load_maps, study_folder
+from smelldiff.eval.correction.analysis import TRAIN_PERCENT
+from smelldiff.eval.correction.study import StudyConfig, flow_backend, generate_study, load_maps, study_folder
 from smelldiff.eval.error_figures import plot_error_cdfs
 from smelldiff.eval.tables import markdown_table, write_csv, write_table
 from smelldiff.mapping.source_term import (

@@ -3,15 +3,9 @@ import json
 import numpy as np
 import pytest
 
-from smelldiff.correction.analysis import (
-    fit_threshold_gate,
-    forward_match,
-    gate_decision,
-    method_rows,
-    ray_distance,
-    study_arrays,
-)
-from smelldiff.correction.map_matching import (
+from smelldiff.correction.gate import forward_match, gate_decision, ray_distance
+from smelldiff.eval.correction.analysis import fit_threshold_gate, method_rows, study_arrays
+from smelldiff.eval.correction.map_matching import (
     SMOOTHING_CELLS,
     MapLibrary,
     choose_matching,
@@ -24,7 +18,7 @@ from smelldiff.correction.map_matching import (
     shift_hypotheses,
     smooth_maps,
 )
-from smelldiff.correction.study import (
+from smelldiff.eval.correction.study import (
     StudyMapsError,
     generate_study,
     load_maps,
@@ -47,7 +41,7 @@ def small_study(tmp_path_factory):
 
 
 def test_study_flow_names_a_flow_config_entry():
-    from smelldiff.correction.study import flow_backend
+    from smelldiff.eval.correction.study import flow_backend
     from smelldiff.flow.backends import BuiltinFlow, OpenFOAMFlow
 
     backend = flow_backend("openfoam", 0.5)
@@ -346,7 +340,7 @@ def test_graph_keeps_the_raw_estimate_and_the_gate_beside_the_corrected_goal(tmp
 
 
 def test_displacement_transfer_moves_the_peak_by_the_neighbours_shift():
-    from smelldiff.correction.analysis import displacement_transfer
+    from smelldiff.eval.correction.analysis import displacement_transfer
 
     lib_peaks = np.array([[3.0, 3.0], [3.2, 3.0], [8.0, 1.0]])
     lib_sources = np.array([[2.0, 3.0], [2.4, 3.0], [8.0, 1.0]])  # shifts (1, 0), (0.8, 0), (0, 0)

@@ -1,7 +1,7 @@
-# The geometry study of the reference room (smelldiff.correction.study.StudyConfig; the one place
+# The geometry study of the reference room (smelldiff.eval.correction.study.StudyConfig; the one place
 # for these settings). Sources on a 0.5 m lattice, 0.3 m clear of walls and obstacles, at
 # z = 0.5 m; every inlet setting sees the same positions (the split is by position).
-_target_: smelldiff.correction.study.StudyConfig
+_target_: smelldiff.eval.correction.study.StudyConfig
 world: reference_room
 inlets: [0.1, 0.5, 1.0]     # m/s, the paper's settings
 spacing: 0.5                # m

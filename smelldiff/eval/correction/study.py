@@ -31,11 +31,12 @@ from pathlib import Path
 import numpy as np
 from scipy import ndimage
 
+from smelldiff.correction.gate import mean_flow_near
+
 RECORD_SCHEMA = "smelldiff.correction_record"
 RECORD_VERSION = 1
 MAPS_FORMAT = "smelldiff.correction_maps"
 MAPS_VERSION = 1
-FLOW_RADIUS = 0.4  # m: the paper's neighbourhood for the mean flow at a peak
 
 
 @dataclass
@@ -140,15 +141,6 @@ def _peak(values: np.ndarray, grid, valid: np.ndarray | None = None) -> list[flo
     v = np.where(valid, values, -np.inf) if valid is not None else values
     idx = np.unravel_index(int(np.argmax(v)), v.shape)
     return [float(c) for c in grid.centre_of(np.array(idx))]
-
-
-def mean_flow_near(flow, point, radius: float = FLOW_RADIUS) -> list[float]:
-    """Mean velocity (m/s) over the fluid cells within ``radius`` of ``point`` (2-D)."""
-    centres = flow.grid.cell_centres()
-    near = (np.linalg.norm(centres - np.asarray(point[:2])[None, None, :], axis=-1) <= radius) & flow.fluid
-    if not near.any():
-        return [0.0, 0.0]
-    return [float(c) for c in flow.velocity[near].mean(axis=0)]
 
 
 def flow_backend(settings: dict | str, speed: float):

@@ -30,6 +30,8 @@ from typing import ClassVar
 
 import numpy as np
 
+from smelldiff.correction.gate import f1
+
 TRANSFORMS = ("linear", "sqrt", "log")
 MODES = ("source", "transfer", "shift")
 KS = (1, 2, 3, 5, 8)
@@ -302,8 +304,6 @@ def choose_matching(query: np.ndarray, inlets: np.ndarray, sources: np.ndarray, 
 def fit_map_gate(matched: np.ndarray, peaks: np.ndarray, displaced: np.ndarray) -> dict:
     """``tau`` (m): the gate fires when the matched source is more than tau from the peak; the
     training-F1 maximiser on a 0.05 m grid (ties: the smallest tau)."""
-    from smelldiff.correction.analysis import f1
-
     shift = np.linalg.norm(matched - peaks, axis=1)
     scores = [f1(shift > t, displaced) for t in TAU_GRID]
     i = int(np.argmax(scores))

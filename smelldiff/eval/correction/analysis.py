@@ -14,10 +14,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from smelldiff.world.raycast import PAPER_MAX_RANGE, ray_box_distance
+from smelldiff.correction.gate import f1, forward_match, gate_decision, ray_distance
+from smelldiff.eval.correction.map_matching import MapLibrary, choose_smoothed_matching, estimate_sources, fit_map_gate
+from smelldiff.world.raycast import PAPER_MAX_RANGE
 
 DISPLACED_M = 0.5
-TIE_M = 1e-12
 CHANGE_M = 0.05
 ALTERNATIVE = {"sweep_smoothed": "sweep_raw", "sweep_raw": "sweep_smoothed", "field_smoothed": "field_raw",
                "field_raw": "field_smoothed"}
@@ -70,16 +71,6 @@ def study_arrays(records: list[dict], observed: str, boxes: np.ndarray, size) ->
                        len(records) - len(unique))
 
 
-def ray_distance(points: np.ndarray, flows: np.ndarray, boxes: np.ndarray) -> np.ndarray:
-    """Exact distance (m) from each point along its flow to the first CAD obstacle (inf: a miss,
-    no flow, or beyond the paper's 8 m limit)."""
-    out = np.full(len(points), np.inf)
-    moving = np.linalg.norm(flows, axis=1) > 1e-12
-    if moving.any():
-        out[moving] = ray_box_distance(points[moving], flows[moving], boxes, PAPER_MAX_RANGE)
-    return out
-
-
 def source_referenced_fit(s: StudyArrays) -> dict:
     """d = l - c on the displaced training cases whose source ray meets the obstacle (l finite);
     held-out MAE and R^2 on the eligible displaced evaluation cases, beside the training-mean baseline."""
@@ -101,11 +92,6 @@ def source_referenced_fit(s: StudyArrays) -> dict:
                   else None, "baseline_mae": float(np.mean(np.abs(d[held] - d[fit].mean())))}
 
 
-def f1(pred: np.ndarray, truth: np.ndarray) -> float:
-    tp = float(np.sum(pred & truth))
-    return 2 * tp / max(float(np.sum(pred) + np.sum(truth)), 1e-12)
-
-
 def fit_threshold_gate(ell: np.ndarray, speed: np.ndarray, truth: np.ndarray) -> dict:
     """(l_max, u_min) maximising F1 on the paper's grid (0.25 m and 0.05 m/s steps); ties: the
     first in grid order (smallest l_max, then smallest u_min)."""
@@ -118,28 +104,6 @@ def fit_threshold_gate(ell: np.ndarray, speed: np.ndarray, truth: np.ndarray) ->
             if score > best[0] + 1e-12:
                 best = (score, float(lm), round(float(um), 4))
     return {"l_max": best[1], "u_min": best[2], "train_f1": best[0]}
-
-
-def gate_decision(ell: np.ndarray, speed: np.ndarray, gate: dict) -> np.ndarray:
-    return (ell <= gate["l_max"]) & (speed >= gate["u_min"])
-
-
-def forward_match(peaks: np.ndarray, inlets: np.ndarray, lib_peaks: np.ndarray, lib_sources: np.ndarray,
-                  lib_inlets: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Sources of the nearest library peaks at the same inlet (ties within 1e-12 m averaged).
-    Returns (N, 2) estimates and (N,) tie counts; a query with no library case at its inlet
-    keeps its own peak (tie count 0)."""
-    est = peaks.astype(float).copy()
-    ties = np.zeros(len(peaks), dtype=int)
-    for i, (p, v) in enumerate(zip(peaks, inlets, strict=True)):
-        same = lib_inlets == v
-        if not same.any():
-            continue
-        dist = np.linalg.norm(lib_peaks[same] - p, axis=1)
-        hit = dist <= dist.min() + TIE_M
-        est[i] = lib_sources[same][hit].mean(axis=0)
-        ties[i] = int(hit.sum())
-    return est, ties
 
 
 def displacement_transfer(peaks: np.ndarray, inlets: np.ndarray, lib_peaks: np.ndarray, lib_sources: np.ndarray,
@@ -227,8 +191,8 @@ def method_rows(s: StudyArrays, maps: np.ndarray | None = None, library=None,
 
     ``maps`` (N, ny, nx), one observed map per row of ``s`` (``observed`` (N, ny, nx) bool: its cells
     that hold a reading; None: all), adds the whole-map matching rows
-    (:mod:`smelldiff.correction.map_matching`); their library is the training split's maps plus
-    ``library`` (a :class:`~smelldiff.correction.map_matching.MapLibrary` of extra positions), and
+    (:mod:`smelldiff.eval.correction.map_matching`); their library is the training split's maps plus
+    ``library`` (a :class:`~smelldiff.eval.correction.map_matching.MapLibrary` of extra positions), and
     ``templates`` (N, ny, nx) are the rows' time-averaged planes, the shift-refined estimate's
     templates (None: the maps). The maps' cell size is the room's over their shape."""
     ev, tr = ~s.train, s.train
@@ -280,8 +244,6 @@ def method_rows(s: StudyArrays, maps: np.ndarray | None = None, library=None,
 
 def _map_methods(s: StudyArrays, maps: np.ndarray, observed: np.ndarray | None, extra, details: dict,
                  feats: np.ndarray, learned_call: np.ndarray, templates: np.ndarray) -> dict:
-    from smelldiff.correction.map_matching import MapLibrary, choose_smoothed_matching, estimate_sources, fit_map_gate
-
     ev, tr = ~s.train, s.train
     seen = np.ones(maps.shape, dtype=bool) if observed is None else observed
     cells = np.asarray(s.size, dtype=float) / np.array(maps.shape[:0:-1])  # (x, y) m per cell

@@ -211,12 +211,12 @@ def test_hostile_inputs_are_named_errors_with_exit_2(tmp_path, capsys):
 
 
 def test_graph_files_that_would_give_wrong_goals_are_refused(tmp_path, capsys):
-    from smelldiff.eval.language import build_scene_graph
     from smelldiff.graph.encoders import MiniLMEncoder
+    from smelldiff.mission.peak_graph import peak_scene_graph
 
     encoder = MiniLMEncoder()
-    graph = build_scene_graph("reference_room", 0.5, {"chlorine": [2.0, 4.8, 0.5]}, encoder, seed=0,
-                              sweep={"speed": 1.0, "sample_rate": 2.0, "spin_up": 20.0}, lane_spacing=1.0)
+    graph = peak_scene_graph("reference_room", 0.5, {"chlorine": [2.0, 4.8, 0.5]}, encoder, seed=0,
+                             sweep={"speed": 1.0, "sample_rate": 2.0, "spin_up": 20.0}, lane_spacing=1.0)
     good = graph.save(tmp_path / "g.json")
     data = json.loads(good.read_text())
     assert main(["query", str(good), "the swimming-pool smell", "--json"]) == 0

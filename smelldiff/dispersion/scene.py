@@ -1,4 +1,4 @@
-"""Multi-gas scenes: each species with its own sources, simulated separately (one channel per gas).
+"""The concentration plane of one gas from its sources (a multi-gas scene is one plane per gas).
 
 ``time_averaged_plane`` runs the filament model and averages the concentration on a horizontal
 plane after a spin-up; ``mean_field_plane`` is the fast steady alternative. Results are
@@ -9,7 +9,7 @@ flow, gas, sources, model config, seed).
 from __future__ import annotations
 
 import zlib
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass
 
 import numpy as np
 
@@ -27,14 +27,6 @@ from smelldiff.dispersion.mean_field import (
 from smelldiff.world.fields import GridField, load_field
 
 CACHE_VERSION = 1
-
-
-@dataclass(frozen=True)
-class GasSource:
-    """A leak of ``gas`` at ``position`` [x, y, z] m."""
-
-    gas: str
-    position: tuple[float, float, float]
 
 
 @dataclass(frozen=True)
@@ -94,23 +86,3 @@ def mean_field_plane(domain: DispersionDomain, gas: str, sources, config: Filame
     meta = {"model": "mean_field", "gas": gas, "sources": np.atleast_2d(sources).tolist(), "coarsen": coarsen,
             "drift_age": drift_age, "K": matched_diffusivity(config)}
     return GridField(solver.plane(c, z), domain.grid.planar(), "concentration", "ppm", meta), solver
-
-
-@dataclass
-class GasScene:
-    """Several species with their own sources; ``simulate`` returns one plane per gas."""
-
-    sources: list[GasSource] = field(default_factory=list)
-
-    def by_gas(self) -> dict[str, np.ndarray]:
-        out: dict[str, list] = {}
-        for s in self.sources:
-            get_gas(s.gas)
-            out.setdefault(s.gas, []).append(s.position)
-        return {k: np.asarray(v, dtype=float) for k, v in out.items()}
-
-    def simulate(self, domain: DispersionDomain, config: FilamentConfig = FilamentConfig(),
-                 averaging: AveragingConfig = AveragingConfig(), seed: int = 0,
-                 cache: bool = True) -> dict[str, GridField]:
-        return {gas: time_averaged_plane(domain, gas, pos, config, averaging, seed, cache)
-                for gas, pos in self.by_gas().items()}

@@ -19,6 +19,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -26,7 +27,7 @@ import numpy as np
 from smelldiff.diffusion.guidance import Guidance
 from smelldiff.dispersion.domain import FREE, OUTLET
 from smelldiff.dispersion.mean_field import MeanFieldSolver
-from smelldiff.eval.tables import markdown_table, write_csv, write_table
+from smelldiff.eval.tables import markdown_table, mean_sd, write_csv, write_table
 from smelldiff.planning.astar import AStarPlanner
 from smelldiff.planning.diffusion import DiffusionPlanner
 from smelldiff.planning.metrics import PathEvaluator
@@ -42,9 +43,7 @@ PAPER_GUIDANCE = {("scattered", "v1"): (8.39, 3.23), ("scattered", "v3"): (7.10,
                   ("cluttered", "v1"): (27.74, 7.42), ("cluttered", "v3"): (24.84, 5.81)}
 
 
-def pm(values) -> str:
-    v = np.asarray([x for x in values if x is not None], dtype=float)
-    return f"{v.mean():.4g} ± {v.std(ddof=1) if len(v) > 1 else 0.0:.3g}" if len(v) else "-"
+pm = partial(mean_sd, mean=".4g", sd=".3g")  # this suite's digits: 4 significant, the s.d. 3
 
 
 def common_field(maps: PlanningMaps, source, wind, diffusivity: float) -> np.ndarray:

@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 from scipy import stats
 
-from smelldiff.eval.tables import markdown_table, write_csv, write_table
+from smelldiff.eval.tables import markdown_table, mean_sd, write_csv, write_table
 from smelldiff.execution.arena import arena_model
 from smelldiff.execution.follower import FollowerConfig, execute_route, spawn_pose
 from smelldiff.world.occupancy import PlanningMaps
@@ -31,13 +31,6 @@ from smelldiff.world.room import load_room
 PAPER_RUNS = {"source-estimate error (m)": {"chlorine": 0.16, "ethanol": 0.07, "methane": 0.25},
               "A* arrival error (m)": {"chlorine": 0.41, "ethanol": 0.28, "methane": 0.49},
               "diffusion arrival error (m)": {"chlorine": 0.24, "ethanol": 0.25, "methane": 0.44}}
-
-
-def mean_sd(values) -> str:
-    v = np.asarray(values, dtype=float)
-    if not len(v):
-        return "-"
-    return f"{v.mean():.3f} ± {v.std(ddof=1):.3f}" if len(v) > 1 else f"{v.mean():.3f}"
 
 
 def paired_interval(a, b, level: float = 0.95) -> tuple[float, float, float]:

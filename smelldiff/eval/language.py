@@ -36,20 +36,17 @@ from pathlib import Path
 
 import numpy as np
 
-from smelldiff.dispersion.domain import DispersionDomain
-from smelldiff.dispersion.filaments import FilamentConfig, as_filament_config
+from smelldiff.dispersion.filaments import FilamentConfig
 from smelldiff.dispersion.gases import gas_catalogue
 from smelldiff.eval.grounding_within import RoomDecisions, fold_scores
 from smelldiff.eval.tables import markdown_table, write_csv, write_table
-from smelldiff.flow.backends import BuiltinFlow
 from smelldiff.graph.encoders import EncoderError, build_encoder
 from smelldiff.graph.grounding import AIR, Grounder, GroundingConfig, grounding_config, language_config
 from smelldiff.graph.olfactory_graph import OlfactoryGraph
 from smelldiff.graph.request_set import NONE, Request, relational_set, requests
-from smelldiff.mapping.estimators import SourceEstimate, smoothed_peak
-from smelldiff.mapping.zones import Zone, ZoneConfig, extract_zones
-from smelldiff.sensing.sweep import SweepConfig, run_sweep
-from smelldiff.world.coverage import serpentine_path
+from smelldiff.mapping.estimators import SourceEstimate
+from smelldiff.mapping.zones import Zone
+from smelldiff.mission.peak_graph import peak_scene_graph
 from smelldiff.world.room import load_room
 
 PAPER = [("integrated query test", "pipeline descriptions", "7/9"), ("probe development", "enriched descriptions",
@@ -58,35 +55,6 @@ PAPER = [("integrated query test", "pipeline descriptions", "7/9"), ("probe deve
 PAPER_SETTINGS = {"bare names": ("bare", "none"), "enriched descriptions": ("enriched", "none"),
                   "enriched + NNN": ("enriched", "nnn")}
 REPRESENTATIONS = [("bare", "max"), ("enriched", "max"), ("ensemble", "max"), ("ensemble", "mean")]
-
-
-def build_scene_graph(world: str, speed: float, sources: dict, encoder, seed: int, sweep: dict | None = None,
-                      filament: dict | None = None, zones: dict | None = None, lane_spacing: float = 0.5,
-                      flow=None, return_maps: bool = False, correction=None):
-    """Sweep the room with one leak per gas and build the graph (smoothed-peak source per zone).
-    ``flow``: a flow backend (``conf/flow/``); by default the built-in solver at inlet ``speed``.
-    ``correction``: a CorrectionModel; each estimate then passes its gate (inlet ``speed``).
-    With ``return_maps``: (graph, {gas: SweepMap})."""
-    room = load_room(world)
-    flow_field = (flow or BuiltinFlow(speed=speed)).solve(room)
-    domain = DispersionDomain.build(room, flow_field)
-    path = serpentine_path(room, lane_spacing=lane_spacing)
-    maps, _ = run_sweep(domain, {g: np.asarray(p, dtype=float)[None] for g, p in sources.items()}, path,
-                        SweepConfig(**(sweep or {})), as_filament_config(filament), seed)
-    zcfg = ZoneConfig(**(zones or {}))
-    found, estimates = {}, {}
-    for gas, m in maps.items():
-        zs, smooth = extract_zones(m, zcfg)
-        found[gas] = zs
-        if zs:
-            estimates[gas] = [smoothed_peak(zs[0], smooth)]
-    provenance = {"world": world, "inlet_speed": speed, "sources": sources, "seed": seed, "sweep": sweep or {}}
-    corrections = None
-    if correction is not None:
-        corrections = {f"{gas}/{est.zone}": correction.correct(est.position, speed, flow_field, room.boxes(planar=True))
-                       for gas, (est,) in estimates.items()}
-    graph = OlfactoryGraph.build(room, found, estimates, encoder, provenance, corrections)
-    return (graph, maps) if return_maps else graph
 
 
 def outcome(request: Request, answer) -> dict:
@@ -453,7 +421,7 @@ class LanguageSuite:
     def paper_table(self, grounder: Grounder, out_dir: Path) -> list[dict]:
         sets = language_config()
         encoder = grounder.encoder
-        graph = build_scene_graph(self.world, self.speed, self.sources, encoder, self.seed, self.sweep, self.filament)
+        graph = peak_scene_graph(self.world, self.speed, self.sources, encoder, self.seed, self.sweep, self.filament)
         graph.save(out_dir / f"graph_{encoder.name}.json")
         rows, cases = [], []
         correct = 0

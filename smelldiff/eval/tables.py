@@ -5,6 +5,8 @@ from __future__ import annotations
 import csv
 from pathlib import Path
 
+import numpy as np
+
 
 def _fmt(value, digits: int) -> str:
     if value is None:
@@ -12,6 +14,15 @@ def _fmt(value, digits: int) -> str:
     if isinstance(value, float):
         return f"{value:.{digits}f}"
     return str(value)
+
+
+def mean_sd(values, mean: str = ".3f", sd: str = ".3f") -> str:
+    """"mean ± s.d." (sample s.d.) of ``values`` with None left out, formatted by ``mean`` and ``sd``;
+    one value: the value alone; none: "-"."""
+    v = np.asarray([x for x in values if x is not None], dtype=float)
+    if not len(v):
+        return "-"
+    return f"{v.mean():{mean}} ± {v.std(ddof=1):{sd}}" if len(v) > 1 else f"{v.mean():{mean}}"
 
 
 def markdown_table(rows: list[dict], columns: list[str], digits: int = 3) -> str:

@@ -125,19 +125,6 @@ def path_valid(occ: np.ndarray, resolution: float, path: np.ndarray) -> bool:
     return bool(path_segment_validity(occ, resolution, path).all())
 
 
-def segment_cells(shape: tuple[int, int], resolution: float, start, end) -> set[tuple[int, int]]:
-    """The ``(iy, ix)`` cells of a grid of ``shape`` whose closed squares the segment meets."""
-    ny, nx = shape
-    (x0, y0), (x1, y1) = np.asarray(start, dtype=float), np.asarray(end, dtype=float)
-    r = float(resolution)
-    cells = set()
-    ix_lo, ix_hi = _columns(nx, r, x0, x1, EPS)
-    for ix in range(ix_lo, ix_hi + 1):
-        iy_lo, iy_hi = _rows_in_column(ix, ny, r, x0, y0, x1, y1, EPS)
-        cells.update((iy, ix) for iy in range(iy_lo, iy_hi + 1))
-    return cells
-
-
 def grid_line_of_sight(occ: np.ndarray, resolution: float, start, end, spacing: float | None = None) -> bool:
     """The deployed grid line-of-sight test: sample the segment every ``spacing`` m (default half
     a cell) and check the cell under each sample. It can miss corner clips that the continuous

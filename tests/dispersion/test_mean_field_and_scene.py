@@ -7,7 +7,7 @@ from smelldiff.cli import main
 from smelldiff.dispersion.domain import DispersionDomain
 from smelldiff.dispersion.filaments import FilamentConfig
 from smelldiff.dispersion.mean_field import MeanFieldSolver, matched_diffusivity, source_strength
-from smelldiff.dispersion.scene import AveragingConfig, GasScene, GasSource, mean_field_plane, time_averaged_plane
+from smelldiff.dispersion.scene import AveragingConfig, mean_field_plane, time_averaged_plane
 from smelldiff.flow.backends import BuiltinFlow, UniformFlow
 from smelldiff.world import load_room
 from smelldiff.world.fields import load_field
@@ -52,9 +52,14 @@ def test_mean_field_positive_and_conserves_mass():
 
 def test_scene_keeps_gases_apart_and_caches(reference_domain, tmp_path, monkeypatch):
     monkeypatch.setenv("SMELLDIFF_CACHE", str(tmp_path))
-    scene = GasScene([GasSource("methane", (2.0, 1.0, 0.5)), GasSource("chlorine", (7.0, 5.0, 0.5))])
+    sources = {"methane": (2.0, 1.0, 0.5), "chlorine": (7.0, 5.0, 0.5)}
     short = AveragingConfig(duration=40.0, spin_up=10.0)
-    planes = scene.simulate(reference_domain, averaging=short, seed=1)
+
+    def simulate():
+        return {gas: time_averaged_plane(reference_domain, gas, position, averaging=short, seed=1)
+                for gas, position in sources.items()}
+
+    planes = simulate()
     assert set(planes) == {"methane", "chlorine"}
     m, c = planes["methane"].values, planes["chlorine"].values
     assert m[:30, :40].sum() > 10 * m[30:, 60:].sum()  # methane near its source, not at chlorine's
@@ -62,7 +67,7 @@ def test_scene_keeps_gases_apart_and_caches(reference_domain, tmp_path, monkeypa
     cached = list((tmp_path / "dispersion").glob("*.npz"))
     assert len(cached) == 2
     np.testing.assert_array_equal(load_field(cached[0]).values, load_field(cached[0]).values)
-    again = scene.simulate(reference_domain, averaging=short, seed=1)
+    again = simulate()
     np.testing.assert_array_equal(again["methane"].values, m)
 
 

@@ -4,7 +4,21 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from smelldiff.world import path_segment_validity, path_valid, segment_valid
-from smelldiff.world.segments import segment_cells
+from smelldiff.world.segments import EPS, _columns, _rows_in_column
+
+
+def segment_cells(shape: tuple[int, int], resolution: float, start, end) -> set[tuple[int, int]]:
+    """The ``(iy, ix)`` cells of a grid of ``shape`` whose closed squares the segment meets, by the
+    column walk that :func:`segment_valid` runs."""
+    ny, nx = shape
+    (x0, y0), (x1, y1) = np.asarray(start, dtype=float), np.asarray(end, dtype=float)
+    r = float(resolution)
+    cells = set()
+    ix_lo, ix_hi = _columns(nx, r, x0, x1, EPS)
+    for ix in range(ix_lo, ix_hi + 1):
+        iy_lo, iy_hi = _rows_in_column(ix, ny, r, x0, y0, x1, y1, EPS)
+        cells.update((iy, ix) for iy in range(iy_lo, iy_hi + 1))
+    return cells
 
 
 def segment_meets_square(p, q, lo, hi):

@@ -100,6 +100,11 @@ def test_planner_path_imports_no_data_room_and_no_lightning(module):
 
 
 def test_numba_cache_folder_follows_the_kernel_sources(tmp_path):
+    import smelldiff
+
+    uses_numba = {p.relative_to(PACKAGE).as_posix() for p in PACKAGE.rglob("*.py")
+                  if any(line.startswith(("import numba", "from numba")) for line in p.read_text().splitlines())}
+    assert set(smelldiff.NUMBA_MODULES) == uses_numba  # the cache key reads exactly these
     code = "import os, smelldiff; print(os.environ['NUMBA_CACHE_DIR'])"
     env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}
     env["SMELLDIFF_CACHE"] = str(tmp_path)

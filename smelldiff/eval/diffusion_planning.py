@@ -93,6 +93,7 @@ class PlannerComparisonSuite:
         for diff in diffs.values():
             diff.warm_up()
         cases = []
+        paper_row = {"A*": "A*", "gas A*": "gas A*"}  # our row label -> the paper's row (PAPER_PLANNER)
         pairs = free_pairs(maps, self.pairs, self.min_distance, self.pair_seed)
         for i, (a, b) in enumerate(pairs):
             line = np.linspace(a, b, 32)
@@ -110,8 +111,10 @@ class PlannerComparisonSuite:
                 ms_sequential = (time.perf_counter() - t0) * 1e3
                 _, ms_one = diff.propose(maps, a, b, c, samples=1, seed=self.seed + i)
                 best, sel = diff.select(proposals, maps, evaluator)
-                for label, k, ms in ((f"guided diff. ({model}), 1", 0, ms_one),
-                                     (f"guided diff. ({model}), best {self.samples}", best, ms_batched)):
+                for label, k, ms, paper in ((f"guided diff. ({model}), 1", 0, ms_one, "guided diff., 1"),
+                                            (f"guided diff. ({model}), best {self.samples}", best, ms_batched,
+                                             f"guided diff., best {self.samples}")):
+                    paper_row[label] = paper
                     route, report, _ = diff.deploy(maps, proposals[k])
                     info = {"projected": report.projected, "repaired": report.invalid_continuous,
                             "raw_length": float(path_length(proposals[k]))}
@@ -147,11 +150,8 @@ class PlannerComparisonSuite:
                                              "sequential_ms": r.get("sequential_ms")} for r in cases])
         paper_cols = ["paper exposure", "paper clearance (m)", "paper length (m)", "paper runtime (ms)"]
 
-        def paper_key(label: str) -> str:
-            return label.split(" (")[0] + label.split(")")[-1] if label.startswith("guided") else label
-
         compared = [{"planner": r["planner"],
-                     **dict(zip(paper_cols, map(str, PAPER_PLANNER.get(paper_key(r["planner"]), ("-",) * 4)),
+                     **dict(zip(paper_cols, map(str, PAPER_PLANNER.get(paper_row.get(r["planner"]), ("-",) * 4)),
                                 strict=True)),
                      "ours": f"exposure {r['exposure']}, clearance {r['clearance (m)']}, length {r['length (m)']}, "
                              f"runtime {r['runtime (ms)']}"} for r in rows]

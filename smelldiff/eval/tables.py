@@ -17,12 +17,12 @@ def _fmt(value, digits: int) -> str:
 
 
 def mean_sd(values, mean: str = ".3f", sd: str = ".3f") -> str:
-    """"mean ± s.d." (sample s.d.) of ``values`` with None left out, formatted by ``mean`` and ``sd``;
-    one value: the value alone; none: "-"."""
+    """"mean ± s.d." (sample s.d.; 0 for one value) of ``values`` with None left out, formatted by
+    ``mean`` and ``sd``; no values: "-"."""
     v = np.asarray([x for x in values if x is not None], dtype=float)
     if not len(v):
         return "-"
-    return f"{v.mean():{mean}} ± {v.std(ddof=1):{sd}}" if len(v) > 1 else f"{v.mean():{mean}}"
+    return f"{v.mean():{mean}} ± {v.std(ddof=1) if len(v) > 1 else 0.0:{sd}}"
 
 
 def markdown_table(rows: list[dict], columns: list[str], digits: int = 3) -> str:

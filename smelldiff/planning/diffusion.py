@@ -83,6 +83,7 @@ class DiffusionPlanner:
     max_length_ratio: float | None = 2.0
 
     def __post_init__(self):
+        self._repairer = (None, None, None)  # (maps, margin, RouteRepairer) of the last room planned in
         if not isinstance(self.guidance, Guidance):
             self.guidance = Guidance(scale=float(self.guidance))
         if self.selection not in RULES:
@@ -211,10 +212,18 @@ class DiffusionPlanner:
             best = int(pool[np.argmax(exposure[pool])])
         return best, {"raw_valid_proposals": int((invalid == 0).sum()), "raw_invalid_segments": invalid.tolist()}
 
-    def deploy(self, maps: PlanningMaps, raw: np.ndarray, cost: np.ndarray | None = None):
-        """Projection and A* repair of a raw route with plain A*'s cost (``cost``, when already
-        computed for ``maps``) and the planner's keep-off margin: (route or None, report, reason)."""
-        return deploy_route(maps, raw, self.margin, cost)
+    def repairer(self, maps: PlanningMaps) -> RouteRepairer:
+        """The repairer of ``maps`` (plain A*'s cost, the planner's keep-off margin), built once for
+        the last maps planned on, so that routes in one room share its nearest-free-cell tables."""
+        held, margin, repairer = self._repairer
+        if held is not maps or margin != self.margin:
+            repairer = RouteRepairer(maps, AStarPlanner().cost_map(maps, None), self.margin)
+            self._repairer = (maps, self.margin, repairer)
+        return repairer
+
+    def deploy(self, maps: PlanningMaps, raw: np.ndarray):
+        """Projection and A* repair of a raw route: (route or None, report, reason)."""
+        return self.repairer(maps).repair(raw)
 
     def plan(self, maps: PlanningMaps, start, goal, concentration: np.ndarray | None = None,
              auxiliary: np.ndarray | None = None, samples: int | None = None, seed: int | None = None) -> PlanResult:
@@ -241,8 +250,8 @@ class DiffusionPlanner:
             return PlanResult(self.name, info["raw_valid"], "ok" if info["raw_valid"] else "raw route invalid",
                               raw, evaluator(raw), ms, info)
         t0 = time.perf_counter()
-        cost = AStarPlanner().cost_map(maps, None)  # plain A*'s: the repair's, and the length check's reference
-        route, report, reason = self.deploy(maps, raw, cost)
+        cost = self.repairer(maps).cost  # plain A*'s: the repair's, and the length check's reference
+        route, report, reason = self.deploy(maps, raw)
         info.update(projected_waypoints=report.projected, repaired_segments=report.invalid_continuous,
                     repaired_segments_grid_los=report.invalid_grid_los, segments=report.segments,
                     margin_repaired_segments=report.margin_repaired,

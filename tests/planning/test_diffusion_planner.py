@@ -122,6 +122,10 @@ def test_a_detour_or_a_route_from_invalid_proposals_only_is_reported_as_such(rel
     lenient = DiffusionPlanner(model=str(releases / "v1"), samples=2, seed=0, max_length_ratio=None)
     r = lenient.plan(maps, [1.0, 1.0], [9.0, 5.0])
     assert r.success and r.reason == "ok, repaired: none of the 2 raw proposals was valid"
+    built = lenient.repairer(maps)  # the room's repair tables are built once for all its routes
+    again = lenient.plan(maps, [1.0, 1.0], [9.0, 5.0])
+    assert lenient.repairer(maps) is built and np.array_equal(again.path, r.path)
+    assert lenient.repairer(PlanningMaps(load_room("planning_map"))) is not built
     for bad in (0.5, float("nan"), "2"):
         with pytest.raises(ValueError, match="max_length_ratio must be null or a number >= 1"):
             DiffusionPlanner(model=str(releases / "v1"), max_length_ratio=bad)

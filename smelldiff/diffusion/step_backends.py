@@ -98,7 +98,11 @@ class OnnxDenoiser(EagerDenoiser):
 
     def __init__(self, model: nn.Module, threads: int | None = None):
         super().__init__(model, threads)
-        import onnxruntime as ort
+        try:
+            import onnxruntime as ort
+        except ImportError:
+            raise ImportError("backend 'onnx' runs on ONNX Runtime, a benchmark extra: pip install "
+                              "'smelldiff[bench]' (the deployed backends are torch and openvino)") from None
 
         self.module = StepModule(model).eval()
         self.threads = int(threads or torch.get_num_threads())

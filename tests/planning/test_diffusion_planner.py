@@ -2,6 +2,8 @@
 real (loading, batched sampling, guidance, selection, projection, repair); only the weights are
 untrained, which makes the repair property test harder, not easier."""
 
+import sys
+
 import numpy as np
 import pytest
 import torch
@@ -144,6 +146,15 @@ def test_step_backends_give_the_same_samples(releases, model):
     np.testing.assert_allclose(runs["openvino_bf16"], runs["torch"], atol=0.15)
     with pytest.raises(ValueError, match="backend must be one of"):
         DiffusionPlanner(model=str(releases / model), backend="fused")
+
+
+def test_the_onnx_runtime_backend_names_its_extra_when_it_is_missing(releases, monkeypatch):
+    monkeypatch.setitem(sys.modules, "onnxruntime", None)  # as in an install without smelldiff[bench]
+    maps = PlanningMaps(load_room("planning_map"))
+    with pytest.raises(ImportError, match=r"pip install 'smelldiff\[bench\]'"):
+        DiffusionPlanner(model=str(releases / "v1"), samples=1, backend="onnx").propose(maps, [1.0, 1.0], [9.0, 5.0])
+    deployed = DiffusionPlanner(model=str(releases / "v1"), samples=1, backend="openvino")  # needs onnx only
+    assert deployed.propose(maps, [1.0, 1.0], [9.0, 5.0])[0].shape[0] == 1
 
 
 def test_openvino_rebinds_each_request(releases):

@@ -1,4 +1,4 @@
-# make demo | make test | make test-all | make bench | make paper | make lint | make encoders
+# make demo | make test | make test-all | make bench | make paper | make notebooks | make lint | make encoders
 # Each target creates .venv (pip) when it is missing or its requirements changed.
 
 PYTHON ?= python3
@@ -7,7 +7,7 @@ PY := $(VENV)/bin/python
 REQS := requirements.txt requirements-dev.txt requirements-nodeps.txt pyproject.toml
 STAMP := $(VENV)/.installed-$(shell cat $(REQS) | sha256sum | cut -c1-16)
 
-.PHONY: demo test test-all bench paper lint venv clean encoders
+.PHONY: demo test test-all bench paper notebooks lint venv clean encoders
 
 venv: $(STAMP)
 
@@ -43,6 +43,10 @@ encoders: $(STAMP)
 paper: $(STAMP) encoders
 	for s in $(SUITES); do $(PY) eval.py suite=$$s || exit 1; done
 	$(PY) -m smelldiff.eval.results_index results
+
+# the four notebooks executed on their full settings and saved with their outputs (figures included)
+notebooks: $(STAMP)
+	MPLBACKEND= $(PY) notebooks/execute.py
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check .

@@ -1,7 +1,15 @@
-"""Reading one committed config entry, ``conf/<group>/<name>.yaml``, outside a Hydra run."""
+"""Reading one committed config entry, ``conf/<group>/<name>.yaml``, outside a Hydra run.
+
+One way for each kind of entry: an entry that builds an object (it has a ``_target_``) is composed
+by Hydra and instantiated, :func:`build_entry` (:func:`compose_entry` gives the composed dict for a
+caller that builds it later, as the planner's command does; a data-set spec, whose paths come
+from the run, is instantiated by :func:`smelldiff.data.generate.dataset_spec`); an entry that is
+data (the gas catalogue, request sets, probes) is read as YAML, :func:`config_entry`.
+"""
 
 from __future__ import annotations
 
+from functools import lru_cache
 from importlib import resources
 from pathlib import Path
 
@@ -92,16 +100,6 @@ def config_entry(group: str, name: str, error: type[ValueError] = ValueError) ->
         raise error(f"{path}: not valid YAML ({err})") from None
 
 
-def settings(group: str, name: str, cls, overrides: dict, error: type[ValueError] = ValueError):
-    """``cls`` built from ``conf/<group>/<name>.yaml`` (its ``_target_`` dropped) with ``overrides``
-    applied; an override the entry does not have is ``error`` naming the known settings."""
-    data = {k: v for k, v in config_entry(group, name, error).items() if k != "_target_"}
-    unknown = set(overrides) - set(data)
-    if unknown:
-        raise error(f"unknown {group} settings {sorted(unknown)}; known: {sorted(data)}")
-    return cls(**(data | overrides))
-
-
 def compose_entry(group: str, name: str, overrides: list[str] | None = None, error: type[ValueError] = ValueError):
     """``conf/<group>/<name>.yaml`` composed by Hydra (its defaults list included) with command-line
     style ``overrides`` relative to the entry, as a resolved plain dict ready for
@@ -111,6 +109,7 @@ def compose_entry(group: str, name: str, overrides: list[str] | None = None, err
     target's signature then checks the name when it is built. An unknown entry or a malformed
     override is ``error`` naming it."""
     from hydra import compose, initialize_config_dir
+    from hydra.core.global_hydra import GlobalHydra
     from hydra.errors import HydraException
     from omegaconf import OmegaConf
     from omegaconf.errors import OmegaConfBaseException
@@ -134,6 +133,8 @@ def compose_entry(group: str, name: str, overrides: list[str] | None = None, err
             picks.append(f"{choices[bare]}@{group}.{bare}={value}")
         else:
             values.append((bare, key.startswith("~"), value))
+    running = GlobalHydra.instance().hydra  # inside a Hydra run (eval.py, train.py): set aside, then back
+    GlobalHydra.instance().clear()
     try:
         with initialize_config_dir(config_dir=str(conf_dir().resolve()), version_base="1.3"):
             cfg = compose(config_name=f"{group}/{name}", overrides=picks)[group]
@@ -149,4 +150,61 @@ def compose_entry(group: str, name: str, overrides: list[str] | None = None, err
                 OmegaConf.update(cfg, key, yaml.safe_load(value) if value else value, merge=True)
     except (HydraException, OmegaConfBaseException, yaml.YAMLError) as err:
         raise error(f"{group} config {name!r} with overrides {overrides}: {err}") from None
+    finally:
+        GlobalHydra.instance().hydra = running
     return OmegaConf.to_container(cfg, resolve=True)
+
+
+def _plain(value) -> bool:
+    """Whether ``value`` is what a YAML config can hold (None, bool, number, text, lists, mappings)."""
+    if isinstance(value, (list, tuple)):
+        return all(map(_plain, value))
+    if isinstance(value, dict):
+        return all(isinstance(k, str) and _plain(v) for k, v in value.items())
+    return value is None or isinstance(value, (bool, int, float, str))
+
+
+def override(key: str, value) -> str:
+    """One :func:`compose_entry` override, ``KEY=VALUE``, with a Python ``value`` written as YAML."""
+    text = yaml.safe_dump(value, default_flow_style=True, width=10**9)
+    return f"{key}={text.removesuffix(chr(10) + '...' + chr(10)).strip()}"
+
+
+@lru_cache(maxsize=64)
+def _composed(group: str, name: str, error: type[ValueError]) -> dict:
+    """compose_entry without overrides, composed once per entry (Hydra's compose takes 0.1 s)."""
+    return compose_entry(group, name, None, error)
+
+
+def build_entry(group: str, name: str, overrides: dict | list[str] | None = None, error: type[ValueError] = ValueError):
+    """The object of ``conf/<group>/<name>.yaml``, composed by :func:`compose_entry` and built by
+    ``hydra.utils.instantiate``: this is how the package reads every config that builds an object.
+    ``overrides``: ``KEY=VALUE`` strings (as on the command line, merged into the entry), or
+    {setting: value}, each replacing the entry's setting whole. A setting the target does not take
+    is ``error`` naming the known ones; an error the target raises is raised unwrapped."""
+    import copy
+    import inspect
+
+    import hydra
+    from hydra.errors import InstantiationException
+
+    if overrides is None or isinstance(overrides, dict):
+        for key, value in (overrides or {}).items():
+            if not _plain(value):
+                raise error(f"{group} setting {key}: a config holds plain values (numbers, text, lists, "
+                            f"mappings), got {type(value).__name__}")
+        cfg = copy.deepcopy(_composed(group, name, error)) | (overrides or {})
+    else:
+        cfg = compose_entry(group, name, overrides, error)
+    target = cfg.get("_target_")
+    if target is None:
+        raise error(f"conf/{group}/{name}.yaml has no _target_: it builds no object")
+    params = inspect.signature(hydra.utils.get_object(target)).parameters
+    if not any(p.kind is inspect.Parameter.VAR_KEYWORD for p in params.values()):
+        unknown = sorted(k for k in set(cfg) - set(params) if not k.startswith("_"))
+        if unknown:
+            raise error(f"unknown {group} settings {unknown}; known: {sorted(params)}")
+    try:
+        return hydra.utils.instantiate({"_convert_": "all", **cfg})  # plain lists and dicts in the object
+    except InstantiationException as err:
+        raise (err.__cause__ if isinstance(err.__cause__, Exception) else err) from None

@@ -82,9 +82,11 @@ class DatasetSpec:
 
 def dataset_spec(name: str, data_dir: str | Path = "data") -> DatasetSpec:
     """The committed spec ``conf/data/<name>.yaml``, its folder under ``data_dir`` (``paths.data_dir``)."""
-    entry = {k: v for k, v in config_entry("data", name).items() if k != "_target_"}
-    cfg = OmegaConf.create({"paths": {"data_dir": str(data_dir)}, "data": entry})
-    return DatasetSpec(**OmegaConf.to_container(cfg.data, resolve=True))
+    import hydra
+
+    # the entry's ${paths.data_dir} is resolved against ``data_dir``, as in a Hydra run's config
+    cfg = OmegaConf.create({"paths": {"data_dir": str(data_dir)}, "data": config_entry("data", name)})
+    return hydra.utils.instantiate(cfg.data, _convert_="all")
 
 
 def _shard_job(args) -> dict:

@@ -5,8 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import lru_cache
 
-from smelldiff.config_files import load_yaml
-from smelldiff.world.room import world_dir
+from smelldiff.config_files import config_entry, config_names, entry_path
 
 _KEYS = {"name", "display_name", "formula", "specific_gravity", "synonyms", "description", "cues"}
 
@@ -31,16 +30,12 @@ class Gas:
     cues: tuple[str, ...] = ()  # short phrases: places, equipment, processes, smell, alarms, slang
 
 
-def gas_dir():
-    return world_dir().parent / "gas"
-
-
 @lru_cache(maxsize=1)
 def gas_catalogue() -> dict[str, Gas]:
     """Every committed gas, by name."""
     out = {}
-    for path in sorted(gas_dir().glob("*.yaml")):
-        data = load_yaml(path.read_text())
+    for name in config_names("gas"):
+        path, data = entry_path("gas", name), config_entry("gas", name)
         unknown = set(data) - _KEYS
         missing = _KEYS - set(data)
         if unknown or missing:

@@ -90,11 +90,9 @@ def draw_mission(k: int, families: list[dict], speeds: tuple[float, float], gase
 
 
 def _flow(name: str, speed: float):
-    import hydra
+    from smelldiff.config_files import build_entry
 
-    from smelldiff.config_files import config_entry
-
-    return hydra.utils.instantiate({**config_entry("flow", name), "speed": speed})
+    return build_entry("flow", name, {"speed": speed})
 
 
 _STATE: dict = {}

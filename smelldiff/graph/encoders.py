@@ -8,7 +8,6 @@ loads, so no code path downloads anything.
 
 from __future__ import annotations
 
-import inspect
 import os
 from abc import ABC, abstractmethod
 from pathlib import Path
@@ -186,20 +185,8 @@ def encoder_names() -> list[str]:
 
 
 def build_encoder(name: str, **kwargs) -> TextEncoder:
-    """The encoder of conf/encoder/<name>.yaml, instantiated from its ``_target_`` (kwargs override
-    its settings)."""
-    import hydra
+    """The encoder of conf/encoder/<name>.yaml (kwargs override its settings); an unknown name or
+    setting is an :class:`EncoderError` listing the known ones."""
+    from smelldiff.config_files import build_entry
 
-    from smelldiff.config_files import config_entry
-
-    if name not in encoder_names():
-        raise EncoderError(f"unknown encoder {name!r}; choose one of {encoder_names()}")
-    cfg = config_entry("encoder", name, EncoderError)
-    known = set(inspect.signature(hydra.utils.get_class(cfg["_target_"])).parameters)
-    unknown = set(kwargs) - known
-    if unknown:
-        raise EncoderError(f"encoder {name!r} has no settings {sorted(unknown)}; it takes {sorted(known)}")
-    try:
-        return hydra.utils.instantiate(cfg | kwargs)
-    except hydra.errors.InstantiationException as err:
-        raise (err.__cause__ if isinstance(err.__cause__, EncoderError) else err) from None
+    return build_entry("encoder", name, kwargs, EncoderError)

@@ -43,7 +43,7 @@ from functools import lru_cache
 import numpy as np
 from rapidfuzz.distance import DamerauLevenshtein
 
-from smelldiff.config_files import config_entry, settings
+from smelldiff.config_files import build_entry, config_entry
 from smelldiff.dispersion.gases import gas_catalogue
 from smelldiff.graph.encoders import TextEncoder
 from smelldiff.graph.request_set import NONE
@@ -198,7 +198,7 @@ def default_grounder(name: str = "default", **encoder_kwargs) -> Grounder:
 
 def grounding_config(name: str = "default", **overrides) -> GroundingConfig:
     """conf/grounding/<name>.yaml as a GroundingConfig, with ``overrides`` applied."""
-    return settings("grounding", name, GroundingConfig, overrides)
+    return build_entry("grounding", name, overrides)
 
 
 @dataclass

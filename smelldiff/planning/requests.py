@@ -7,7 +7,7 @@ from pathlib import Path
 import hydra
 import numpy as np
 
-from smelldiff.config_files import entry_path
+from smelldiff.config_files import compose_entry, entry_path, override
 from smelldiff.planning.result import PlanResult
 from smelldiff.world.fields import load_field
 from smelldiff.world.occupancy import PlanningMaps
@@ -35,20 +35,12 @@ def free_pairs(maps: PlanningMaps, n: int, min_distance: float = 3.0, seed: int 
 
 def planner_config(name: str, overrides: dict | None = None, guidance: str | None = None) -> dict:
     """The committed planner config ``conf/planner/<name>.yaml``, composed by Hydra (defaults lists
-    included), with ``overrides`` (dotted keys, e.g. ``{"guidance.scale": 5}``) applied."""
-    from hydra import compose, initialize_config_dir
-    from omegaconf import OmegaConf
-
-    folder = entry_path("planner", name).parent
+    included; ``guidance``: a conf/guidance/ option), with ``overrides`` (dotted keys, e.g.
+    ``{"guidance.scale": 5}``) applied."""
     if guidance is not None:
         entry_path("guidance", guidance)
-    with initialize_config_dir(config_dir=str(folder.parent.resolve()), version_base="1.3"):
-        choice = [f"guidance@planner.guidance={guidance}"] if guidance else []  # a conf/guidance/ option
-        cfg = compose(config_name=f"planner/{name}", overrides=choice).planner
-    OmegaConf.set_struct(cfg, False)  # a guidance override may set a key its config leaves at the default
-    for key, value in (overrides or {}).items():
-        OmegaConf.update(cfg, key, value, merge=False)
-    return OmegaConf.to_container(cfg, resolve=True)
+    picks = [f"guidance={guidance}"] if guidance else []
+    return compose_entry("planner", name, picks + [override(k, v) for k, v in (overrides or {}).items()])
 
 
 def plan_request(world: str, start, goal, planner: str = "astar", field: str | Path | None = None,

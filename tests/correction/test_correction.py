@@ -49,8 +49,8 @@ def test_study_flow_names_a_flow_config_entry():
     assert isinstance(flow_backend({}, 0.1), BuiltinFlow)
     with pytest.raises(ValueError, match="unknown flow config 'openfom'"):
         flow_backend("openfom", 0.5)
-    with pytest.raises(ValueError, match="study flow must name"):
-        study_config(flow=backend)
+    with pytest.raises(ValueError, match="study setting flow: a config holds plain values"):
+        study_config(flow=backend)  # a built backend, not its name or settings
 
 
 def test_positions_keep_clear_of_obstacles_and_walls():

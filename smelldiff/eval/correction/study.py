@@ -105,9 +105,9 @@ def study_folder(study_dir: str | Path, config: StudyConfig) -> Path:
 
 def study_config(name: str = "reference_room", **overrides) -> StudyConfig:
     """conf/study/<name>.yaml as a StudyConfig, with ``overrides`` applied."""
-    from smelldiff.config_files import settings
+    from smelldiff.config_files import build_entry
 
-    return settings("study", name, StudyConfig, overrides)
+    return build_entry("study", name, overrides)
 
 
 def source_positions(config: StudyConfig) -> np.ndarray:
@@ -147,13 +147,11 @@ def flow_backend(settings: dict | str, speed: float):
     """The flow backend of a study at one inlet speed: ``settings`` names a conf/flow/ entry (e.g.
     ``openfoam``; an unknown name lists the known ones), or holds BuiltinFlow keyword arguments
     (``{}``: its defaults)."""
-    import hydra
-
-    from smelldiff.config_files import config_entry
+    from smelldiff.config_files import build_entry
     from smelldiff.flow.backends import BuiltinFlow
 
     if isinstance(settings, str):
-        return hydra.utils.instantiate({**config_entry("flow", settings), "speed": speed})
+        return build_entry("flow", settings, {"speed": speed})
     return BuiltinFlow(speed=speed, **settings)
 
 

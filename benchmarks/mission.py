@@ -10,7 +10,7 @@ from dataclasses import replace
 import numpy as np
 
 from benchmarks.common import write
-from smelldiff.config_files import compose_entry
+from smelldiff.config_files import build_entry
 from smelldiff.eval.tables import markdown_table
 from smelldiff.world.room import load_room
 
@@ -29,11 +29,10 @@ CASES = {  # name: (mission overrides, leaks, request)
 
 
 def main() -> None:
-    import hydra
 
     rows = []
     for name, (overrides, leaks, request) in CASES.items():
-        mission = hydra.utils.instantiate(compose_entry("mission", "default", overrides))
+        mission = build_entry("mission", "default", overrides)
         mission.grounder()  # the encoder, loaded once
         mission.flow.solve(load_room(mission.world))  # cached before the timed runs
         runs = [replace(mission, seed=seed).run(leaks, request, execute=True) for seed in range(REPEATS)]

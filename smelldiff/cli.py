@@ -60,14 +60,12 @@ def _leak(tokens: list[str]) -> dict:
 
 
 def _mission(args: argparse.Namespace) -> int:
-    import hydra
-
-    from smelldiff.config_files import compose_entry
+    from smelldiff.config_files import build_entry
 
     overrides = [f"world={args.world}", f"flow.speed={args.speed}", f"seed={args.seed}"] + list(args.override)
     if args.planner is not None:
         overrides.append(f"planner={args.planner}")
-    mission = hydra.utils.instantiate(compose_entry("mission", args.config, overrides))
+    mission = build_entry("mission", args.config, overrides)
     leaks = [_leak(tokens) for tokens in args.leak]
     result = mission.run(leaks, args.request, execute=args.execute, progress=not args.json)
     out = result.to_json()

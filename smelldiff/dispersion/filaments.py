@@ -57,11 +57,6 @@ class FilamentConfig:
         return G * (1.0 - specific_gravity) * RHO_AIR * 1e-6 / (18.0 * MU_AIR)
 
 
-def as_filament_config(value: FilamentConfig | dict | None) -> FilamentConfig:
-    """A FilamentConfig from itself, from a dict of its fields, or from None (the defaults)."""
-    return value if isinstance(value, FilamentConfig) else FilamentConfig(**(value or {}))
-
-
 @numba.njit(cache=True)
 def _cell_kind(kind, res, x, y, z):
     nz, ny, nx = kind.shape

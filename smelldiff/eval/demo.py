@@ -76,14 +76,12 @@ def _query_and_route(out_dir: Path, room, domain) -> list[str]:
     diffusion routes to its goal, each followed in MuJoCo."""
     import json
 
-    import hydra
-
-    from smelldiff.config_files import compose_entry
+    from smelldiff.config_files import build_entry
     from smelldiff.eval.route_figures import plot_routes
-    from smelldiff.planning.requests import planner_config
+    from smelldiff.planning.requests import build_planner
     from smelldiff.world.occupancy import PlanningMaps
 
-    mission = hydra.utils.instantiate(compose_entry("mission", "default", [f"world={room.name}", "flow.speed=0.5"]))
+    mission = build_entry("mission", "default", [f"world={room.name}", "flow.speed=0.5"])
     result = mission.run([{"gas": g, "position": list(p)} for g, p in DEMO_SCENE.items()], DEMO_QUERY,
                          execute=False)
     graph = result.graph
@@ -106,9 +104,9 @@ def _query_and_route(out_dir: Path, room, domain) -> list[str]:
     c = np.clip(plane / max(plane.max(), 1e-12), 0, 1)
     start = room.spawn[:2]
     goal = np.asarray(answer["goal"])
-    planners = {label: hydra.utils.instantiate(planner_config(name, {"snap": True}))  # conf/planner/
+    planners = {label: build_planner(name, {"snap": True})  # conf/planner/
                 for label, name in (("A*", "astar"), ("gas A*", "gas_astar"))}
-    diffusion = hydra.utils.instantiate(planner_config("diffusion", {"snap": True}))  # the default planner
+    diffusion = build_planner("diffusion", {"snap": True})  # the default planner
     planners[f"diffusion ({diffusion.model}, {diffusion.sampler}, best of {diffusion.samples})"] = diffusion
     for p in planners.values():
         p.warm_up()

@@ -31,7 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
-from smelldiff.dispersion.filaments import FilamentConfig, as_filament_config
+from smelldiff.dispersion.filaments import FilamentConfig
 from smelldiff.dispersion.gaden_case import GadenCase, GadenCaseError, load_gaden_case
 from smelldiff.dispersion.plume_agreement import agreement, axis_profile, noise_floor
 from smelldiff.dispersion.scene import AveragingConfig, time_averaged_plane
@@ -49,7 +49,7 @@ TARGETS = {"pearson_r": 0.9, "centroid_offset_m": 0.2, "spread": 0.15}  # the is
 class GadenAgreementSuite:
     cases: list[str]  # GADEN case archives (../shared/external/gaden/*.npz, or any in that layout)
     fit_case: str  # the case name the two parameters are fitted on
-    filament: FilamentConfig | dict  # our model's settings besides the fitted two
+    filament: FilamentConfig  # our model's settings besides the fitted two (conf/dispersion/)
     fit: dict  # {"gamma": [...], "noise_std": [...]}
     averaging: dict  # AveragingConfig fields but z (GADEN's layer)
     mission: object  # the deployed Mission (conf/mission/default.yaml): its sweep, zones, localise and source_term
@@ -85,7 +85,7 @@ class GadenAgreementSuite:
             print(note)
             return {"skipped": note}
         cases = self._cases()
-        base = as_filament_config(self.filament)
+        base = self.filament
         fitted_on = cases[self.fit_case]
         cell = fitted_on.room.resolution
         grid_rows = []

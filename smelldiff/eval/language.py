@@ -170,7 +170,7 @@ class LanguageSuite:
     speed: float
     sources: dict
     sweep: dict
-    filament: FilamentConfig | dict  # conf/dispersion/
+    filament: FilamentConfig  # conf/dispersion/
     integrated: bool
     # Encoders above this size cannot be the default: the proxy of the 50 ms-per-request budget that
     # benchmarks/language.py measures (a timing would make the selection depend on the machine's load).

@@ -130,7 +130,7 @@ def _mission_rows(job: tuple) -> list[dict]:
     dt = next((d for d in DT_CHOICES if d * top <= room.resolution), DT_CHOICES[-1])
     term = dict(base.source_term) | ({} if drawn["lid"] == "default" else {"lid": drawn["lid"]})
     sweep = dict(base.sweep) | ({} if drawn["sweep_speed"] is None else {"speed": drawn["sweep_speed"]})
-    filament = replace(base.filament_config, dt=dt)
+    filament = replace(base.filament, dt=dt)
     ours_m = replace(base, world=room, flow=flow, filament=filament, source_term=term, sweep=sweep)
     peak_m = replace(ours_m, localise=dict(base.localise) | {"estimator": "smoothed_peak"}, second_look=None)
     common = {"mission": drawn["k"], "split": split, "family": drawn["family"], "world": room.name,

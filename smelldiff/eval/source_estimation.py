@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from smelldiff.dispersion.domain import DispersionDomain
-from smelldiff.dispersion.filaments import FilamentConfig, as_filament_config
+from smelldiff.dispersion.filaments import FilamentConfig
 from smelldiff.dispersion.mean_field import matched_diffusivity
 from smelldiff.dispersion.scene import AveragingConfig, time_averaged_plane
 from smelldiff.eval.sweep_figures import plot_sweep_maps
@@ -78,7 +78,7 @@ class SourceEstimationSuite:
         flow = self.flow.solve(room)
         speed = float(flow.meta.get("speed", float("nan")))
         domain = DispersionDomain.build(room, flow)
-        fcfg = as_filament_config(self.filament)
+        fcfg = self.filament
         scfg = SweepConfig(**self.sweep)
         zcfg = ZoneConfig(**self.zones)
         path = serpentine_path(room, lane_spacing=self.lane_spacing, height=0.5)

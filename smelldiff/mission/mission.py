@@ -20,7 +20,7 @@ from functools import lru_cache
 import numpy as np
 
 from smelldiff.dispersion.domain import DispersionDomain
-from smelldiff.dispersion.filaments import FilamentConfig, as_filament_config
+from smelldiff.dispersion.filaments import FilamentConfig
 from smelldiff.graph.olfactory_graph import OlfactoryGraph
 from smelldiff.mapping.source_term import SourceTermConfig, worker_threads
 from smelldiff.mapping.zones import ZoneConfig, extract_zones
@@ -125,7 +125,7 @@ class Mission:
     flow: object  # a flow backend (conf/flow/), composed by the mission config
     planner: object  # a planner (conf/planner/)
     sweep: dict  # SweepConfig fields
-    filament: object  # FilamentConfig or its fields
+    filament: FilamentConfig  # conf/dispersion/
     zones: dict  # ZoneConfig fields
     localise: dict  # LocaliseConfig fields
     source_term: dict  # SourceTermConfig fields
@@ -137,7 +137,9 @@ class Mission:
 
     def __post_init__(self):
         self.sweep_config = SweepConfig(**self.sweep)
-        self.filament_config = as_filament_config(self.filament)
+        if not isinstance(self.filament, FilamentConfig):
+            raise TypeError(f"mission filament must be a FilamentConfig (conf/dispersion/filament.yaml), got "
+                            f"{type(self.filament).__name__}")
         self.zone_config = ZoneConfig(**self.zones)
         self.localise_config = LocaliseConfig(**self.localise)
         self.term = SourceTermConfig(**{k: tuple(v) if isinstance(v, list) else v for k, v in self.source_term.items()})
@@ -169,7 +171,7 @@ class Mission:
             if not zones:
                 return zones, []
             # one model per gas, extended where the second look brings zones elsewhere
-            found, models[gas] = localise_gas(domain, sweep, zones, smooth, self.filament_config, self.term,
+            found, models[gas] = localise_gas(domain, sweep, zones, smooth, self.filament, self.term,
                                               self.localise_config, models.get(gas))
             seen[gas] = (sweep, (zones, found))
             return seen[gas][1]
@@ -190,7 +192,7 @@ class Mission:
 
         with _timed(times, "sweep", progress):
             path = serpentine_path(room, lane_spacing=self.lane_spacing)
-            sweeps, record = run_sweep(domain, by_gas(leaks), path, self.sweep_config, self.filament_config,
+            sweeps, record = run_sweep(domain, by_gas(leaks), path, self.sweep_config, self.filament,
                                        self.seed, None if self.look is None else self.look.look(),
                                        None if self.look is None else second_look_centre, rates_by_gas(leaks),
                                        1 if self.look is None else self.look.looks)

@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from smelldiff.dispersion.domain import DispersionDomain
-from smelldiff.dispersion.filaments import as_filament_config
+from smelldiff.dispersion.filaments import FilamentConfig
 from smelldiff.flow.backends import BuiltinFlow
 from smelldiff.graph.olfactory_graph import OlfactoryGraph
 from smelldiff.mapping.estimators import smoothed_peak
@@ -19,18 +19,19 @@ from smelldiff.world.room import load_room
 
 
 def peak_scene_graph(world: str, speed: float, sources: dict, encoder, seed: int, sweep: dict | None = None,
-                     filament: dict | None = None, zones: dict | None = None, lane_spacing: float = 0.5,
+                     filament: FilamentConfig | None = None, zones: dict | None = None, lane_spacing: float = 0.5,
                      flow=None) -> OlfactoryGraph:
     """Sweep ``world`` with one leak per gas (``sources``: {gas: [x, y, z] m}) and build its graph.
 
     ``flow``: a flow backend (``conf/flow/``); by default the built-in solver at inlet ``speed``
-    (m/s). ``sweep``, ``filament``, ``zones``: SweepConfig, FilamentConfig and ZoneConfig settings;
+    (m/s). ``sweep``, ``zones``: SweepConfig and ZoneConfig settings; ``filament``: the model's
+    settings (None: the defaults);
     ``lane_spacing``: the serpentine's lane spacing (m); ``seed``: the sweep's seed."""
     room = load_room(world)
     domain = DispersionDomain.build(room, (flow or BuiltinFlow(speed=speed)).solve(room))
     path = serpentine_path(room, lane_spacing=lane_spacing)
     maps, _ = run_sweep(domain, {g: np.asarray(p, dtype=float)[None] for g, p in sources.items()}, path,
-                        SweepConfig(**(sweep or {})), as_filament_config(filament), seed)
+                        SweepConfig(**(sweep or {})), filament or FilamentConfig(), seed)
     zcfg = ZoneConfig(**(zones or {}))
     found, estimates = {}, {}
     for gas, m in maps.items():

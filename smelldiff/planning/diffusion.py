@@ -46,8 +46,8 @@ def deploy_route(maps: PlanningMaps, raw: np.ndarray, margin: float = 0.0, cost:
 @dataclass
 class DiffusionPlanner:
     """Parameters: ``model`` (released checkpoint name under checkpoints/ or a folder), ``samples`` N,
-    ``guidance`` (a :class:`~smelldiff.diffusion.guidance.Guidance`, ``conf/guidance/``; a number is
-    the paper's guidance at that scale, 0 = off), ``ddim_steps`` (None = DDPM over all steps, else
+    ``guidance`` (a :class:`~smelldiff.diffusion.guidance.Guidance`, ``conf/guidance/``; scale 0 =
+    off), ``ddim_steps`` (None = DDPM over all steps, else
     that many evenly spaced steps; a release distilled for its own steps, metadata ``sampling_steps``,
     is sampled on them, and ``ddim_steps`` must be None or their count), ``eta`` (DDIM noise: 0
     deterministic DDIM; 1 is the ancestral DDPM sampler on the strided steps, Song et al. 2021, and
@@ -69,7 +69,7 @@ class DiffusionPlanner:
 
     model: str = "v1"
     samples: int = 10
-    guidance: Guidance = Guidance()  # a number is accepted too: the paper form at that scale
+    guidance: Guidance = Guidance()
     ddim_steps: int | None = None
     eta: float = 0.0
     selection: str = "max_exposure"
@@ -85,7 +85,8 @@ class DiffusionPlanner:
     def __post_init__(self):
         self._repairer = (None, None, None)  # (maps, margin, RouteRepairer) of the last room planned in
         if not isinstance(self.guidance, Guidance):
-            self.guidance = Guidance(scale=float(self.guidance))
+            raise TypeError(f"guidance must be a Guidance (conf/guidance/; Guidance(scale=s) is the paper's at "
+                            f"scale s, Guidance(scale=0) none), got {type(self.guidance).__name__}")
         if self.selection not in RULES:
             raise ValueError(f"selection must be one of {RULES}, got {self.selection!r}")
         if self.backend not in BACKENDS:

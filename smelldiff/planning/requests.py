@@ -4,10 +4,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import hydra
 import numpy as np
 
-from smelldiff.config_files import compose_entry, entry_path, override
+from smelldiff.config_files import build_entry, compose_entry, entry_path, override
 from smelldiff.planning.result import PlanResult
 from smelldiff.world.fields import load_field
 from smelldiff.world.occupancy import PlanningMaps
@@ -33,14 +32,23 @@ def free_pairs(maps: PlanningMaps, n: int, min_distance: float = 3.0, seed: int 
     return pairs
 
 
+def _planner_overrides(overrides: dict | None, guidance: str | None) -> list[str]:
+    if guidance is not None:
+        entry_path("guidance", guidance)
+    picks = [f"guidance={guidance}"] if guidance else []
+    return picks + [override(k, v) for k, v in (overrides or {}).items()]
+
+
 def planner_config(name: str, overrides: dict | None = None, guidance: str | None = None) -> dict:
     """The committed planner config ``conf/planner/<name>.yaml``, composed by Hydra (defaults lists
     included; ``guidance``: a conf/guidance/ option), with ``overrides`` (dotted keys, e.g.
     ``{"guidance.scale": 5}``) applied."""
-    if guidance is not None:
-        entry_path("guidance", guidance)
-    picks = [f"guidance={guidance}"] if guidance else []
-    return compose_entry("planner", name, picks + [override(k, v) for k, v in (overrides or {}).items()])
+    return compose_entry("planner", name, _planner_overrides(overrides, guidance))
+
+
+def build_planner(name: str, overrides: dict | None = None, guidance: str | None = None):
+    """The planner of :func:`planner_config`, built."""
+    return build_entry("planner", name, _planner_overrides(overrides, guidance))
 
 
 def plan_request(world: str, start, goal, planner: str = "astar", field: str | Path | None = None,
@@ -57,6 +65,6 @@ def plan_request(world: str, start, goal, planner: str = "astar", field: str | P
                 f"{room.name!r} ({maps.grid.shape} at {maps.grid.resolution} m)"
             )
         concentration = gf.normalised()
-    model = hydra.utils.instantiate(planner_config(planner, overrides, guidance))
+    model = build_planner(planner, overrides, guidance)
     model.warm_up()
     return model.plan(maps, start, goal, concentration)

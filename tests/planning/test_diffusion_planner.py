@@ -105,7 +105,7 @@ def test_repaired_routes_are_always_valid(releases, kind, seed, scale, model):
     rng = np.random.default_rng(seed)
     free = maps.grid.centre_of(np.argwhere(~maps.inflated))
     a, b = free[rng.integers(len(free), size=2)]
-    r = DiffusionPlanner(model=str(releases / model), samples=2, guidance=scale, seed=seed,
+    r = DiffusionPlanner(model=str(releases / model), samples=2, guidance=Guidance(scale=scale), seed=seed,
                          max_length_ratio=None).plan(maps, a, b)  # validity alone: untrained nets detour
     assert r.success, r.reason
     assert path_valid(maps.inflated, maps.grid.resolution, r.path)
@@ -137,7 +137,7 @@ def test_a_detour_or_a_route_from_invalid_proposals_only_is_reported_as_such(rel
 def test_step_backends_give_the_same_samples(releases, model):
     # unguided: the hinge of guidance amplifies float32 roundings of untrained weights into other samples
     maps = PlanningMaps(load_room("planning_map"))
-    runs = {backend: DiffusionPlanner(model=str(releases / model), samples=3, seed=2, guidance=0.0,
+    runs = {backend: DiffusionPlanner(model=str(releases / model), samples=3, seed=2, guidance=Guidance(scale=0.0),
                                       backend=backend).propose(maps, [1.0, 1.0], [9.0, 5.0])[0]
             for backend in ("torch", "onnx", "openvino", "openvino_bf16")}
     for backend in ("onnx", "openvino"):  # metres; float32 kernels differ by roundings only

@@ -4,6 +4,7 @@
 # them fixed, each beside GADEN's own noise floor (smelldiff.eval.gaden_agreement).
 defaults:
   - /mission@mission: default
+  - /dispersion@filament: filament
   - _self_
 _target_: smelldiff.eval.gaden_agreement.GadenAgreementSuite
 cases:

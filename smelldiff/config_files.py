@@ -1,4 +1,4 @@
-"""Reading one committed config entry, ``conf/<group>/<name>.yaml``, outside a Hydra run.
+"""Reading one committed config entry, ``conf/<group>/<name>.yaml``, from package code (in a Hydra run or not).
 
 One way for each kind of entry: an entry that builds an object (it has a ``_target_``) is composed
 by Hydra and instantiated, :func:`build_entry` (:func:`compose_entry` gives the composed dict for a

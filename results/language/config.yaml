@@ -12,13 +12,13 @@ suite:
     nnn_k: 12
     nnn_alpha: 1.0
     qb_beta: 20.0
-    lexical_weight: 0.5
+    lexical_weight: 0.3
     dense: true
     fuzzy_names: true
-    decision: verifier
-    classifier_c: 1.0
-    accept_threshold: 0.3562
-    held_threshold: 0.2713
+    decision: classifier
+    classifier_c: 3.0
+    accept_threshold: 0.0
+    held_threshold: 0.2954
   filament:
     _target_: smelldiff.dispersion.filaments.FilamentConfig
     dt: 0.05

@@ -11,10 +11,10 @@ correction: none
 nnn_k: 12
 nnn_alpha: 1.0
 qb_beta: 20.0
-lexical_weight: 0.5
+lexical_weight: 0.3
 dense: true
 fuzzy_names: true
-decision: verifier    # the scores rank, the open-set decision (smelldiff.graph.open_set) verifies
-classifier_c: 1.0
-accept_threshold: 0.3562  # the winner's probability needed to accept it
-held_threshold: 0.2713  # within a graph: its best-ranked gas's probability needed (in_graph.md)
+decision: classifier  # the open-set decision (smelldiff.graph.open_set) ranks and decides
+classifier_c: 3.0
+accept_threshold: 0.0   # the winner's probability needed to accept it (0: the most probable class wins)
+held_threshold: 0.2954  # within a graph: its best-ranked gas's probability needed (in_graph.md)

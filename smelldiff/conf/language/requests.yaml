@@ -373,3 +373,126 @@ requests:
   - {query: "the old trainers in the locker", gas: none, style: place}
   - {query: "the wax jacket in the cloakroom", gas: none, style: place}
   - {query: "the hot tarmac on the new road", gas: none, style: place}
+  # --- fourth batch: requests for every candidate, to widen the development split --------------
+  # The development split had saturated (79 of 80 gas requests right), so it could no longer choose
+  # between settings, and the open-set decision trains on it. Written in one pass, before any of
+  # them was scored, after the committed tables and the missions' failed test requests had been
+  # read: so no request here reuses a place, device or process of a test request known to us (no
+  # filling stations, refineries, two-stroke engines, camping fuel, leak-test rigs, pig slurry, mine
+  # gas, boiler alarms, cocktail bars or pool sanitiser tanks). Only the misspellings name their gas;
+  # one carbon monoxide request names petrol (the engine burning it), as the lawnmower one above does.
+  # Split by the same hash rule as the rest: 36 of these 114 land in development.
+  - {query: "the gas hob ring that keeps clicking but will not light", gas: methane, style: equipment}
+  - {query: "the Bunsen burner bench in the chemistry classroom", gas: methane, style: place}
+  - {query: "the district gas regulator kiosk on the corner", gas: methane, style: equipment}
+  - {query: "the anaerobic digester dome on the dairy farm", gas: methane, style: process}
+  - {query: "the gas fired kiln in the pottery studio", gas: methane, style: equipment}
+  - {query: "the fuel gas header at the pipeline compressor station", gas: methane, style: process}
+  - {query: "the catalytic bead detector beside the gas turbine", gas: methane, style: alarm}
+  - {query: "the cracked gas pipe under the floorboards", gas: methane, style: place}
+  - {query: "the bakery oven that runs on mains gas", gas: methane, style: equipment}
+  - {query: "the coal seam gas wellhead", gas: methane, style: process}
+  - {query: "a faint sulphury odorant by the meter box", gas: methane, style: symptom}
+  - {query: "metan smell in the kitchen", gas: methane, style: misspelling}
+  - {query: "the bleach tablets dissolving in the spa pool", gas: chlorine, style: equipment}
+  - {query: "the balance tank room under the swimming baths", gas: chlorine, style: place}
+  - {query: "the disinfection dosing skid at the water tower", gas: chlorine, style: equipment}
+  - {query: "a choking green haze drifting from the treatment works", gas: chlorine, style: colour}
+  - {query: "the hypochlorite generator at the desalination plant", gas: chlorine, style: process}
+  - {query: "the filtration shed at the water park", gas: chlorine, style: place}
+  - {query: "the bleaching vats at the textile mill", gas: chlorine, style: process}
+  - {query: "the cylinder store at the drinking water reservoir", gas: chlorine, style: place}
+  - {query: "the pungent disinfectant fog in the jacuzzi room", gas: chlorine, style: symptom}
+  - {query: "the halogen gas cabinet in the semiconductor fab", gas: chlorine, style: equipment}
+  - {query: "the brine electrolysers at the chemical works", gas: chlorine, style: process}
+  - {query: "the smell of the lido's changing huts", gas: chlorine, style: slang}
+  - {query: "the open fire in the cottage with a blocked chimney", gas: carbon_monoxide, style: equipment}
+  - {query: "the ice resurfacing machine driving around the rink", gas: carbon_monoxide, style: equipment}
+  - {query: "the converter gas at the steel works", gas: carbon_monoxide, style: process}
+  - {query: "the smouldering fire in the loft insulation", gas: carbon_monoxide, style: process}
+  - {query: "everyone gets a headache in the boat cabin when the heater runs", gas: carbon_monoxide, style: symptom}
+  - {query: "the kerosene space heater in the garage", gas: carbon_monoxide, style: equipment}
+  - {query: "the petrol pressure washer running indoors", gas: carbon_monoxide, style: equipment}
+  - {query: "the exhaust detectors in the multi-storey car park", gas: carbon_monoxide, style: alarm}
+  - {query: "the charcoal kiln in the woods", gas: carbon_monoxide, style: process}
+  - {query: "the tandoor oven in the restaurant kitchen", gas: carbon_monoxide, style: equipment}
+  - {query: "the stuffy tent with the stove lit inside", gas: carbon_monoxide, style: place}
+  - {query: "the high carboxyhaemoglobin reading in the ambulance", gas: carbon_monoxide, style: alarm}
+  - {query: "the kombucha brewing jars", gas: ethanol, style: process}
+  - {query: "the tray of wine glasses that was dropped at the reception", gas: ethanol, style: symptom}
+  - {query: "the sake brewery", gas: ethanol, style: place}
+  - {query: "the off-gas of the bioreactor at the yeast plant", gas: ethanol, style: process}
+  - {query: "the boozy smell of fermenting fruit in the bin", gas: ethanol, style: symptom}
+  - {query: "the shellac thinner used on the antique table", gas: ethanol, style: equipment}
+  - {query: "the tincture extraction room at the herbal pharmacy", gas: ethanol, style: process}
+  - {query: "the vapour from the flambe pan", gas: ethanol, style: process}
+  - {query: "the breathalyser test station at the roadside", gas: ethanol, style: alarm}
+  - {query: "the mead fermenting in the cellar", gas: ethanol, style: process}
+  - {query: "the sanitising gel station in the hospital corridor", gas: ethanol, style: equipment}
+  - {query: "the ethannol drum in the print shop", gas: ethanol, style: misspelling}
+  - {query: "the leaking refrigerant pipe at the ice cream factory", gas: ammonia, style: equipment}
+  - {query: "the droppings in the pigeon loft", gas: ammonia, style: place}
+  - {query: "the rabbit hutch that has not been cleaned for weeks", gas: ammonia, style: symptom}
+  - {query: "the nitrogen fertiliser store at the farm co-op", gas: ammonia, style: place}
+  - {query: "the cooling plant of the brewery's cold room", gas: ammonia, style: equipment}
+  - {query: "the ammonium hydroxide bottle in the lab", gas: ammonia, style: equipment}
+  - {query: "the urine soaked straw in the cattle pen", gas: ammonia, style: place}
+  - {query: "the feed leak at the nitric acid plant", gas: ammonia, style: process}
+  - {query: "the public urinals at the station", gas: ammonia, style: place}
+  - {query: "the old perm solution at the hairdresser", gas: ammonia, style: equipment}
+  - {query: "the household cleaner that stings the nose", gas: ammonia, style: symptom}
+  - {query: "the chicken manure pellets in the garden centre", gas: ammonia, style: process}
+  - {query: "the mud flats at low tide", gas: hydrogen_sulfide, style: place}
+  - {query: "the sulphur spring spa", gas: hydrogen_sulfide, style: place}
+  - {query: "the rotting seaweed piled on the beach", gas: hydrogen_sulfide, style: place}
+  - {query: "the hatch on the sour crude storage tank", gas: hydrogen_sulfide, style: equipment}
+  - {query: "the stagnant bilge water of the fishing boat", gas: hydrogen_sulfide, style: place}
+  - {query: "the stinking black water in the blocked gully", gas: hydrogen_sulfide, style: colour}
+  - {query: "the viscose rayon spinning shed", gas: hydrogen_sulfide, style: process}
+  - {query: "the rotten eggs stink from the hot water tank", gas: hydrogen_sulfide, style: equipment}
+  - {query: "the drain connection in the restaurant basement", gas: hydrogen_sulfide, style: place}
+  - {query: "the landfill leachate lagoon", gas: hydrogen_sulfide, style: place}
+  - {query: "the bad egg smell from the shower", gas: hydrogen_sulfide, style: symptom}
+  - {query: "hydrogen sulfate smell at the works", gas: hydrogen_sulfide, style: misspelling}
+  - {query: "the lifting gas for the parade balloons", gas: helium, style: process}
+  - {query: "the NMR spectrometer room in the chemistry department", gas: helium, style: place}
+  - {query: "the carrier gas bottle of the gas chromatograph", gas: helium, style: equipment}
+  - {query: "the dilution refrigerator in the quantum computing lab", gas: helium, style: equipment}
+  - {query: "the rocket propellant tank pressurisation line", gas: helium, style: process}
+  - {query: "the superfluid experiment in the physics basement", gas: helium, style: place}
+  - {query: "the gas that rises faster than anything except hydrogen", gas: helium, style: symptom}
+  - {query: "the heliox bottles in the hospital", gas: helium, style: equipment}
+  - {query: "the canister in the balloon modelling kit", gas: helium, style: equipment}
+  - {query: "the noble gas that escapes through the tiniest cracks", gas: helium, style: slang}
+  - {query: "the inflatable advertising balloon on the showroom roof", gas: helium, style: place}
+  - {query: "the hellium cylinder at the florist", gas: helium, style: misspelling}
+  - {query: "the refuelling rig in the racing pit lane", gas: gasoline_vapor, style: place}
+  - {query: "the jet ski fuel tank", gas: gasoline_vapor, style: equipment}
+  - {query: "the fuel injectors the mechanic took off", gas: gasoline_vapor, style: process}
+  - {query: "the go-kart track pits", gas: gasoline_vapor, style: place}
+  - {query: "the classic car garage where the tank was drained", gas: gasoline_vapor, style: place}
+  - {query: "the aviation fuel for the light aircraft", gas: gasoline_vapor, style: process}
+  - {query: "the hydrocarbon smell from the underground storage tank", gas: gasoline_vapor, style: equipment}
+  - {query: "the fuel spilled from the crashed car on the road", gas: gasoline_vapor, style: symptom}
+  - {query: "the naphtha solvent drum", gas: gasoline_vapor, style: equipment}
+  - {query: "the overturned fuel tanker on the motorway", gas: gasoline_vapor, style: process}
+  - {query: "a sweet sharp fuel smell in the car park stairwell", gas: gasoline_vapor, style: symptom}
+  - {query: "the parts washer the mechanic filled with fuel", gas: gasoline_vapor, style: equipment}
+  - {query: "the spot right under the open skylight", gas: air, style: place}
+  - {query: "the meadow outside the building", gas: air, style: place}
+  - {query: "the room after the windows were open all night", gas: air, style: symptom}
+  - {query: "the corridor with the air conditioning on", gas: air, style: equipment}
+  - {query: "a normal office that smells of nothing", gas: air, style: slang}
+  - {query: "the area the robot already checked and found clean", gas: air, style: alarm}
+  - {query: "the garlic press in the sink", gas: none, style: equipment}
+  - {query: "the herbs drying above the kitchen window", gas: none, style: place}
+  - {query: "the lilies in the hotel lobby", gas: none, style: place}
+  - {query: "the tea leaves in the caddy", gas: none, style: equipment}
+  - {query: "the fabric softener in the laundry", gas: none, style: symptom}
+  - {query: "the bar of soap in the bathroom", gas: none, style: equipment}
+  - {query: "the truffle oil on the pasta", gas: none, style: slang}
+  - {query: "the new plastic shower curtain", gas: none, style: symptom}
+  - {query: "the sweaty football kit in the bag", gas: none, style: symptom}
+  - {query: "the ginger biscuits in the tin", gas: none, style: slang}
+  - {query: "the wet clay in the pottery studio", gas: none, style: place}
+  - {query: "the pine needles under the christmas tree", gas: none, style: place}

@@ -16,9 +16,10 @@ suite:
     dense: true
     fuzzy_names: true
     decision: classifier
-    classifier_c: 3.0
-    accept_threshold: 0.0
-    held_threshold: 0.2954
+    classifier_c: 1.0
+    classifier_balanced: true
+    accept_threshold: 0.3033
+    held_threshold: 0.2231
   filament:
     _target_: smelldiff.dispersion.filaments.FilamentConfig
     dt: 0.05
@@ -44,6 +45,9 @@ suite:
   - 3.0
   - 10.0
   - 30.0
+  classifier_balanced:
+  - false
+  - true
   folds: 5
   max_false_accept_rate: 0.05
   world: reference_room

@@ -164,6 +164,7 @@ class LanguageSuite:
     corrections: list[str]
     lexical_weights: list[float]
     classifier_cs: list[float]      # the open-set decision's inverse regularisations (grid rows)
+    classifier_balanced: list[bool]  # and its class weighting: none, or balanced (grid rows)
     folds: int                      # cross-validation folds of the development split (classifier rows)
     max_false_accept_rate: float    # calibration: at most this share of air / outside requests accepted
     world: str
@@ -202,9 +203,10 @@ class LanguageSuite:
         for decision in ("verifier", "classifier"):
             for w in self.lexical_weights:
                 for c in self.classifier_cs:
-                    out.append(base | {"representation": "ensemble", "aggregate": "max", "correction": "none",
-                                       "lexical_weight": float(w), "dense": True, "decision": decision,
-                                       "classifier_c": float(c)})
+                    for balanced in self.classifier_balanced:
+                        out.append(base | {"representation": "ensemble", "aggregate": "max", "correction": "none",
+                                           "lexical_weight": float(w), "dense": True, "decision": decision,
+                                           "classifier_c": float(c), "classifier_balanced": bool(balanced)})
         return out
 
     def dev_scores(self, encoder, cfg: GroundingConfig, grounder: Grounder, dev: list[Request]) -> np.ndarray:
@@ -269,7 +271,8 @@ class LanguageSuite:
                 r = self.evaluate(encoder, cfg, dev, test)
                 label = "BM25 only" if not cfg.dense else f"{cfg.representation}" + (
                     f" ({cfg.aggregate})" if cfg.representation == "ensemble" else "")
-                decision = "margin" if cfg.decision == "margin" else f"{cfg.decision} (C {cfg.classifier_c:g})"
+                weights = ", balanced" if cfg.classifier_balanced else ""
+                decision = "margin" if cfg.decision == "margin" else f"{cfg.decision} (C {cfg.classifier_c:g}{weights})"
                 row = {"encoder": name, "representation": label, "correction": cfg.correction if cfg.dense else "-",
                        "lexical weight": cfg.lexical_weight, "decision": decision} | {
                     k: v for k, v in r.items() if not k.startswith("_")}

@@ -145,7 +145,8 @@ class GroundingConfig:
     lexical_weight: weight of the scaled BM25 score (0: dense only); dense: False scores by BM25
     alone (the lexical baseline); fuzzy_names: misspelled names count as named;
     decision: margin | classifier | verifier (the module docstring); classifier_c: the classifier's
-    inverse regularisation; accept_threshold: the winner's margin over air (``margin``) or its
+    inverse regularisation; classifier_balanced: its classes weighed by the inverse of their counts;
+    accept_threshold: the winner's margin over air (``margin``) or its
     probability (``classifier``, ``verifier``) needed to accept it; held_threshold: the probability
     a graph's best-ranked gas needs to be accepted within the graph (:meth:`Grounder.within`;
     None: the catalogue-wide answer only; unused with ``margin``).
@@ -163,6 +164,7 @@ class GroundingConfig:
     fuzzy_names: bool
     decision: str
     classifier_c: float
+    classifier_balanced: bool
     accept_threshold: float
     held_threshold: float | None
 
@@ -244,7 +246,7 @@ class Grounder:
             from smelldiff.graph.open_set import fit_open_set
 
             self.classifier = fit_open_set(self.features, candidate_texts("ensemble"), language_config()["outside"],
-                                           self.config.classifier_c, holdout)
+                                           self.config.classifier_c, holdout, self.config.classifier_balanced)
 
     def features(self, queries: list[str], scores: np.ndarray | None = None) -> np.ndarray:
         """(Q, dim + C) the open-set classifier's input: the embedding and the candidate scores

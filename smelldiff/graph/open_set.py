@@ -59,8 +59,10 @@ class OpenSetClassifier:
 
 
 def fit_open_set(features: FeatureFn, candidate_texts: dict[str, list[str]], outside_texts: list[str],
-                 c: float, holdout: Collection[str] = ()) -> OpenSetClassifier:
-    """Fit the decision with inverse regularisation ``c`` (scikit-learn's C; lbfgs, deterministic).
+                 c: float, holdout: Collection[str] = (), balanced: bool = False) -> OpenSetClassifier:
+    """Fit the decision with inverse regularisation ``c`` (scikit-learn's C; lbfgs, deterministic);
+    ``balanced`` weighs each class by the inverse of its share of the examples (``none`` has about
+    three times as many as a gas), so that no class wins by its count alone.
 
     features: texts -> (N, F) feature rows (the grounder's embedding and candidate scores)."""
     if not c > 0:
@@ -70,5 +72,6 @@ def fit_open_set(features: FeatureFn, candidate_texts: dict[str, list[str]], out
     missing = set(classes) - set(labels)
     if missing:
         raise ValueError(f"the open-set decision has no training example of {sorted(missing)}")
-    model = LogisticRegression(C=c, max_iter=5000).fit(features(texts), np.array(labels))
+    model = LogisticRegression(C=c, max_iter=5000, class_weight="balanced" if balanced else None)
+    model.fit(features(texts), np.array(labels))
     return OpenSetClassifier(classes, model)

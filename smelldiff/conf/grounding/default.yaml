@@ -15,6 +15,7 @@ lexical_weight: 0.3
 dense: true
 fuzzy_names: true
 decision: classifier  # the open-set decision (smelldiff.graph.open_set) ranks and decides
-classifier_c: 3.0
-accept_threshold: 0.0   # the winner's probability needed to accept it (0: the most probable class wins)
-held_threshold: 0.2954  # within a graph: its best-ranked gas's probability needed (in_graph.md)
+classifier_c: 1.0
+classifier_balanced: true   # classes weighed by the inverse of their example counts
+accept_threshold: 0.3033  # the winner's probability needed to accept it
+held_threshold: 0.2231  # within a graph: its best-ranked gas's probability needed (in_graph.md)

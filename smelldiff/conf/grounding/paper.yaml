@@ -13,5 +13,6 @@ dense: true
 fuzzy_names: false
 decision: margin
 classifier_c: 1.0      # unused with decision: margin
+classifier_balanced: false
 accept_threshold: 0.0
 held_threshold: null     # no decision within a graph (the paper grounds over the catalogue)

@@ -11,6 +11,7 @@ encoders:                             # the first is the default encoder; unavai
 corrections: [none, nnn, nnn_bank, qbnorm]
 lexical_weights: [0.0, 0.3, 0.5, 1.0]
 classifier_cs: [0.3, 1.0, 3.0, 10.0, 30.0]   # the open-set decision's grid (smelldiff.graph.open_set)
+classifier_balanced: [false, true]           # and its class weighting
 folds: 5                              # its development split is scored by 5-fold cross-validation
 max_false_accept_rate: 0.05           # calibration: at most 5 % of air / outside development requests accepted
 world: reference_room

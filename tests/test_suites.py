@@ -28,7 +28,7 @@ def test_flow_crosscheck_suite(tmp_path):
 def test_language_suite_selects_the_configured_default_and_meets_the_targets(tmp_path):
     out = tmp_path / "lang"
     run_eval("language", out, "suite.encoders=[{name: minilm}]", "suite.corrections=[none,nnn]",
-             "suite.lexical_weights=[0.0,0.3]", "suite.classifier_cs=[1.0]")
+             "suite.lexical_weights=[0.0,0.3]", "suite.classifier_cs=[1.0]", "suite.classifier_balanced=[true]")
     result = json.loads((out / "selection.json").read_text())
     assert result["agrees"], result  # conf/grounding/default.yaml is the development split's choice
     best = result["best"]

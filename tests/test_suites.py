@@ -82,10 +82,11 @@ def test_results_index_lists_each_suite_with_its_paper_comparison(tmp_path):
 @pytest.mark.slow
 def test_missions_suite_on_two_missions(tmp_path):
     out = tmp_path / "missions"
-    run_eval("missions", out, "suite.count=2", "suite.splits=[development,test]", "suite.workers=1",
+    # two workers forked from a parent whose torch thread pool runs two threads: they used to hang
+    run_eval("missions", out, "suite.count=2", "suite.splits=[development,test]", "suite.workers=2",
              "~suite.planners.diffusion", "suite.progress=false",
              "suite.families=[{name: reference_room, world: reference_room, flow: potential}]",
-             "suite.mission.sweep.spin_up=30.0")
+             "suite.mission.sweep.spin_up=30.0", env={"OMP_NUM_THREADS": "2", "MKL_NUM_THREADS": "2"})
     rows = list(csv.DictReader((out / "per_case.csv").open()))
     assert len(rows) == 2 * 3  # two missions, three goals, one planner
     assert {r["goal"] for r in rows} == {"smoothed peak", "ours", "oracle"}

@@ -99,6 +99,11 @@ _STATE: dict = {}
 
 
 def _init(mission, planners):
+    """A worker's state. One torch thread per worker (the workers share the cores): a worker forked
+    from a parent whose OpenMP pool had started hangs in its first multi-threaded torch call."""
+    import torch
+
+    torch.set_num_threads(1)
     _STATE.update(mission=mission, planners=planners)
 
 

@@ -134,7 +134,7 @@ def load_release(folder: str | Path) -> tuple[torch.nn.Module, dict]:
     if not meta_path.exists() or not weights.exists():
         raise CheckpointError(f"{folder}: a released checkpoint needs metadata.json and weights.safetensors")
     meta = read_json(meta_path, RELEASE_FORMAT, RELEASE_VERSION, CheckpointError, "checkpoint metadata")
-    if meta.get("architecture") not in MODELS:
+    if not isinstance(meta.get("architecture"), str) or meta["architecture"] not in MODELS:
         raise CheckpointError(f"{meta_path}: unknown architecture {meta.get('architecture')!r}")
     check_metadata(meta, meta_path)
     checked_file(weights, CheckpointError, "checkpoint weights", MAX_WEIGHTS_BYTES)
@@ -172,7 +172,7 @@ def load_training_checkpoint(path: str | Path) -> tuple[torch.nn.Module, dict, i
         step = int(ckpt["global_step"])
     except Exception as err:  # torch raises several types for truncated or foreign files
         raise CheckpointError(f"{path}: not a readable training checkpoint ({type(err).__name__}: {err})") from None
-    if hp.get("architecture") not in MODELS:
+    if not isinstance(hp.get("architecture"), str) or hp["architecture"] not in MODELS:
         raise CheckpointError(f"{path}: unknown architecture {hp.get('architecture')!r}")
     model = MODELS[hp["architecture"]](**(hp.get("network") or {}))
     ema = {k[len("ema."):]: v for k, v in state.items() if k.startswith("ema.")}

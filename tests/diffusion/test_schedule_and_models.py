@@ -135,3 +135,7 @@ def test_release_metadata_beyond_the_caps_is_refused_before_anything_is_built(tm
         meta_path.write_text(json.dumps(meta | change))
         with pytest.raises(CheckpointError, match=f"{field} .* is outside what a release may hold"):
             load_release(tmp_path / "rel")
+    for architecture in ([], {"v1": 1}, "v9", None):  # a list once raised TypeError (unhashable)
+        meta_path.write_text(json.dumps(meta | {"architecture": architecture}))
+        with pytest.raises(CheckpointError, match="unknown architecture"):
+            load_release(tmp_path / "rel")

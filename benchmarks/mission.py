@@ -29,7 +29,6 @@ CASES = {  # name: (mission overrides, leaks, request)
 
 
 def main() -> None:
-
     rows = []
     for name, (overrides, leaks, request) in CASES.items():
         mission = build_entry("mission", "default", overrides)

@@ -9,6 +9,7 @@ data (the gas catalogue, request sets, probes) is read as YAML, :func:`config_en
 
 from __future__ import annotations
 
+import copy
 from functools import lru_cache
 from importlib import resources
 from pathlib import Path
@@ -107,7 +108,19 @@ def compose_entry(group: str, name: str, overrides: list[str] | None = None, err
     (``planner=diffusion``) or sets a value (``flow.speed=1.0``, YAML-typed; a leading ``+`` is
     accepted, ``~key`` removes one), also one that the file leaves at its target's default: the
     target's signature then checks the name when it is built. An unknown entry or a malformed
-    override is ``error`` naming it."""
+    override is ``error`` naming it. Without overrides an entry is composed once per process (Hydra's
+    compose takes 0.1 s) and each call gets its own copy."""
+    if not overrides:
+        return copy.deepcopy(_composed(group, name, error))
+    return _compose(group, name, overrides, error)
+
+
+@lru_cache(maxsize=64)
+def _composed(group: str, name: str, error: type[ValueError]) -> dict:
+    return _compose(group, name, None, error)
+
+
+def _compose(group: str, name: str, overrides: list[str] | None, error: type[ValueError]) -> dict:
     from hydra import compose, initialize_config_dir
     from hydra.core.global_hydra import GlobalHydra
     from hydra.errors import HydraException
@@ -170,30 +183,23 @@ def override(key: str, value) -> str:
     return f"{key}={text.removesuffix(chr(10) + '...' + chr(10)).strip()}"
 
 
-@lru_cache(maxsize=64)
-def _composed(group: str, name: str, error: type[ValueError]) -> dict:
-    """compose_entry without overrides, composed once per entry (Hydra's compose takes 0.1 s)."""
-    return compose_entry(group, name, None, error)
-
-
 def build_entry(group: str, name: str, overrides: dict | list[str] | None = None, error: type[ValueError] = ValueError):
     """The object of ``conf/<group>/<name>.yaml``, composed by :func:`compose_entry` and built by
     ``hydra.utils.instantiate``: this is how the package reads every config that builds an object.
     ``overrides``: ``KEY=VALUE`` strings (as on the command line, merged into the entry), or
     {setting: value}, each replacing the entry's setting whole. A setting the target does not take
     is ``error`` naming the known ones; an error the target raises is raised unwrapped."""
-    import copy
     import inspect
 
     import hydra
     from hydra.errors import InstantiationException
 
-    if overrides is None or isinstance(overrides, dict):
-        for key, value in (overrides or {}).items():
+    if isinstance(overrides, dict):
+        for key, value in overrides.items():
             if not _plain(value):
                 raise error(f"{group} setting {key}: a config holds plain values (numbers, text, lists, "
                             f"mappings), got {type(value).__name__}")
-        cfg = copy.deepcopy(_composed(group, name, error)) | (overrides or {})
+        cfg = compose_entry(group, name, None, error) | overrides
     else:
         cfg = compose_entry(group, name, overrides, error)
     target = cfg.get("_target_")

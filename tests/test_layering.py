@@ -4,6 +4,7 @@ Also: the planner and the sampler path load neither the data-set room nor Lightn
 fresh interpreter)."""
 
 import ast
+import functools
 import json
 import os
 import subprocess
@@ -17,12 +18,13 @@ PACKAGE = Path(__file__).resolve().parents[1] / "smelldiff"
 LAYERS = {"": 1, "world": 1, "config_files": 1, "cache": 1, "versioned_files": 1, "output_dirs": 1,
           "flow": 2, "diffusion": 2, "dispersion": 3, "planning": 3, "sensing": 4, "execution": 4,
           "mapping": 5, "correction": 5, "graph": 6, "mission": 7, "data": 8, "training": 8,
-          "training_curves": 8, "eval": 9, "cli": 10, "entry": 10}
-# the training half of diffusion/ (Lightning) is layer 8; the rest of the folder is inference
+          "training_curves": 8, "diffusion training": 8, "eval": 9, "cli": 10, "entry": 10}
+# the training half of diffusion/ (Lightning) is the room "diffusion training"; the rest is inference
 TRAINING_MODULES = {"smelldiff.diffusion.datamodule", "smelldiff.diffusion.lightning_module",
                     "smelldiff.diffusion.distillation"}
 
 
+@functools.cache
 def _modules() -> dict[str, set[str]]:
     """Every package module -> the package modules it imports anywhere in its source."""
     paths = {".".join(p.relative_to(PACKAGE.parent).with_suffix("").parts).removesuffix(".__init__"): p
@@ -46,8 +48,6 @@ def _room(module: str) -> str:
 
 def _layer(module: str) -> int:
     room = _room(module)
-    if room == "diffusion training":
-        return LAYERS["training"]
     assert room in LAYERS, f"{module}: room {room!r} has no layer in DESIGN.md; add it there and here"
     return LAYERS[room]
 
@@ -73,10 +73,11 @@ def test_no_import_cycle_between_modules():
     def visit(node: str, stack: list[str]) -> None:
         state[node] = 1
         for nxt in sorted(graph.get(node, ())):
-            if state.get(nxt) == 1:
-                cycles.append(" -> ".join([*stack[stack.index(nxt):], node, nxt] if nxt in stack else [node, nxt]))
+            path = [*stack, node]
+            if state.get(nxt) == 1:  # on the current path: a cycle back to it
+                cycles.append(" -> ".join([*path[path.index(nxt):], nxt]))
             elif nxt not in state:
-                visit(nxt, [*stack, node])
+                visit(nxt, path)
         state[node] = 2
 
     for module in sorted(graph):

@@ -127,6 +127,14 @@ def check_metadata(meta: dict, meta_path: Path) -> None:
             refuse(f"network.{key}", value, f"whole numbers in [0, {MAX_WIDTH}], at most 16 of them")
 
 
+def _architecture(record: dict, where) -> type:
+    """The denoiser class that ``record["architecture"]`` names; anything else is a CheckpointError."""
+    name = record.get("architecture")
+    if not isinstance(name, str) or name not in MODELS:
+        raise CheckpointError(f"{where}: unknown architecture {name!r}")
+    return MODELS[name]
+
+
 def load_release(folder: str | Path) -> tuple[torch.nn.Module, dict]:
     """Rebuild the denoiser from ``metadata.json`` and load ``weights.safetensors``; (model, metadata)."""
     folder = Path(folder)
@@ -134,8 +142,7 @@ def load_release(folder: str | Path) -> tuple[torch.nn.Module, dict]:
     if not meta_path.exists() or not weights.exists():
         raise CheckpointError(f"{folder}: a released checkpoint needs metadata.json and weights.safetensors")
     meta = read_json(meta_path, RELEASE_FORMAT, RELEASE_VERSION, CheckpointError, "checkpoint metadata")
-    if not isinstance(meta.get("architecture"), str) or meta["architecture"] not in MODELS:
-        raise CheckpointError(f"{meta_path}: unknown architecture {meta.get('architecture')!r}")
+    _architecture(meta, meta_path)
     check_metadata(meta, meta_path)
     checked_file(weights, CheckpointError, "checkpoint weights", MAX_WEIGHTS_BYTES)
     try:
@@ -172,9 +179,7 @@ def load_training_checkpoint(path: str | Path) -> tuple[torch.nn.Module, dict, i
         step = int(ckpt["global_step"])
     except Exception as err:  # torch raises several types for truncated or foreign files
         raise CheckpointError(f"{path}: not a readable training checkpoint ({type(err).__name__}: {err})") from None
-    if not isinstance(hp.get("architecture"), str) or hp["architecture"] not in MODELS:
-        raise CheckpointError(f"{path}: unknown architecture {hp.get('architecture')!r}")
-    model = MODELS[hp["architecture"]](**(hp.get("network") or {}))
+    model = _architecture(hp, path)(**(hp.get("network") or {}))
     ema = {k[len("ema."):]: v for k, v in state.items() if k.startswith("ema.")}
     missing, unexpected = model.load_state_dict(ema, strict=False)
     if missing or unexpected:

@@ -177,13 +177,6 @@ class CLIPEncoder(TextEncoder):
             return self.model.encode_text(self.tokenizer(texts)).float().numpy()
 
 
-def encoder_names() -> list[str]:
-    """The encoders of conf/encoder/."""
-    from smelldiff.config_files import config_names
-
-    return config_names("encoder")
-
-
 def build_encoder(name: str, **kwargs) -> TextEncoder:
     """The encoder of conf/encoder/<name>.yaml (kwargs override its settings); an unknown name or
     setting is an :class:`EncoderError` listing the known ones."""

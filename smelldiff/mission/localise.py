@@ -10,7 +10,9 @@ sees where the first one found the leak, at a fraction of the back-substitutions
 keep the first pass's (lower) probabilities. A gas with one zone uses every reading of the sweep. With
 several zones (several leaks, or one plume the threshold split), each zone's inference reads the
 cells within ``search_radius`` of that zone only, with its candidates there too, so that a second
-plume is not mistaken for the first one's model error.
+plume is not mistaken for the first one's model error. Then the whole map decides which zones'
+sources are leaks (:mod:`smelldiff.mapping.joint_sources`): a zone whose source the map does not
+need, a part of another zone's plume, takes that zone's estimate.
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ from scipy import ndimage
 from smelldiff.dispersion.domain import DispersionDomain
 from smelldiff.dispersion.filaments import FilamentConfig
 from smelldiff.mapping.estimators import SourceEstimate, smoothed_peak
+from smelldiff.mapping.joint_sources import explain_zones
 from smelldiff.mapping.source_term import (
     SourcePosterior,
     SourceReceptorModel,
@@ -45,6 +48,8 @@ class LocaliseConfig:
     threads: int = 2  # back-substitutions of the forward model at once (1 where processes share the cores)
     coarse: int = 2  # the first pass's lattice step in mean-field cells (1: one pass over every cell)
     refine_mass: float = 0.9  # the second pass covers the first's most probable cells holding this mass
+    joint: bool = False  # several zones of a gas: keep the sources the whole map needs (joint_sources)
+    joint_penalty: float | None = None  # per source, tempered log-likelihood; None: the information criterion
 
     def __post_init__(self):
         if int(self.coarse) != self.coarse or self.coarse < 1 or not 0 < self.refine_mass <= 1:
@@ -122,7 +127,27 @@ def localise_gas(domain: DispersionDomain, sweep: SweepMap, zones: list[Zone], s
         if refined is not model:  # new candidates: the posterior again
             model = refined
             found = locate_zones(sweep, zones, smooth, config, model, term)
+    if config.joint and len(found) > 1:
+        found = joint_zones(sweep, zones, found, model, term, config)
     return found, GasModel(model, region)
+
+
+def joint_zones(sweep: SweepMap, zones: list[Zone], found: list, model: SourceReceptorModel,
+                term: SourceTermConfig, config: LocaliseConfig) -> list:
+    """``found`` with each zone whose own source the whole map does not need taking the estimate
+    (and posterior) of the kept source that explains it (:func:`explain_zones`)."""
+    fit = explain_zones(sweep, model, np.array([post.mode for _, post in found]),
+                        np.array([z.peak_position for z in zones]), term, config.joint_penalty)
+    out = []
+    for k, (z, (est, post)) in enumerate(zip(zones, found, strict=True)):
+        by = fit.explained_by[k]
+        if by == k:
+            out.append((est, post))
+            continue
+        kept_est, kept_post = found[by]
+        info = dict(kept_est.info) | {"explained_by": by, "own_estimate": est.position.tolist()}
+        out.append((SourceEstimate(est.gas, est.method, kept_est.position.copy(), z.index, info), kept_post))
+    return out
 
 
 def locate_zones(sweep: SweepMap, zones: list[Zone], smooth: np.ndarray, config: LocaliseConfig,

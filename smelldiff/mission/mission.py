@@ -36,21 +36,35 @@ from smelldiff.world.room import Room, load_room
 @dataclass(frozen=True)
 class SecondLook:
     """When and how the robot looks twice: if the requested gas's credible radius exceeds ``when``
-    m, it dwells ``dwell`` s at stations ``spacing`` m apart within ``radius`` m of the mode; and
-    again around the new mode, up to ``looks`` looks in all, while the radius stays over ``when``."""
+    m, it dwells ``dwell`` s at stations ``spacing`` m apart within ``radius`` m of the mode
+    (``around: mode``) or of any cell of the posterior's credible region (``around: credible``:
+    where the posterior is unsure, e.g. along a plume's axis, which one sweep cannot resolve), at
+    most ``max_stations`` of them (the lattice widens to fit); and again around the new posterior,
+    up to ``looks`` looks in all, while the radius stays over ``when``."""
 
     when: float = 0.3  # m
     radius: float = 0.8  # m
     spacing: float = 0.2  # m
     dwell: float = 3.0  # s
     looks: int = 1
+    around: str = "mode"  # mode | credible
+    max_stations: int | None = None
 
     def __post_init__(self):
         if int(self.looks) != self.looks or self.looks < 1:
             raise ValueError(f"second_look.looks must be a whole number >= 1, got {self.looks!r}")
+        if self.around not in ("mode", "credible"):
+            raise ValueError(f"second_look.around must be 'mode' or 'credible', got {self.around!r}")
 
     def look(self) -> LocalLookConfig:
-        return LocalLookConfig(self.radius, self.spacing, self.dwell)
+        return LocalLookConfig(self.radius, self.spacing, self.dwell, self.max_stations)
+
+    def points(self, post) -> np.ndarray | None:
+        """Where to look (the mode first, the lattice's anchor) for the posterior ``post``; None when
+        its credible radius is within ``when``."""
+        if post.radius <= self.when:
+            return None
+        return post.mode[None] if self.around == "mode" else np.vstack([post.mode, post.region])
 
 
 @dataclass
@@ -187,8 +201,7 @@ class Mission:
                 _, found = inferred(target, sweeps[target])
             if not found:
                 return None
-            strongest = found[0][1]  # zones come strongest first
-            return strongest.mode if strongest.radius > self.look.when else None
+            return self.look.points(found[0][1])  # zones come strongest first
 
         with _timed(times, "sweep", progress):
             path = serpentine_path(room, lane_spacing=self.lane_spacing)

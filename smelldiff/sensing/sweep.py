@@ -157,8 +157,8 @@ def run_sweep(domain: DispersionDomain, sources: dict[str, np.ndarray], path: np
 
     Returns the maps and a record {"times", "positions", "true_ppm": {gas: (T,)}, "readings": ...}.
     With ``look``, the robot then takes a second look (:mod:`smelldiff.sensing.local_look`) around
-    ``centre(maps)`` (2,) m in the same plume (``centre`` may return None: no look is taken, and
-    the record is the sweep's alone); the record's "looked" holds the maps of the sweep's
+    ``centre(maps)``, one point (2,) m or several (K, 2) m, in the same plume (``centre`` may return
+    None: no look is taken, and the record is the sweep's alone); the record's "looked" holds the maps of the sweep's
     and the dwelling readings together and "stations" the (S, 2) m stations. Up to ``looks`` looks
     are taken in turn, each around ``centre`` of the maps so far (sweep and earlier looks), until
     ``centre`` returns None; "looks" counts them. The returned maps stay the sweep's alone,

@@ -7,6 +7,7 @@ import pytest
 from smelldiff.dispersion.domain import DispersionDomain
 from smelldiff.dispersion.filaments import FilamentConfig
 from smelldiff.flow.backends import PotentialFlow
+from smelldiff.mapping.joint_sources import explain_zones
 from smelldiff.mapping.source_term import (
     NoEvidenceError,
     SourceModelFileError,
@@ -112,3 +113,20 @@ def test_a_model_extended_in_steps_has_the_columns_of_one_built_at_once(model, b
         source_receptor_model(domain, "ethanol", FilamentConfig(), config, region, cache=False, base=other)
     with pytest.raises(ValueError, match="threads and lattice"):
         source_receptor_model(domain, "ethanol", FilamentConfig(), config, region, cache=False, lattice=0)
+
+
+def test_the_whole_map_keeps_two_leaks_and_folds_a_split_plume_into_its_source(model):
+    """Noise-free readings: two releases give two kept sources; one release seen as two zones (its
+    source and a spurious point along its plume) keeps the source alone, and the spurious zone is
+    explained by it."""
+    observed = lanes(model.grid)
+    a, b = np.array([0.85, 0.75]), np.array([3.05, 2.15])
+    one = readings(model, a, observed)
+    two = SweepMap("ethanol", model.grid, one.mean + readings(model, b, observed).mean, one.count)
+    fit = explain_zones(two, model, np.array([a, b]), np.array([a, b]))
+    assert fit.kept == (0, 1) and fit.explained_by == {0: 0, 1: 1}
+    spurious = a + [0.6, 0.0]
+    fit = explain_zones(one, model, np.array([spurious, a]), np.array([spurious, a]))
+    assert fit.kept == (1,) and fit.explained_by == {0: 1, 1: 1}
+    assert fit.scores[(1,)] > fit.scores[(0, 1)] > fit.scores[(0,)]
+    assert explain_zones(one, model, a[None], a[None]).kept == (0,)  # one zone: nothing to choose

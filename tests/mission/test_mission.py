@@ -135,3 +135,16 @@ def test_the_two_pass_forward_model_finds_a_noise_free_source_as_one_pass_does(w
         np.testing.assert_array_equal(again.model.table[:sizes[coarse]], known.model.table)
         assert coarse > 1 or len(again.model.cells) == sizes[coarse]
     assert sizes[2] < sizes[1]
+
+
+def test_the_second_look_goes_to_the_mode_or_over_the_credible_region():
+    from types import SimpleNamespace
+
+    from smelldiff.mission.mission import SecondLook
+
+    post = SimpleNamespace(mode=np.array([1.0, 2.0]), radius=0.6, region=np.array([[1.0, 2.0], [1.4, 2.0]]))
+    np.testing.assert_array_equal(SecondLook().points(post), [[1.0, 2.0]])
+    np.testing.assert_array_equal(SecondLook(around="credible").points(post), [[1.0, 2.0], [1.0, 2.0], [1.4, 2.0]])
+    assert SecondLook(when=0.6).points(post) is None  # the posterior is narrow enough: no look
+    with pytest.raises(ValueError, match="second_look.around"):
+        SecondLook(around="peak")

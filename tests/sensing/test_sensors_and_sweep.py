@@ -125,6 +125,14 @@ def test_a_second_look_dwells_at_free_stations_around_the_peak_and_leaves_the_sw
     assert len(cells) and not maps.inflated[tuple(cells.T)].any()  # by the wall: only free stations
     with pytest.raises(ValueError, match="local look"):
         LocalLookConfig(0.4, 0.2, 0.0)
+    ridge = np.column_stack([np.full(11, 1.0), np.arange(2.0, 3.01, 0.1)])  # a credible region along y, clear
+    around = look_stations(ridge, maps, LocalLookConfig(radius=0.2, spacing=0.2, dwell=2.0))
+    assert len(around) == 3 * 6 + 2  # y 2.0..3.0 at x 0.8, 1.0, 1.2, and y 1.8 and 3.2 at x 1.0
+    assert np.all(np.min(np.linalg.norm(around[:, None] - ridge[None], axis=2), axis=1) <= 0.2 + 1e-9)
+    capped = look_stations(ridge, maps, LocalLookConfig(radius=0.2, spacing=0.2, dwell=2.0, max_stations=8))
+    assert 0 < len(capped) <= 8  # the lattice widens until the stations fit
+    with pytest.raises(ValueError, match="max_stations"):
+        LocalLookConfig(0.4, 0.2, 1.0, max_stations=0)
     positions, dwelling = look_trajectory(np.array([2.0, 3.0, 0.5]), stations, 0.5, 2.0, 2.0)
     assert np.all(positions[:, 2] == 0.5)
     assert dwelling.sum() == 4 * len(stations)  # 2 s at 2 Hz at each station

@@ -51,7 +51,7 @@ def _fit(ly: np.ndarray, f: float, g: np.ndarray, scale: np.ndarray, steps: np.n
     unit responses ``g`` (K, H, N) (height h of source k), rates and heights profiled by
     coordinate ascent from each source's own best height at its scale; returns it, the rates (K,)
     and the heights' indices (K,)."""
-    k_n, h_n, _ = g.shape
+    k_n = g.shape[0]
     rate = scale.copy()
     height = np.zeros(k_n, dtype=int)
     for k in range(k_n):  # start: each source alone at its best height and rate
@@ -104,7 +104,7 @@ def explain_zones(sweep: SweepMap, model: SourceReceptorModel, sources: np.ndarr
         kept = tuple(range(k_n))
         scores[kept] = score(kept)
         while len(kept) > 1:
-            trials = {tuple(i for i in kept if i != j): None for j in kept}
+            trials = [tuple(i for i in kept if i != j) for j in kept]
             for s in trials:
                 scores[s] = score(s)
             best = max(trials, key=lambda s: scores[s])

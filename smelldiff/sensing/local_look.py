@@ -26,8 +26,8 @@ from smelldiff.world.occupancy import PlanningMaps
 class LocalLookConfig:
     """Settings of a second look (the suite's are in conf/suite/source_correction.yaml)."""
 
-    radius: float  # m, stations within this distance of the peak
-    spacing: float  # m, the station lattice (centred on the peak)
+    radius: float  # m, stations within this distance of the peak (or of any of several points)
+    spacing: float  # m, the station lattice (anchored at the peak, or the first point)
     dwell: float  # s at each station
     max_stations: int | None = None  # the lattice widens until at most this many fit; None: no limit
 

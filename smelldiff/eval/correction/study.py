@@ -25,7 +25,7 @@ import os
 import zlib
 from collections.abc import Mapping
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import asdict, dataclass
+from dataclasses import MISSING, asdict, dataclass
 from pathlib import Path
 
 import numpy as np
@@ -77,10 +77,12 @@ class StudyConfig:
 
             if self.physics != "filament":
                 raise ValueError(f"a second look (local_look) needs the filament physics, got {self.physics!r}")
-            known = set(LocalLookConfig.__dataclass_fields__)
-            if not isinstance(self.local_look, Mapping) or set(self.local_look) != known:
-                raise ValueError(f"study local_look must map each of {sorted(known)} to a value, got "
-                                 f"{self.local_look!r}")
+            fields = LocalLookConfig.__dataclass_fields__.values()
+            known = {f.name for f in fields}
+            needed = {f.name for f in fields if f.default is MISSING}
+            if not isinstance(self.local_look, Mapping) or not needed <= set(self.local_look) <= known:
+                raise ValueError(f"study local_look must map each of {sorted(needed)} to a value (and may set "
+                                 f"{sorted(known - needed)}), got {self.local_look!r}")
             LocalLookConfig(**self.local_look)
         if self.spacing <= 0 or self.margin < 0 or not self.inlets or min(self.inlets) <= 0:
             raise ValueError(f"study needs spacing > 0, margin >= 0 and positive inlet speeds, got spacing "

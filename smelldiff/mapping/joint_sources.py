@@ -91,8 +91,11 @@ def explain_zones(sweep: SweepMap, model: SourceReceptorModel, sources: np.ndarr
     steps = 10.0 ** np.linspace(*config.rate_decades, config.rate_steps)
     pen = bic_penalty(len(y), config) if penalty is None else float(penalty)
 
+    fits: dict = {}  # subset -> (tempered log-likelihood, rates, heights)
+
     def score(subset: tuple[int, ...]) -> float:
-        return _fit(ly, f, g[list(subset)], scale[list(subset)], steps, config)[0] - pen * len(subset)
+        fits[subset] = _fit(ly, f, g[list(subset)], scale[list(subset)], steps, config)
+        return fits[subset][0] - pen * len(subset)
 
     scores: dict = {}
     if k_n <= MAX_EXHAUSTIVE:
@@ -112,16 +115,10 @@ def explain_zones(sweep: SweepMap, model: SourceReceptorModel, sources: np.ndarr
                 break
             kept = best
     # a dropped zone: the kept source whose fitted plume is strongest at the zone's peak
-    _, rate, height = _fit(ly, f, g[list(kept)], scale[list(kept)], steps, config)
+    _, rate, height = fits[kept]
     cells = sweep.grid.cell_of(np.atleast_2d(np.asarray(peaks, dtype=float)))
-    explained = {}
-    for z in range(k_n):
-        if z in kept:
-            explained[z] = z
-            continue
-        mask = np.zeros(sweep.grid.shape, dtype=bool)
-        mask[tuple(cells[z])] = True
-        g_peak = model.responses(sources[list(kept)], mask)[0][:, :, 0]  # (H, kept)
-        reach = rate * g_peak[height, np.arange(len(kept))]
-        explained[z] = kept[int(np.argmax(reach))]
+    at_peaks = model.table[:, cells[:, 0], cells[:, 1]].astype(np.float64)  # (M, zones)
+    by_layer = np.stack([model.blend(sources[list(kept)], int(layer))[0] @ at_peaks for layer in model.layers])
+    reach = rate[:, None] * by_layer[height, np.arange(len(kept))]  # (kept, zones)
+    explained = {z: z if z in kept else kept[int(np.argmax(reach[:, z]))] for z in range(k_n)}
     return JointFit(tuple(kept), scores, explained, pen)

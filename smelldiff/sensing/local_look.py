@@ -46,13 +46,11 @@ def _lattice(points: np.ndarray, radius: float, spacing: float, maps: PlanningMa
     lo = np.floor((points.min(axis=0) - radius - anchor) / spacing + 1e-9).astype(int)
     hi = np.ceil((points.max(axis=0) + radius - anchor) / spacing - 1e-9).astype(int)
     xs = anchor[0] + np.arange(lo[0], hi[0] + 1) * spacing
-    tree = cKDTree(points)
-    rows = []
-    for i, y in enumerate(anchor[1] + np.arange(lo[1], hi[1] + 1) * spacing):
-        row = np.column_stack([xs if i % 2 == 0 else xs[::-1], np.full(len(xs), y)])
-        near = tree.query(row, distance_upper_bound=radius + 1e-9)[0] <= radius + 1e-9
-        rows.append(row[near])
-    stations = np.concatenate(rows)
+    ys = anchor[1] + np.arange(lo[1], hi[1] + 1) * spacing
+    lattice = np.concatenate([np.column_stack([xs if i % 2 == 0 else xs[::-1], np.full(len(xs), y)])
+                              for i, y in enumerate(ys)])
+    near = cKDTree(points).query(lattice, distance_upper_bound=radius + 1e-9)[0] <= radius + 1e-9
+    stations = lattice[near]
     inside = maps.grid.inside(stations)
     free = inside.copy()
     cells = maps.grid.cell_of(stations[inside])

@@ -152,7 +152,8 @@ def _query(args: argparse.Namespace) -> int:
 
 def _ground(args: argparse.Namespace) -> int:
     out = [{"query": a.query, "gas": a.gas, "accepted": a.accepted, "named": a.named, "reason": a.reason,
-            "ranking": [{"gas": g, "score": s} for g, s in a.ranking], "outside": a.outside}
+            "ranking": [{"gas": g, "score": s} for g, s in a.ranking], "probability": a.probability,
+            "outside": a.outside}
            for a in _grounder(args).ground_many(args.queries)]
     if args.json:
         print(json.dumps(out))

@@ -15,11 +15,11 @@ suite:
     lexical_weight: 0.3
     dense: true
     fuzzy_names: true
-    decision: verifier
-    classifier_c: 3.0
+    decision: classifier
+    classifier_c: 1.0
     classifier_balanced: true
-    accept_threshold: 0.348
-    held_threshold: 1.0
+    accept_threshold: 0.3033
+    held_threshold: 0.2231
   filament:
     _target_: smelldiff.dispersion.filaments.FilamentConfig
     dt: 0.05

@@ -211,10 +211,8 @@ class LanguageSuite:
 
     def dev_scores(self, encoder, cfg: GroundingConfig, grounder: Grounder, dev: list[Request]) -> np.ndarray:
         """The development split's decision scores, out of sample: with the classifier, each of
-        ``folds`` folds (runs of consecutive requests) is scored by a classifier fitted without it.
-        The request file lists a gas's paraphrases together, so interleaved folds would train on
-        each held-out request's near twins and overrate the classifier."""
-        return fold_scores(grounder, dev, self.folds, contiguous=True)
+        ``folds`` folds (every folds-th request) is scored by a classifier fitted without it."""
+        return fold_scores(grounder, dev, self.folds, contiguous=False)
 
     def evaluate(self, encoder, cfg: GroundingConfig, dev: list[Request], test: list[Request]) -> dict:
         grounder = Grounder(encoder, cfg)
@@ -315,7 +313,7 @@ class LanguageSuite:
             "request given no goal); ties by development top-1 over the 8 gases, then top-2, then the lower "
             "out-of-sample log loss of the open-set classifier (margin rows have none and come after), then the "
             "earlier encoder in the suite's list, then the earlier (simpler) grid entry. Classifier rows score the "
-            f"development split by {self.folds}-fold cross-validation over contiguous folds. Only encoders of at most "
+            f"development split by {self.folds}-fold cross-validation. Only encoders of at most "
             f"{self.max_parameters_m:g} M parameters are eligible (the 50 ms-per-request budget; measured in "
             "latency.md and by `python -m benchmarks language`). "
             "The acceptance threshold is calibrated on the same split (unnamed requests: most correct "

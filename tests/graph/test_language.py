@@ -147,7 +147,7 @@ def test_open_set_decision_rejects_outside_smells_and_never_trains_on_the_test_s
     classifier = Grounder(minilm, grounding_config(decision="classifier"))
     probs = classifier.decision_scores(requests_)
     assert probs.shape == (2, 10) and np.allclose(probs.sum(axis=1), 1.0)
-    assert Grounder(minilm).config.decision == "verifier"  # the deployed default (selected on the development split)
+    assert Grounder(minilm).config.decision == "classifier"  # the deployed default (class-weighted)
     verifier = Grounder(minilm, grounding_config(decision="verifier"))  # the scores rank, the classifier verifies
     both = verifier.decision_scores(requests_)
     assert both.shape == (2, 19) and np.allclose(both[:, :9], verifier.scores(requests_))
@@ -286,7 +286,8 @@ def test_query_and_ground_cli(tmp_path, minilm, capsys):
     assert main(["ground", "nail polish remover", "--json"]) == 0  # acetone: not a catalogue gas
     (out,) = json.loads(capsys.readouterr().out)
     assert out["gas"] is None and not out["accepted"] and "outside" in out["reason"]
-    assert out["outside"] > out["probability"]  # the open-set decision: none is more probable than the winner
+    assert out["outside"] > max(r["score"] for r in out["ranking"])  # the default ranks by class probability
+    assert out["probability"] == out["ranking"][0]["score"]  # the winner's probability, reported beside it
 
 
 def test_mpnet_names_its_packages_when_they_are_missing(tmp_path, monkeypatch):

@@ -1,9 +1,9 @@
 """Jump point search: optimal 8-connected search without corner cutting on a uniform-cost grid.
 
-Jump point search (Harabor and Grastien, 2011) is A* that expands only the cells where an
-optimal path may turn (jump points) and skips the symmetric paths between them. With the
-movement rule of :func:`~smelldiff.planning.astar.astar_grid` (a diagonal move needs both side
-cells free; the rule of the MovingAI benchmark and of Harabor and Grastien, 2014):
+Jump point search (Harabor and Grastien, 2011) is A* that expands only the cells where an optimal
+path may turn (jump points) and skips the symmetric paths between them. With the movement rule of
+:func:`~smelldiff.planning.astar.astar_grid` (a diagonal move needs both side cells free; the rule
+of the MovingAI benchmark and of Harabor and Grastien, 2014):
 
 - a straight move stops at a cell with a forced neighbour: a free side cell whose cell behind it
   (against the move) is blocked, so that only the path through the jump point reaches it
@@ -15,13 +15,19 @@ cells free; the rule of the MovingAI benchmark and of Harabor and Grastien, 2014
 
 Costs between jump points are octile distances, so on a uniform-cost grid the search returns a
 path of the same cost as A*'s, with far fewer expansions on open maps. Only that case applies:
-:func:`~smelldiff.planning.astar.grid_search` dispatches to it when every free cell costs the same.
-The open list is a binary heap with lazy deletion: a cell may sit in it more than once, and stale
-entries are skipped when popped. (:func:`~smelldiff.planning.astar.astar_grid` keeps an indexed
-heap with decrease-key instead; the expert data set depends on its order among equal keys.) The
-cells of the grid carry a one-cell blocked border, so the scans need no bounds checks.
-:class:`JumpPointGrid` prepares a map once (the padded grid and the work arrays, reused by every
-search through a generation stamp, so a search touches only the cells it reaches).
+:func:`~smelldiff.planning.astar.grid_search` dispatches to it when every free cell costs the
+same. The open list is a 4-ary heap (half the depth of a binary one) with lazy deletion: a cell
+may sit in it more than once, and stale entries are skipped when popped. Its key is g + h (1 +
+1e-12): among equal f the deeper cell comes first, which on maps of scattered obstacles (many
+equal-f jump points) saves about a tenth of the expansions. The path still costs the optimum C:
+the key's error bounds the cost by C (1 + 1e-12), and two different costs a + b sqrt 2 of paths of
+n moves differ by at least about 1 / (2 sqrt 2 n), more than 1e-12 C for any path of under 500,000
+moves. (:func:`~smelldiff.planning.astar.astar_grid` keeps an indexed heap with decrease-key
+instead; the expert data set depends on its order among equal keys.) The cells of the grid carry a
+one-cell blocked border, so the scans need no bounds checks. A cell's g, predecessor, search
+stamp, row and column sit side by side in one record, one memory access where the search touches a
+cell. :class:`JumpPointGrid` prepares a map once (the padded grid and the work records, reused by
+every search through a generation stamp, so a search touches only the cells it reaches).
 """
 
 from __future__ import annotations
@@ -32,6 +38,9 @@ import numba
 import numpy as np
 
 _SQRT2 = math.sqrt(2.0)
+_TIE = 1.0 + 1e-12 # h's factor in the heap key: equal f, deeper first (module docstring)
+# a cell's search record, with its row and column (no division where the search reads a cell)
+CELL = np.dtype([("g", "f8"), ("parent", "i4"), ("state", "i4"), ("y", "i4"), ("x", "i4")], align=True)
 
 
 @numba.njit(cache=True, inline="always")
@@ -78,9 +87,10 @@ def _keep(succ, ns, j):
 
 
 @numba.njit(cache=True, inline="always")
-def _successors(freep, nxp, node, p, t, succ):
-    """The jump points reached from ``node`` (its predecessor ``p``, -1 at the start) into
-    ``succ``; returns how many (the pruning rules of the module docstring)."""
+def _successors(freep, nxp, cell, node, p, t, succ):
+    """The jump points reached from ``node`` (its predecessor ``p``, -1 at the start; ``cell``:
+    the search records) into ``succ``; returns how many (the pruning rules of the module
+    docstring)."""
     ns = 0
     if p < 0:  # the start: every direction
         for sy in (-1, 1):
@@ -89,10 +99,10 @@ def _successors(freep, nxp, node, p, t, succ):
         for d, side in ((1, nxp), (-1, nxp), (nxp, 1), (-nxp, 1)):
             ns = _keep(succ, ns, _straight(freep, node, d, side, t))
         return ns
-    y = node // nxp
-    x = node - y * nxp
-    py = p // nxp
-    px = p - py * nxp
+    y = cell[node].y
+    x = cell[node].x
+    py = cell[p].y
+    px = cell[p].x
     sx = (x > px) - (x < px)
     sy = (y > py) - (y < py)
     if sx != 0 and sy != 0:  # reached diagonally: on, and along both components
@@ -113,8 +123,8 @@ def _successors(freep, nxp, node, p, t, succ):
 
 @numba.njit(cache=True, inline="always")
 def _pop(hf, hn, size):
-    """Remove the smallest key's entry of the heap (keys ``hf``, cells ``hn``, ``size`` entries);
-    returns (its cell, the new size)."""
+    """Remove the smallest key's entry of the 4-ary heap (keys ``hf``, cells ``hn``, ``size``
+    entries; the children of entry i are 4 i + 1 to 4 i + 4); returns (its cell, the new size)."""
     top = hn[0]
     size -= 1
     if size > 0:  # sift the last entry down from the root
@@ -122,16 +132,20 @@ def _pop(hf, hn, size):
         ln = hn[size]
         i = 0
         while True:
-            c = 2 * i + 1
+            c = 4 * i + 1
             if c >= size:
                 break
-            if c + 1 < size and hf[c + 1] < hf[c]:
-                c += 1
-            if lf <= hf[c]:
+            best = c
+            best_f = hf[c]
+            for k in range(c + 1, min(c + 4, size)):
+                if hf[k] < best_f:
+                    best_f = hf[k]
+                    best = k
+            if lf <= best_f:
                 break
-            hf[i] = hf[c]
-            hn[i] = hn[c]
-            i = c
+            hf[i] = best_f
+            hn[i] = hn[best]
+            i = best
         hf[i] = lf
         hn[i] = ln
     return top, size
@@ -139,10 +153,10 @@ def _pop(hf, hn, size):
 
 @numba.njit(cache=True, inline="always")
 def _push(hf, hn, size, f, m):
-    """Add (key ``f``, cell ``m``) to a heap with room for it; returns the new size."""
+    """Add (key ``f``, cell ``m``) to a 4-ary heap with room for it; returns the new size."""
     i = size
     while i > 0:
-        up = (i - 1) >> 1
+        up = (i - 1) >> 2
         if hf[up] <= f:
             break
         hf[i] = hf[up]
@@ -154,20 +168,20 @@ def _push(hf, hn, size, f, m):
 
 
 @numba.njit(cache=True)
-def _search(freep, nxp, s, t, g, parent, state, gen, hf, hn):
+def _search(freep, nxp, s, t, cell, gen, hf, hn):
     """Jump point search from flat cell ``s`` to ``t`` of the padded grid ``freep`` (row length
-    ``nxp``). ``state[c]`` is ``gen`` for a cell opened by this search and ``gen + 1`` for a closed
-    one (anything else: unseen, so ``g`` and ``parent`` are only read where this search wrote
-    them); ``parent`` maps each jump point to its predecessor. The open list is a binary heap
-    with lazy deletion (keys ``hf``, cells ``hn``). Returns (found, cost in cells, expanded, the
-    heap arrays, which may have grown)."""
+    ``nxp``), with one record of ``CELL`` per cell: ``state`` is ``gen`` for a cell opened by this
+    search and ``gen + 1`` for a closed one (anything else: unseen, so ``g`` and ``parent`` are
+    only read where this search wrote them); ``parent`` maps each jump point to its predecessor.
+    The open list is a 4-ary heap with lazy deletion (keys ``hf``, cells ``hn``). Returns (found,
+    cost in cells, expanded, the heap arrays, which may have grown)."""
     opened = gen
     closed = gen + 1
     ty = t // nxp
     tx = t - ty * nxp
-    state[s] = opened
-    g[s] = 0.0
-    parent[s] = -1
+    cell[s].state = opened
+    cell[s].g = 0.0
+    cell[s].parent = -1
     hf[0] = 0.0
     hn[0] = s
     size = 1
@@ -175,45 +189,45 @@ def _search(freep, nxp, s, t, g, parent, state, gen, hf, hn):
     succ = np.empty(8, dtype=np.int64)
     while size > 0:
         node, size = _pop(hf, hn, size)
-        if state[node] == closed:
+        if cell[node].state == closed:
             continue  # a stale entry
-        state[node] = closed
+        cell[node].state = closed
         expanded += 1
         if node == t:
-            return True, g[t], expanded, hf, hn
-        y = node // nxp
-        x = node - y * nxp
-        g_node = g[node]
-        for q in range(_successors(freep, nxp, node, parent[node], t, succ)):
+            return True, cell[t].g, expanded, hf, hn
+        y = cell[node].y
+        x = cell[node].x
+        g_node = cell[node].g
+        for q in range(_successors(freep, nxp, cell, node, cell[node].parent, t, succ)):
             m = succ[q]
-            seen = state[m]
+            seen = cell[m].state
             if seen == closed:
                 continue
-            my = m // nxp
-            mx = m - my * nxp
+            my = cell[m].y
+            mx = cell[m].x
             ng = g_node + _octile(abs(my - y), abs(mx - x))
-            if seen != opened or ng < g[m]:
-                state[m] = opened
-                g[m] = ng
-                parent[m] = node
+            if seen != opened or ng < cell[m].g:
+                cell[m].state = opened
+                cell[m].g = ng
+                cell[m].parent = node
                 if size == hf.shape[0]:  # grow the heap
                     hf2 = np.empty(2 * size)
                     hn2 = np.empty(2 * size, dtype=np.int32)
                     hf2[:size] = hf
                     hn2[:size] = hn
                     hf, hn = hf2, hn2
-                size = _push(hf, hn, size, ng + _octile(abs(ty - my), abs(tx - mx)), m)
+                size = _push(hf, hn, size, ng + _octile(abs(ty - my), abs(tx - mx)) * _TIE, m)
     return False, np.inf, expanded, hf, hn
 
 
 @numba.njit(cache=True)
-def _cells(parent, t, nxp):
+def _cells(cell, t, nxp):
     """(K, 2) [iy, ix] cells of the unpadded grid from the start to ``t``, every cell of the
     straight or diagonal segments between consecutive jump points."""
     count = 1
     node = t
-    while parent[node] != -1:
-        p = parent[node]
+    while cell[node].parent != -1:
+        p = cell[node].parent
         count += max(abs(node // nxp - p // nxp), abs(node % nxp - p % nxp))
         node = p
     out = np.empty((count, 2), dtype=np.int64)
@@ -223,8 +237,8 @@ def _cells(parent, t, nxp):
     x = node - y * nxp
     out[i, 0] = y - 1
     out[i, 1] = x - 1
-    while parent[node] != -1:
-        p = parent[node]
+    while cell[node].parent != -1:
+        p = cell[node].parent
         py = p // nxp
         px = p - py * nxp
         sy = (py > y) - (py < y)
@@ -252,9 +266,8 @@ class JumpPointGrid:
         padded[1:-1, 1:-1] = free
         self.freep = padded.ravel()
         n = self.freep.shape[0]
-        self.g = np.empty(n)
-        self.parent = np.empty(n, dtype=np.int32)
-        self.state = np.zeros(n, dtype=np.int32)
+        self.cell = np.zeros(n, dtype=CELL)
+        self.cell["y"], self.cell["x"] = np.divmod(np.arange(n, dtype=np.int32), self.nxp)
         self.gen = 0
         self.hf = np.empty(1024)
         self.hn = np.empty(1024, dtype=np.int32)
@@ -274,14 +287,14 @@ class JumpPointGrid:
         if self.freep[s] == 0 or self.freep[t] == 0:
             return np.zeros((0, 2), dtype=np.int64), np.inf, 0
         if self.gen >= 2**31 - 4:  # the stamp would overflow: start the stamps again
-            self.state[:] = 0
+            self.cell["state"][:] = 0
             self.gen = 0
         self.gen += 2
-        found, length, expanded, self.hf, self.hn = _search(self.freep, self.nxp, s, t, self.g, self.parent,
-                                                            self.state, self.gen, self.hf, self.hn)
+        found, length, expanded, self.hf, self.hn = _search(self.freep, self.nxp, s, t, self.cell, self.gen,
+                                                            self.hf, self.hn)
         if not found:
             return np.zeros((0, 2), dtype=np.int64), np.inf, expanded
-        return _cells(self.parent, t, self.nxp), length * resolution, expanded
+        return _cells(self.cell, t, self.nxp), length * resolution, expanded
 
 
 def jump_point_grid(free: np.ndarray, start, goal, resolution: float) -> tuple[np.ndarray, float, int]:

@@ -7,8 +7,9 @@ weights are); "ours A*" is the plain A* it runs on the planner's non-uniform cos
 Each map's scenarios are spread over its buckets (``PER_MAP`` of them). An answer is optimal when
 its octile length (straight 1, diagonal sqrt 2) equals the listed optimal length within 1e-6.
 pyastar2d and tcod may cut corners and pyastar2d charges a diagonal like a straight move, so their
-answers need not be optimal under the benchmark's rule; their times are beside ours anyway. Times
-are the sum over the scenarios of one search each, after one warm-up search per planner and map.
+answers need not be optimal under the benchmark's rule; their times are beside ours anyway. A
+planner's time on a map is the sum over the scenarios of one search each, after one warm-up search
+per planner and map, the least of ``PASSES`` such passes (the machine's noise only adds time).
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ from smelldiff.planning.movingai import octile_length, read_map, read_scenarios,
 
 DATA = Path(__file__).resolve().parents[2] / "shared" / "external" / "movingai"
 PER_MAP = 40
+PASSES = 5
 
 
 def _ours(free: np.ndarray):
@@ -88,12 +90,16 @@ def main() -> None:
                 row |= {f"{name} optimal": f"not installed ({err.name})", f"{name} total (ms)": None}
                 continue
             search(scenarios[0].start, scenarios[0].goal)  # warm-up (numba compiles on first use)
-            optimal, total = 0, 0.0
-            for s in scenarios:
-                t0 = time.perf_counter()
-                cells = search(s.start, s.goal)
-                total += time.perf_counter() - t0
-                optimal += len(cells) > 0 and abs(octile_length(cells) - s.optimal) < 1e-6
+            optimal, total = 0, np.inf
+            for k in range(PASSES):
+                elapsed = 0.0
+                for s in scenarios:
+                    t0 = time.perf_counter()
+                    cells = search(s.start, s.goal)
+                    elapsed += time.perf_counter() - t0
+                    if k == 0:
+                        optimal += len(cells) > 0 and abs(octile_length(cells) - s.optimal) < 1e-6
+                total = min(total, elapsed)
             row |= {f"{name} optimal": f"{optimal}/{len(scenarios)}", f"{name} total (ms)": round(total * 1e3, 1)}
         if row.get("pyastar2d total (ms)"):
             row["ours / pyastar2d time"] = round(row["ours total (ms)"] / row["pyastar2d total (ms)"], 2)
@@ -101,9 +107,9 @@ def main() -> None:
     columns = list(dict.fromkeys(k for r in rows for k in r))
     text = ("# A* on the MovingAI benchmark: ours vs pyastar2d and tcod, same scenarios, same run\n\n"
             f"{PER_MAP} scenarios per map spread over its buckets; optimal = the listed octile length without corner "
-            "cutting (within 1e-6); total = the sum of one search per scenario (one thread). ours: jump point "
-            "search (what the planner runs where every cell costs the same); ours A*: without the pruning (what it "
-            "runs on its clearance and gas costs).\n\n"
+            "cutting (within 1e-6); total = the sum of one search per scenario (one thread), the least of "
+            f"{PASSES} passes. ours: jump point search (what the planner runs where every cell costs the same); "
+            "ours A*: without the pruning (what it runs on its clearance and gas costs).\n\n"
             + markdown_table(rows, columns))
     write("astar_movingai", rows, text)
 

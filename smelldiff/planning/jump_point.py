@@ -122,59 +122,61 @@ def _successors(freep, nxp, cell, node, p, t, succ):
 
 
 @numba.njit(cache=True, inline="always")
-def _pop(hf, hn, size):
-    """Remove the smallest key's entry of the 4-ary heap (keys ``hf``, cells ``hn``, ``size``
-    entries; the children of entry i are 4 i + 1 to 4 i + 4); returns (its cell, the new size)."""
-    top = hn[0]
+def _pop(heap, size):
+    """Remove the smallest key's entry of the 4-ary heap ``heap`` ((capacity, 2): key, cell as a
+    float; ``size`` entries; the children of entry i are 4 i + 1 to 4 i + 4); returns (its
+    cell, the new size)."""
+    top = int(heap[0, 1])
     size -= 1
     if size > 0:  # sift the last entry down from the root
-        lf = hf[size]
-        ln = hn[size]
+        lf = heap[size, 0]
+        ln = heap[size, 1]
         i = 0
         while True:
             c = 4 * i + 1
             if c >= size:
                 break
             best = c
-            best_f = hf[c]
+            best_f = heap[c, 0]
             for k in range(c + 1, min(c + 4, size)):
-                if hf[k] < best_f:
-                    best_f = hf[k]
+                if heap[k, 0] < best_f:
+                    best_f = heap[k, 0]
                     best = k
             if lf <= best_f:
                 break
-            hf[i] = best_f
-            hn[i] = hn[best]
+            heap[i, 0] = best_f
+            heap[i, 1] = heap[best, 1]
             i = best
-        hf[i] = lf
-        hn[i] = ln
+        heap[i, 0] = lf
+        heap[i, 1] = ln
     return top, size
 
 
 @numba.njit(cache=True, inline="always")
-def _push(hf, hn, size, f, m):
+def _push(heap, size, f, m):
     """Add (key ``f``, cell ``m``) to a 4-ary heap with room for it; returns the new size."""
     i = size
     while i > 0:
         up = (i - 1) >> 2
-        if hf[up] <= f:
+        if heap[up, 0] <= f:
             break
-        hf[i] = hf[up]
-        hn[i] = hn[up]
+        heap[i, 0] = heap[up, 0]
+        heap[i, 1] = heap[up, 1]
         i = up
-    hf[i] = f
-    hn[i] = m
+    heap[i, 0] = f
+    heap[i, 1] = m
     return size + 1
 
 
 @numba.njit(cache=True)
-def _search(freep, nxp, s, t, cell, gen, hf, hn):
+def _search(freep, nxp, s, t, cell, gen, heap):
     """Jump point search from flat cell ``s`` to ``t`` of the padded grid ``freep`` (row length
     ``nxp``), with one record of ``CELL`` per cell: ``state`` is ``gen`` for a cell opened by this
     search and ``gen + 1`` for a closed one (anything else: unseen, so ``g`` and ``parent`` are
     only read where this search wrote them); ``parent`` maps each jump point to its predecessor.
-    The open list is a 4-ary heap with lazy deletion (keys ``hf``, cells ``hn``). Returns (found,
-    cost in cells, expanded, the heap arrays, which may have grown)."""
+    The open list is a 4-ary heap with lazy deletion (``heap``: each entry's key and cell side by
+    side, so a sift reads one array). Returns (found, cost in cells, expanded, the heap, which may
+    have grown)."""
     opened = gen
     closed = gen + 1
     ty = t // nxp
@@ -182,19 +184,19 @@ def _search(freep, nxp, s, t, cell, gen, hf, hn):
     cell[s].state = opened
     cell[s].g = 0.0
     cell[s].parent = -1
-    hf[0] = 0.0
-    hn[0] = s
+    heap[0, 0] = 0.0
+    heap[0, 1] = s
     size = 1
     expanded = 0
     succ = np.empty(8, dtype=np.int64)
     while size > 0:
-        node, size = _pop(hf, hn, size)
+        node, size = _pop(heap, size)
         if cell[node].state == closed:
             continue  # a stale entry
         cell[node].state = closed
         expanded += 1
         if node == t:
-            return True, cell[t].g, expanded, hf, hn
+            return True, cell[t].g, expanded, heap
         y = cell[node].y
         x = cell[node].x
         g_node = cell[node].g
@@ -210,14 +212,12 @@ def _search(freep, nxp, s, t, cell, gen, hf, hn):
                 cell[m].state = opened
                 cell[m].g = ng
                 cell[m].parent = node
-                if size == hf.shape[0]:  # grow the heap
-                    hf2 = np.empty(2 * size)
-                    hn2 = np.empty(2 * size, dtype=np.int32)
-                    hf2[:size] = hf
-                    hn2[:size] = hn
-                    hf, hn = hf2, hn2
-                size = _push(hf, hn, size, ng + _octile(abs(ty - my), abs(tx - mx)) * _TIE, m)
-    return False, np.inf, expanded, hf, hn
+                if size == heap.shape[0]:  # grow the heap
+                    grown = np.empty((2 * size, 2))
+                    grown[:size] = heap
+                    heap = grown
+                size = _push(heap, size, ng + _octile(abs(ty - my), abs(tx - mx)) * _TIE, m)
+    return False, np.inf, expanded, heap
 
 
 @numba.njit(cache=True)
@@ -269,8 +269,7 @@ class JumpPointGrid:
         self.cell = np.zeros(n, dtype=CELL)
         self.cell["y"], self.cell["x"] = np.divmod(np.arange(n, dtype=np.int32), self.nxp)
         self.gen = 0
-        self.hf = np.empty(1024)
-        self.hn = np.empty(1024, dtype=np.int32)
+        self.heap = np.empty((1024, 2))
 
     def search(self, start, goal, resolution: float) -> tuple[np.ndarray, float, int]:
         """Optimal 8-connected path without corner cutting between cells ``start`` and ``goal``
@@ -290,8 +289,7 @@ class JumpPointGrid:
             self.cell["state"][:] = 0
             self.gen = 0
         self.gen += 2
-        found, length, expanded, self.hf, self.hn = _search(self.freep, self.nxp, s, t, self.cell, self.gen,
-                                                            self.hf, self.hn)
+        found, length, expanded, self.heap = _search(self.freep, self.nxp, s, t, self.cell, self.gen, self.heap)
         if not found:
             return np.zeros((0, 2), dtype=np.int64), np.inf, expanded
         return _cells(self.cell, t, self.nxp), length * resolution, expanded

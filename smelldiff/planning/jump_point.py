@@ -38,7 +38,7 @@ import numba
 import numpy as np
 
 _SQRT2 = math.sqrt(2.0)
-_TIE = 1.0 + 1e-12 # h's factor in the heap key: equal f, deeper first (module docstring)
+_TIE = 1.0 + 1e-12  # h's factor in the heap key: equal f, deeper first (module docstring)
 # a cell's search record, with its row and column (no division where the search reads a cell)
 CELL = np.dtype([("g", "f8"), ("parent", "i4"), ("state", "i4"), ("y", "i4"), ("x", "i4")], align=True)
 

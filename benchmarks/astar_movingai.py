@@ -10,6 +10,8 @@ pyastar2d and tcod may cut corners and pyastar2d charges a diagonal like a strai
 answers need not be optimal under the benchmark's rule; their times are beside ours anyway. A
 planner's time on a map is the sum over the scenarios of one search each, after one warm-up search
 per planner and map, the least of ``PASSES`` such passes (the machine's noise only adds time).
+Preparing the map (ours: the padded grid, its stop flags and work records; pyastar2d: its weights;
+tcod: its map) is timed once and reported beside, not in the total.
 """
 
 from __future__ import annotations
@@ -85,7 +87,9 @@ def main() -> None:
         row = {"map": map_path.stem, "size": f"{free.shape[1]} x {free.shape[0]}", "scenarios": len(scenarios)}
         for name, make in PLANNERS.items():
             try:
+                t0 = time.perf_counter()
                 search = make(free)
+                prepare = time.perf_counter() - t0
             except ImportError as err:
                 row |= {f"{name} optimal": f"not installed ({err.name})", f"{name} total (ms)": None}
                 continue
@@ -100,7 +104,8 @@ def main() -> None:
                     if k == 0:
                         optimal += len(cells) > 0 and abs(octile_length(cells) - s.optimal) < 1e-6
                 total = min(total, elapsed)
-            row |= {f"{name} optimal": f"{optimal}/{len(scenarios)}", f"{name} total (ms)": round(total * 1e3, 1)}
+            row |= {f"{name} optimal": f"{optimal}/{len(scenarios)}", f"{name} total (ms)": round(total * 1e3, 1),
+                    f"{name} prepare (ms)": round(prepare * 1e3, 1)}
         if row.get("pyastar2d total (ms)"):
             row["ours / pyastar2d time"] = round(row["ours total (ms)"] / row["pyastar2d total (ms)"], 2)
         rows.append(row)
@@ -108,8 +113,9 @@ def main() -> None:
     text = ("# A* on the MovingAI benchmark: ours vs pyastar2d and tcod, same scenarios, same run\n\n"
             f"{PER_MAP} scenarios per map spread over its buckets; optimal = the listed octile length without corner "
             "cutting (within 1e-6); total = the sum of one search per scenario (one thread), the least of "
-            f"{PASSES} passes. ours: jump point search (what the planner runs where every cell costs the same); "
-            "ours A*: without the pruning (what it runs on its clearance and gas costs).\n\n"
+            f"{PASSES} passes; prepare = building the planner's map once, not in the total. ours: jump point "
+            "search (what the planner runs where every cell costs the same); ours A*: without the pruning (what it "
+            "runs on its clearance and gas costs).\n\n"
             + markdown_table(rows, columns))
     write("astar_movingai", rows, text)
 

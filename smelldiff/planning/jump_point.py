@@ -27,7 +27,9 @@ instead; the expert data set depends on its order among equal keys.) The cells o
 one-cell blocked border, so the scans need no bounds checks. A cell's g, predecessor, search
 stamp, row and column sit side by side in one record, one memory access where the search touches a
 cell. :class:`JumpPointGrid` prepares a map once (the padded grid and the work records, reused by
-every search through a generation stamp, so a search touches only the cells it reaches).
+every search through a generation stamp, so a search touches only the cells it reaches) and the
+flags where a straight move stops (:func:`stop_flags`: a blocked cell, or a forced neighbour for
+each direction of the move), so that a scan reads one byte a step.
 """
 
 from __future__ import annotations
@@ -39,35 +41,43 @@ import numpy as np
 
 _SQRT2 = math.sqrt(2.0)
 _TIE = 1.0 + 1e-12  # h's factor in the heap key: equal f, deeper first (module docstring)
+BLOCKED, EAST, WEST, SOUTH, NORTH = 1, 2, 4, 8, 16  # stop_flags bits
 # a cell's search record, with its row and column (no division where the search reads a cell)
 CELL = np.dtype([("g", "f8"), ("parent", "i4"), ("state", "i4"), ("y", "i4"), ("x", "i4")], align=True)
 
 
 @numba.njit(cache=True, inline="always")
-def _straight(freep, n, d, side, t):
-    """The jump point from flat cell ``n`` along flat step ``d`` (``side``: the perpendicular
-    step), the goal ``t`` when passed, or -1 at a blocked cell."""
+def _bit(d):
+    """The :func:`stop_flags` bit of a straight move along flat step ``d`` (1, -1, +row, -row)."""
+    return EAST if d == 1 else WEST if d == -1 else SOUTH if d > 0 else NORTH
+
+
+@numba.njit(cache=True, inline="always")
+def _straight(stops, n, d, bit, t):
+    """The jump point from flat cell ``n`` along flat step ``d`` (``bit``: its :func:`stop_flags`
+    bit), the goal ``t`` when passed, or -1 at a blocked cell: one flag read a step."""
     while True:
         n += d
-        if freep[n] == 0:
+        v = stops[n]
+        if v & BLOCKED:
             return -1
         if n == t:
             return n
-        if (freep[n + side] != 0 and freep[n + side - d] == 0) or (freep[n - side] != 0 and freep[n - side - d] == 0):
+        if v & bit:
             return n
 
 
 @numba.njit(cache=True)
-def _diagonal(freep, n, dx, dy, t):
+def _diagonal(freep, stops, n, dx, dy, t):
     """The jump point from ``n`` along the flat steps ``dx + dy`` (each move needs both side cells
-    free), or -1."""
+    free, read from ``freep``; the straight scans read ``stops``), or -1."""
     while True:
         if freep[n + dx] == 0 or freep[n + dy] == 0 or freep[n + dx + dy] == 0:
             return -1
         n += dx + dy
         if n == t:
             return n
-        if _straight(freep, n, dx, dy, t) >= 0 or _straight(freep, n, dy, dx, t) >= 0:
+        if _straight(stops, n, dx, _bit(dx), t) >= 0 or _straight(stops, n, dy, _bit(dy), t) >= 0:
             return n
 
 
@@ -87,7 +97,7 @@ def _keep(succ, ns, j):
 
 
 @numba.njit(cache=True, inline="always")
-def _successors(freep, nxp, cell, node, p, t, succ):
+def _successors(freep, stops, nxp, cell, node, p, t, succ):
     """The jump points reached from ``node`` (its predecessor ``p``, -1 at the start; ``cell``:
     the search records) into ``succ``; returns how many (the pruning rules of the module
     docstring)."""
@@ -95,9 +105,9 @@ def _successors(freep, nxp, cell, node, p, t, succ):
     if p < 0:  # the start: every direction
         for sy in (-1, 1):
             for sx in (-1, 1):
-                ns = _keep(succ, ns, _diagonal(freep, node, sx, sy * nxp, t))
-        for d, side in ((1, nxp), (-1, nxp), (nxp, 1), (-nxp, 1)):
-            ns = _keep(succ, ns, _straight(freep, node, d, side, t))
+                ns = _keep(succ, ns, _diagonal(freep, stops, node, sx, sy * nxp, t))
+        for d in (1, -1, nxp, -nxp):
+            ns = _keep(succ, ns, _straight(stops, node, d, _bit(d), t))
         return ns
     y = cell[node].y
     x = cell[node].x
@@ -106,18 +116,17 @@ def _successors(freep, nxp, cell, node, p, t, succ):
     sx = (x > px) - (x < px)
     sy = (y > py) - (y < py)
     if sx != 0 and sy != 0:  # reached diagonally: on, and along both components
-        ns = _keep(succ, ns, _diagonal(freep, node, sx, sy * nxp, t))
-        ns = _keep(succ, ns, _straight(freep, node, sx, nxp, t))
-        return _keep(succ, ns, _straight(freep, node, sy * nxp, 1, t))
+        ns = _keep(succ, ns, _diagonal(freep, stops, node, sx, sy * nxp, t))
+        ns = _keep(succ, ns, _straight(stops, node, sx, _bit(sx), t))
+        return _keep(succ, ns, _straight(stops, node, sy * nxp, _bit(sy * nxp), t))
     d = sx + sy * nxp  # reached straight: on, and towards each forced side
     side = nxp if sy == 0 else 1
-    along = 1 if sy == 0 else nxp
-    ns = _keep(succ, ns, _straight(freep, node, d, side, t))
+    ns = _keep(succ, ns, _straight(stops, node, d, _bit(d), t))
     for sign in (-1, 1):
         o = sign * side
         if freep[node + o] != 0 and freep[node + o - d] == 0:
-            ns = _keep(succ, ns, _straight(freep, node, o, along, t))
-            ns = _keep(succ, ns, _diagonal(freep, node, d, o, t))
+            ns = _keep(succ, ns, _straight(stops, node, o, _bit(o), t))
+            ns = _keep(succ, ns, _diagonal(freep, stops, node, d, o, t))
     return ns
 
 
@@ -169,7 +178,7 @@ def _push(heap, size, f, m):
 
 
 @numba.njit(cache=True)
-def _search(freep, nxp, s, t, cell, gen, heap):
+def _search(freep, stops, nxp, s, t, cell, gen, heap):
     """Jump point search from flat cell ``s`` to ``t`` of the padded grid ``freep`` (row length
     ``nxp``), with one record of ``CELL`` per cell: ``state`` is ``gen`` for a cell opened by this
     search and ``gen + 1`` for a closed one (anything else: unseen, so ``g`` and ``parent`` are
@@ -200,7 +209,7 @@ def _search(freep, nxp, s, t, cell, gen, heap):
         y = cell[node].y
         x = cell[node].x
         g_node = cell[node].g
-        for q in range(_successors(freep, nxp, cell, node, cell[node].parent, t, succ)):
+        for q in range(_successors(freep, stops, nxp, cell, node, cell[node].parent, t, succ)):
             m = succ[q]
             seen = cell[m].state
             if seen == closed:
@@ -253,6 +262,24 @@ def _cells(cell, t, nxp):
     return out
 
 
+def stop_flags(padded: np.ndarray) -> np.ndarray:
+    """(ny + 2, nx + 2) uint8 flags of the padded grid ``padded`` (bool, True = free) where a
+    straight move stops: ``BLOCKED``, and per direction of the move (``EAST``: +x, ``WEST``,
+    ``SOUTH``: +y, ``NORTH``) a forced neighbour, a free side cell whose cell behind it (against
+    the move) is blocked."""
+    p = padded
+    out = (~p).astype(np.uint8)  # BLOCKED
+    c = np.s_[1:-1, 1:-1]  # the interior; "up" is the row before (y - 1), "left" the column before
+    up, down, left, right = p[:-2, 1:-1], p[2:, 1:-1], p[1:-1, :-2], p[1:-1, 2:]
+    up_l, up_r, down_l, down_r = p[:-2, :-2], p[:-2, 2:], p[2:, :-2], p[2:, 2:]
+    east = (up & ~up_l) | (down & ~down_l)
+    west = (up & ~up_r) | (down & ~down_r)
+    south = (left & ~up_l) | (right & ~up_r)
+    north = (left & ~down_l) | (right & ~down_r)
+    out[c] |= east * np.uint8(EAST) | west * np.uint8(WEST) | south * np.uint8(SOUTH) | north * np.uint8(NORTH)
+    return out
+
+
 class JumpPointGrid:
     """A map prepared for jump point search: ``free`` (ny, nx) bool, padded with a blocked border."""
 
@@ -265,6 +292,7 @@ class JumpPointGrid:
         padded = np.zeros((free.shape[0] + 2, self.nxp), dtype=np.uint8)
         padded[1:-1, 1:-1] = free
         self.freep = padded.ravel()
+        self.stops = stop_flags(padded.astype(bool)).ravel()
         n = self.freep.shape[0]
         self.cell = np.zeros(n, dtype=CELL)
         self.cell["y"], self.cell["x"] = np.divmod(np.arange(n, dtype=np.int32), self.nxp)
@@ -289,7 +317,8 @@ class JumpPointGrid:
             self.cell["state"][:] = 0
             self.gen = 0
         self.gen += 2
-        found, length, expanded, self.heap = _search(self.freep, self.nxp, s, t, self.cell, self.gen, self.heap)
+        found, length, expanded, self.heap = _search(self.freep, self.stops, self.nxp, s, t, self.cell, self.gen,
+                                                     self.heap)
         if not found:
             return np.zeros((0, 2), dtype=np.int64), np.inf, expanded
         return _cells(self.cell, t, self.nxp), length * resolution, expanded

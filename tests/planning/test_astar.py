@@ -87,6 +87,22 @@ def test_jump_point_search_on_uniform_costs_equals_dijkstra(case):
     assert abs(r * c * np.hypot(steps[:, 0], steps[:, 1]).sum() - path_cost) <= 1e-9 * max(1.0, dist)
 
 
+def test_stop_flags_mark_blocked_cells_and_forced_neighbours_per_direction():
+    from smelldiff.planning.jump_point import BLOCKED, EAST, NORTH, SOUTH, WEST, stop_flags
+
+    padded = np.zeros((14, 17), dtype=bool)
+    padded[1:-1, 1:-1] = np.random.default_rng(3).random((12, 15)) > 0.3
+    flags = stop_flags(padded)
+    for y in range(1, 13):
+        for x in range(1, 16):
+            p = padded
+            assert bool(flags[y, x] & BLOCKED) == (not p[y, x])
+            for bit, (dy, dx) in ((EAST, (0, 1)), (WEST, (0, -1)), (SOUTH, (1, 0)), (NORTH, (-1, 0))):
+                forced = any(p[y + sy, x + sx] and not p[y + sy - dy, x + sx - dx] for sy, sx in ((dx, dy), (-dx, -dy)))
+                assert bool(flags[y, x] & bit) == forced, (y, x, bit)
+    assert (flags[0] & BLOCKED).all() and (flags[:, -1] & BLOCKED).all()  # the border
+
+
 def test_no_corner_cutting_through_a_diagonal_gap():
     free = np.array([[True, False], [False, True]])
     cells, cost, _ = astar_grid(free, np.ones((2, 2)), np.array([0, 0]), np.array([1, 1]), 1.0, 1.0)

@@ -26,10 +26,10 @@ moves. (:func:`~smelldiff.planning.astar.astar_grid` keeps an indexed heap with 
 instead; the expert data set depends on its order among equal keys.) The cells of the grid carry a
 one-cell blocked border, so the scans need no bounds checks. A cell's g, predecessor, search
 stamp, row and column sit side by side in one record, one memory access where the search touches a
-cell. :class:`JumpPointGrid` prepares a map once (the padded grid and the work records, reused by
-every search through a generation stamp, so a search touches only the cells it reaches) and the
-flags where a straight move stops (:func:`stop_flags`: a blocked cell, or a forced neighbour for
-each direction of the move), so that a scan reads one byte a step.
+cell. :class:`JumpPointGrid` prepares a map once: the flags of the padded grid (:func:`stop_flags`:
+a blocked cell, or a forced neighbour for each direction of a straight move, so that a scan reads
+one byte a step) and the work records, reused by every search through a generation stamp, so a
+search touches only the cells it reaches.
 """
 
 from __future__ import annotations
@@ -68,16 +68,18 @@ def _straight(stops, n, d, bit, t):
 
 
 @numba.njit(cache=True)
-def _diagonal(freep, stops, n, dx, dy, t):
+def _diagonal(stops, n, dx, dy, t):
     """The jump point from ``n`` along the flat steps ``dx + dy`` (each move needs both side cells
-    free, read from ``freep``; the straight scans read ``stops``), or -1."""
+    free), or -1."""
+    bx = _bit(dx)
+    by = _bit(dy)
     while True:
-        if freep[n + dx] == 0 or freep[n + dy] == 0 or freep[n + dx + dy] == 0:
+        if (stops[n + dx] | stops[n + dy] | stops[n + dx + dy]) & BLOCKED:
             return -1
         n += dx + dy
         if n == t:
             return n
-        if _straight(stops, n, dx, _bit(dx), t) >= 0 or _straight(stops, n, dy, _bit(dy), t) >= 0:
+        if _straight(stops, n, dx, bx, t) >= 0 or _straight(stops, n, dy, by, t) >= 0:
             return n
 
 
@@ -97,7 +99,7 @@ def _keep(succ, ns, j):
 
 
 @numba.njit(cache=True, inline="always")
-def _successors(freep, stops, nxp, cell, node, p, t, succ):
+def _successors(stops, nxp, cell, node, p, t, succ):
     """The jump points reached from ``node`` (its predecessor ``p``, -1 at the start; ``cell``:
     the search records) into ``succ``; returns how many (the pruning rules of the module
     docstring)."""
@@ -105,7 +107,7 @@ def _successors(freep, stops, nxp, cell, node, p, t, succ):
     if p < 0:  # the start: every direction
         for sy in (-1, 1):
             for sx in (-1, 1):
-                ns = _keep(succ, ns, _diagonal(freep, stops, node, sx, sy * nxp, t))
+                ns = _keep(succ, ns, _diagonal(stops, node, sx, sy * nxp, t))
         for d in (1, -1, nxp, -nxp):
             ns = _keep(succ, ns, _straight(stops, node, d, _bit(d), t))
         return ns
@@ -116,7 +118,7 @@ def _successors(freep, stops, nxp, cell, node, p, t, succ):
     sx = (x > px) - (x < px)
     sy = (y > py) - (y < py)
     if sx != 0 and sy != 0:  # reached diagonally: on, and along both components
-        ns = _keep(succ, ns, _diagonal(freep, stops, node, sx, sy * nxp, t))
+        ns = _keep(succ, ns, _diagonal(stops, node, sx, sy * nxp, t))
         ns = _keep(succ, ns, _straight(stops, node, sx, _bit(sx), t))
         return _keep(succ, ns, _straight(stops, node, sy * nxp, _bit(sy * nxp), t))
     d = sx + sy * nxp  # reached straight: on, and towards each forced side
@@ -124,9 +126,9 @@ def _successors(freep, stops, nxp, cell, node, p, t, succ):
     ns = _keep(succ, ns, _straight(stops, node, d, _bit(d), t))
     for sign in (-1, 1):
         o = sign * side
-        if freep[node + o] != 0 and freep[node + o - d] == 0:
+        if not stops[node + o] & BLOCKED and stops[node + o - d] & BLOCKED:
             ns = _keep(succ, ns, _straight(stops, node, o, _bit(o), t))
-            ns = _keep(succ, ns, _diagonal(freep, stops, node, d, o, t))
+            ns = _keep(succ, ns, _diagonal(stops, node, d, o, t))
     return ns
 
 
@@ -178,9 +180,9 @@ def _push(heap, size, f, m):
 
 
 @numba.njit(cache=True)
-def _search(freep, stops, nxp, s, t, cell, gen, heap):
-    """Jump point search from flat cell ``s`` to ``t`` of the padded grid ``freep`` (row length
-    ``nxp``), with one record of ``CELL`` per cell: ``state`` is ``gen`` for a cell opened by this
+def _search(stops, nxp, s, t, cell, gen, heap):
+    """Jump point search from flat cell ``s`` to ``t`` of the padded grid (row length ``nxp``; its
+    :func:`stop_flags` ``stops``), with one record of ``CELL`` per cell: ``state`` is ``gen`` for a cell opened by this
     search and ``gen + 1`` for a closed one (anything else: unseen, so ``g`` and ``parent`` are
     only read where this search wrote them); ``parent`` maps each jump point to its predecessor.
     The open list is a 4-ary heap with lazy deletion (``heap``: each entry's key and cell side by
@@ -188,8 +190,8 @@ def _search(freep, stops, nxp, s, t, cell, gen, heap):
     have grown)."""
     opened = gen
     closed = gen + 1
-    ty = t // nxp
-    tx = t - ty * nxp
+    ty = cell[t].y
+    tx = cell[t].x
     cell[s].state = opened
     cell[s].g = 0.0
     cell[s].parent = -1
@@ -209,7 +211,7 @@ def _search(freep, stops, nxp, s, t, cell, gen, heap):
         y = cell[node].y
         x = cell[node].x
         g_node = cell[node].g
-        for q in range(_successors(freep, stops, nxp, cell, node, cell[node].parent, t, succ)):
+        for q in range(_successors(stops, nxp, cell, node, cell[node].parent, t, succ)):
             m = succ[q]
             seen = cell[m].state
             if seen == closed:
@@ -230,26 +232,26 @@ def _search(freep, stops, nxp, s, t, cell, gen, heap):
 
 
 @numba.njit(cache=True)
-def _cells(cell, t, nxp):
+def _cells(cell, t):
     """(K, 2) [iy, ix] cells of the unpadded grid from the start to ``t``, every cell of the
     straight or diagonal segments between consecutive jump points."""
     count = 1
     node = t
     while cell[node].parent != -1:
         p = cell[node].parent
-        count += max(abs(node // nxp - p // nxp), abs(node % nxp - p % nxp))
+        count += max(abs(cell[node].y - cell[p].y), abs(cell[node].x - cell[p].x))
         node = p
     out = np.empty((count, 2), dtype=np.int64)
     i = count - 1
     node = t
-    y = node // nxp
-    x = node - y * nxp
+    y = cell[node].y
+    x = cell[node].x
     out[i, 0] = y - 1
     out[i, 1] = x - 1
     while cell[node].parent != -1:
         p = cell[node].parent
-        py = p // nxp
-        px = p - py * nxp
+        py = cell[p].y
+        px = cell[p].x
         sy = (py > y) - (py < y)
         sx = (px > x) - (px < x)
         while y != py or x != px:
@@ -289,11 +291,10 @@ class JumpPointGrid:
             raise ValueError(f"free must be a 2-D grid, got shape {free.shape}")
         self.shape = free.shape
         self.nxp = free.shape[1] + 2
-        padded = np.zeros((free.shape[0] + 2, self.nxp), dtype=np.uint8)
+        padded = np.zeros((free.shape[0] + 2, self.nxp), dtype=bool)
         padded[1:-1, 1:-1] = free
-        self.freep = padded.ravel()
-        self.stops = stop_flags(padded.astype(bool)).ravel()
-        n = self.freep.shape[0]
+        self.stops = stop_flags(padded).ravel()
+        n = self.stops.shape[0]
         self.cell = np.zeros(n, dtype=CELL)
         self.cell["y"], self.cell["x"] = np.divmod(np.arange(n, dtype=np.int32), self.nxp)
         self.gen = 0
@@ -311,17 +312,16 @@ class JumpPointGrid:
         """
         s = (int(start[0]) + 1) * self.nxp + int(start[1]) + 1
         t = (int(goal[0]) + 1) * self.nxp + int(goal[1]) + 1
-        if self.freep[s] == 0 or self.freep[t] == 0:
+        if self.stops[s] & BLOCKED or self.stops[t] & BLOCKED:
             return np.zeros((0, 2), dtype=np.int64), np.inf, 0
         if self.gen >= 2**31 - 4:  # the stamp would overflow: start the stamps again
             self.cell["state"][:] = 0
             self.gen = 0
         self.gen += 2
-        found, length, expanded, self.heap = _search(self.freep, self.stops, self.nxp, s, t, self.cell, self.gen,
-                                                     self.heap)
+        found, length, expanded, self.heap = _search(self.stops, self.nxp, s, t, self.cell, self.gen, self.heap)
         if not found:
             return np.zeros((0, 2), dtype=np.int64), np.inf, expanded
-        return _cells(self.cell, t, self.nxp), length * resolution, expanded
+        return _cells(self.cell, t), length * resolution, expanded
 
 
 def jump_point_grid(free: np.ndarray, start, goal, resolution: float) -> tuple[np.ndarray, float, int]:

@@ -19,6 +19,7 @@ from benchmarks.common import write
 from smelldiff.data.generate import dataset_spec
 from smelldiff.diffusion.datamodule import ProceduralDataModule
 from smelldiff.diffusion.guidance import Guidance
+from smelldiff.diffusion.step_backends import precision_of
 from smelldiff.eval.diffusion_heldout import held_out_requests
 from smelldiff.eval.tables import markdown_table
 from smelldiff.planning.diffusion import BACKENDS, DiffusionPlanner
@@ -71,7 +72,7 @@ def main() -> None:
                 valid.append(path_segment_validity(q.maps.inflated, q.maps.grid.resolution, raw[0]).mean())
             rows.append({"model": model, "sampler": planner.sampler, "backend": backend,
                          "ran as": planner.backend_ran + (" (fallback: no bfloat16 units)" if backend ==
-                                                          "openvino_bf16" and "bf16" not in planner.backend_ran
+                                                          "openvino_bf16" and precision_of(planner.stepper) != "bf16"
                                                           else ""),
                          "guidance": guidance,
                          "one_proposal_ms": float(np.median(one)), "best_of_10_batched_ms": float(np.median(batched)),

@@ -37,7 +37,8 @@ def main() -> None:
     if len(rows) == 2:
         lines += ["", f"built-in / OpenFOAM time: {rows[0]['median_s'] / rows[1]['median_s']:.2f}"]
     lines += ["", "Target: built-in <= 30 s on 2 cores."]
-    write("flow", rows, "\n".join(lines) + "\n", threads="the built-in solver on the libraries' default threads and OpenFOAM on one process")
+    write("flow", rows, "\n".join(lines) + "\n",
+          threads="the built-in solver on the libraries' default threads and OpenFOAM on one process")
 
 
 if __name__ == "__main__":

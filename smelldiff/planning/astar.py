@@ -19,7 +19,7 @@ import numba
 import numpy as np
 
 from smelldiff.planning.costs import cell_cost
-from smelldiff.planning.jump_point import jump_point_grid
+from smelldiff.planning.jump_point import jump_point_grid, octile
 from smelldiff.planning.metrics import PathEvaluator
 from smelldiff.planning.result import PlanningInputError, PlanResult
 from smelldiff.planning.shortcut import shortcut_path
@@ -138,7 +138,7 @@ def astar_grid(free, cost, start, goal, resolution, h_scale):
                 parent[m] = node
                 ay = abs(gy - ty)
                 ax = abs(gx - tx)
-                f = ng + h_unit * (max(ay, ax) + (_SQRT2 - 1.0) * min(ay, ax))
+                f = ng + h_unit * octile(ay, ax)
                 i = pos[m]
                 if i < 0:
                     i = size

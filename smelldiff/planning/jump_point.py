@@ -84,8 +84,8 @@ def _diagonal(stops, n, dx, dy, t):
 
 
 @numba.njit(cache=True, inline="always")
-def _octile(dy, dx):
-    """Octile distance in cells of a (dy, dx) >= 0 offset."""
+def octile(dy, dx):
+    """Octile distance in cells of a (dy, dx) >= 0 offset (also A*'s heuristic)."""
     return max(dy, dx) + (_SQRT2 - 1.0) * min(dy, dx)
 
 
@@ -99,10 +99,10 @@ def _keep(succ, ns, j):
 
 
 @numba.njit(cache=True, inline="always")
-def _successors(stops, nxp, cell, node, p, t, succ):
-    """The jump points reached from ``node`` (its predecessor ``p``, -1 at the start; ``cell``:
-    the search records) into ``succ``; returns how many (the pruning rules of the module
-    docstring)."""
+def _successors(stops, nxp, cell, node, y, x, p, t, succ):
+    """The jump points reached from ``node`` (at row ``y``, column ``x``; its predecessor ``p``, -1
+    at the start; ``cell``: the search records) into ``succ``; returns how many (the pruning rules
+    of the module docstring)."""
     ns = 0
     if p < 0:  # the start: every direction
         for sy in (-1, 1):
@@ -111,8 +111,6 @@ def _successors(stops, nxp, cell, node, p, t, succ):
         for d in (1, -1, nxp, -nxp):
             ns = _keep(succ, ns, _straight(stops, node, d, _bit(d), t))
         return ns
-    y = cell[node].y
-    x = cell[node].x
     py = cell[p].y
     px = cell[p].x
     sx = (x > px) - (x < px)
@@ -211,14 +209,14 @@ def _search(stops, nxp, s, t, cell, gen, heap):
         y = cell[node].y
         x = cell[node].x
         g_node = cell[node].g
-        for q in range(_successors(stops, nxp, cell, node, cell[node].parent, t, succ)):
+        for q in range(_successors(stops, nxp, cell, node, y, x, cell[node].parent, t, succ)):
             m = succ[q]
             seen = cell[m].state
             if seen == closed:
                 continue
             my = cell[m].y
             mx = cell[m].x
-            ng = g_node + _octile(abs(my - y), abs(mx - x))
+            ng = g_node + octile(abs(my - y), abs(mx - x))
             if seen != opened or ng < cell[m].g:
                 cell[m].state = opened
                 cell[m].g = ng
@@ -227,7 +225,7 @@ def _search(stops, nxp, s, t, cell, gen, heap):
                     grown = np.empty((2 * size, 2))
                     grown[:size] = heap
                     heap = grown
-                size = _push(heap, size, ng + _octile(abs(ty - my), abs(tx - mx)) * _TIE, m)
+                size = _push(heap, size, ng + octile(abs(ty - my), abs(tx - mx)) * _TIE, m)
     return False, np.inf, expanded, heap
 
 

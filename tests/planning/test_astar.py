@@ -93,9 +93,9 @@ def test_stop_flags_mark_blocked_cells_and_forced_neighbours_per_direction():
     padded = np.zeros((14, 17), dtype=bool)
     padded[1:-1, 1:-1] = np.random.default_rng(3).random((12, 15)) > 0.3
     flags = stop_flags(padded)
+    p = padded
     for y in range(1, 13):
         for x in range(1, 16):
-            p = padded
             assert bool(flags[y, x] & BLOCKED) == (not p[y, x])
             for bit, (dy, dx) in ((EAST, (0, 1)), (WEST, (0, -1)), (SOUTH, (1, 0)), (NORTH, (-1, 0))):
                 forced = any(p[y + sy, x + sx] and not p[y + sy - dy, x + sx - dx] for sy, sx in ((dx, dy), (-dx, -dy)))

@@ -1,11 +1,22 @@
 """Steady mean-field dispersion: u . grad c - div(K grad c) = q, with buoyant drift.
 
 Finite volumes on the room's 3-D grid, optionally coarsened by an integer factor (a coarse cell
-is free when most of its fine cells are), first-order upwind advection (positive and bounded)
-and central diffusion with a constant K. Faces to obstacles and walls carry no flux; clean air
-enters through inlets; outlets are open boundaries at c = 0 (advective outflow plus diffusion). The operator depends
-on (room, flow, gas) but not on the source, so it is factorised once (SuperLU) and each source
-costs one back-substitution.
+is free when most of its fine cells are), upwind advection and central diffusion with a constant
+K. Faces to obstacles and walls carry no flux; clean air enters through inlets; outlets are open
+boundaries at c = 0 (advective outflow plus diffusion). The operator depends on (room, flow,
+gas) but not on the source, so it is factorised once (SuperLU) and each source costs one
+back-substitution.
+
+``advection="upwind"`` is first order (positive and bounded), but its numerical diffusion, |u| h / 2
+along each axis, is 0.01 to 0.1 m^2/s on 0.2 m cells at 0.1 to 1 m/s: 4 to 70 times the filament
+model's K, so its plumes are far wider than the filaments'. ``"linear_upwind"`` (second-order
+upwind on the horizontal faces: the face takes 1.5 c_U - 0.5 c_UU from the two cells upstream,
+first order where the second one is not free) removes that leading error and stays linear in the
+source, at the price of small undershoots behind steep fronts (a source-receptor table clips them
+at 0). Vertical faces stay first order: there the buoyant drift, not the wind, carries the gas,
+and the wider stencil along z costs more than it gives (reference room at 0.5 m/s, one
+measurement: a back-substitution takes 2.7 times first order's with horizontal second order, 4.7
+times with all three axes).
 
 K matches the filament model's spreading: a puff whose variance grows as gamma t spreads like
 diffusion with K = gamma / 2, and the position noise (std s per step dt) is a random walk with
@@ -61,6 +72,9 @@ def _coarsen(domain: DispersionDomain, factor: int) -> tuple[Grid, np.ndarray, n
     return Grid(domain.grid.resolution * factor, shape), kind, wind
 
 
+ADVECTION = ("upwind", "linear_upwind")
+
+
 class SingularFieldError(ValueError):
     """The steady operator cannot be factorised: some free pocket receives more advective inflow
     than it can lose (a wind field that is not divergence-free blowing into a dead end faster than
@@ -80,23 +94,28 @@ class MeanFieldSolver:
         ``grid.shape + (ndim,)`` velocity at cell centres (m/s), drift included.
     diffusivity
         K in m^2/s (see :func:`matched_diffusivity`).
+    advection
+        ``"upwind"`` (first order) or ``"linear_upwind"`` (second order; the module docstring).
     """
 
     @classmethod
     def for_domain(cls, domain: DispersionDomain, diffusivity: float, drift: float = 0.0,
-                   coarsen: int = 2) -> MeanFieldSolver:
+                   coarsen: int = 2, advection: str = "upwind") -> MeanFieldSolver:
         """The operator of one (room, flow, gas) on the room's 3-D grid coarsened by ``coarsen``;
         ``drift`` (m/s, > 0 rises) is the gas's buoyant vertical speed."""
         grid, kind, wind = _coarsen(domain, coarsen)
         wind = wind.copy()
         wind[..., 2] += drift * (kind == FREE)
-        solver = cls(grid, kind, wind, diffusivity)
+        solver = cls(grid, kind, wind, diffusivity, advection)
         solver.domain = domain
         return solver
 
-    def __init__(self, grid: Grid, kind: np.ndarray, wind: np.ndarray, diffusivity: float):
+    def __init__(self, grid: Grid, kind: np.ndarray, wind: np.ndarray, diffusivity: float,
+                 advection: str = "upwind"):
         if diffusivity <= 0:
             raise ValueError(f"diffusivity must be > 0 m^2/s, got {diffusivity}")
+        if advection not in ADVECTION:
+            raise ValueError(f"mean-field advection must be one of {ADVECTION}, got {advection!r}")
         self.domain = None
         self._planes: dict = {}
         ndim = grid.ndim
@@ -129,14 +148,32 @@ class MeanFieldSolver:
             d = diffusivity * area / h
             both = (a_kind == FREE) & (b_kind == FREE)
             ia, ib, fab = a_idx[both], b_idx[both], f[both]
-            # upwind advection + diffusion between two free cells
-            out_a = np.maximum(fab, 0.0)  # leaves a, enters b with c_a
-            out_b = np.maximum(-fab, 0.0)  # leaves b, enters a with c_b
-            np.add.at(diag, ia, out_a + d)
-            np.add.at(diag, ib, out_b + d)
-            rows += [ia, ib, ia, ib]
-            cols += [ib, ia, ib, ia]
-            vals += [-out_b, -out_a, np.full(len(ia), -d), np.full(len(ib), -d)]
+            out_a = np.maximum(fab, 0.0)  # leaves a, enters b with the face value
+            out_b = np.maximum(-fab, 0.0)  # leaves b, enters a with the face value
+            np.add.at(diag, ia, d)
+            np.add.at(diag, ib, d)
+            rows += [ia, ib]
+            cols += [ib, ia]
+            vals += [np.full(len(ia), -d), np.full(len(ib), -d)]
+            # the face value's weights on the upwind cell and the one before it (-1: none)
+            far_a, far_b = -np.ones(len(ia), dtype=np.int64), -np.ones(len(ib), dtype=np.int64)
+            if advection == "linear_upwind" and axis >= ndim - 2:  # horizontal faces (the docstring says why)
+                pad = [(0, 0)] * ndim
+                pad[axis] = (1, 1)
+                padded = np.pad(index, pad, constant_values=-1)
+                n_axis = self.kind.shape[axis]
+                before, after = [slice(None)] * ndim, [slice(None)] * ndim
+                before[axis] = slice(0, n_axis - 1)  # the cell upstream of a (flow a -> b)
+                after[axis] = slice(3, n_axis + 2)  # the cell upstream of b (flow b -> a)
+                far_a, far_b = padded[tuple(before)][both], padded[tuple(after)][both]
+            for up, down, flux, far in ((ia, ib, out_a, far_a), (ib, ia, out_b, far_b)):
+                second = far >= 0
+                w_up = np.where(second, 1.5, 1.0) * flux
+                w_far = np.where(second, -0.5, 0.0) * flux
+                np.add.at(diag, up, w_up)  # what leaves the upwind cell ...
+                rows += [down, up[second], down[second]]
+                cols += [up, far[second], far[second]]
+                vals += [-w_up, w_far[second], -w_far[second]]  # ... enters the downwind one
             # outlets are open boundaries at c = 0: advective outflow plus diffusion into them
             to_outlet = (a_kind == FREE) & (b_kind == OUTLET)
             np.add.at(diag, a_idx[to_outlet], np.maximum(f[to_outlet], 0.0) + d)

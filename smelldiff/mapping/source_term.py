@@ -73,6 +73,7 @@ class SourceTermConfig:
     coarsen: int = 2  # mean-field cells are this many room cells wide
     drift_age: float = 30.0  # s, filament age of the mean field's buoyant drift
     lid: float | None = 1.6  # m: the forward model's domain ends here (no-flux lid); None: the ceiling
+    advection: str = "upwind"  # the mean field's scheme: upwind | linear_upwind (smelldiff.dispersion.mean_field)
     # floor, sigma and temperature: chosen and measured on the reference room study's training split
     # (python eval.py suite=source_inference; results/source_inference/chosen.md): sigma x sigma x
     # temperature = 0.2, the smallest tempering whose 90 % credible region covers 90 % of the sources
@@ -93,7 +94,9 @@ class SourceTermConfig:
 
     def forward_key(self) -> dict:
         """The settings that change the forward model (the rest only change the likelihood)."""
-        return {k: getattr(self, k) for k in ("heights", "sensor_height", "coarsen", "drift_age", "lid")}
+        keys = ("heights", "sensor_height", "coarsen", "drift_age", "lid", "advection")
+        # the first-order scheme keeps the key it had before the choice existed (cached models stay valid)
+        return {k: getattr(self, k) for k in keys if k != "advection" or self.advection != "upwind"}
 
 
 @dataclass
@@ -190,7 +193,7 @@ def forward_solver(domain: DispersionDomain, gas: str, filament: FilamentConfig,
     g = get_gas(gas)
     solver = MeanFieldSolver.for_domain(_below_lid(domain, config), matched_diffusivity(filament),
                                         representative_drift(filament, g.specific_gravity, config.drift_age),
-                                        config.coarsen)
+                                        config.coarsen, config.advection)
     with _SOLVERS_LOCK:
         _SOLVERS[key] = solver
         while len(_SOLVERS) > SOLVERS_KEPT:
@@ -269,8 +272,9 @@ def source_receptor_model(domain: DispersionDomain, gas: str, filament: Filament
 
         def fill(start: int) -> None:
             block = cells[start : start + chunk]
-            table[kept + start : kept + start + len(block)] = (plane @ solver.unit_solutions(block)).T.reshape(
-                (len(block),) + grid2.shape)
+            # the second-order scheme undershoots a little behind steep fronts: no response is negative
+            table[kept + start : kept + start + len(block)] = np.maximum(
+                plane @ solver.unit_solutions(block), 0.0).T.reshape((len(block),) + grid2.shape)
 
         with worker_threads(int(threads)) as pool:
             list(tqdm(pool.map(fill, range(0, len(cells), chunk)), total=-(-len(cells) // chunk),

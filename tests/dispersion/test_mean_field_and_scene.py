@@ -4,13 +4,14 @@ import numpy as np
 import pytest
 
 from smelldiff.cli import main
-from smelldiff.dispersion.domain import DispersionDomain
+from smelldiff.dispersion.domain import FREE, OUTLET, DispersionDomain
 from smelldiff.dispersion.filaments import FilamentConfig
 from smelldiff.dispersion.mean_field import MeanFieldSolver, matched_diffusivity, source_strength
 from smelldiff.dispersion.scene import AveragingConfig, mean_field_plane, time_averaged_plane
 from smelldiff.flow.backends import BuiltinFlow, UniformFlow
 from smelldiff.world import load_room
 from smelldiff.world.fields import load_field
+from smelldiff.world.grid import Grid
 
 
 @pytest.fixture(scope="module")
@@ -77,3 +78,27 @@ def test_validate_plume_cli(capsys):
     assert out["wind"] == 1.5 and out["gamma"] == 0.002
     assert len(out["measured_width"]) == len(out["predicted_width"]) == len(out["distances"])
     assert max(out["width_error"]) < 0.1
+
+
+def test_linear_upwind_keeps_a_diagonal_plume_narrow():
+    """A plume blown along the grid's diagonal: first-order upwind's numerical diffusion (|u| h / 2
+    per axis) widens it about threefold; second-order upwind stays near the analytic width
+    sqrt(2 K s / U)."""
+    n, h, speed, k = 100, 0.1, 0.5, 0.002
+    grid = Grid(h, (n, n))
+    kind = np.full((n, n), FREE, dtype=np.int8)
+    kind[0, :] = kind[-1, :] = kind[:, 0] = kind[:, -1] = OUTLET
+    wind = np.full((n, n, 2), speed / np.sqrt(2))
+    source = np.array([1.5, 1.5])
+    rel = grid.cell_centres() - source
+    along, across = (rel[..., 0] + rel[..., 1]) / np.sqrt(2), (rel[..., 0] - rel[..., 1]) / np.sqrt(2)
+    band = np.abs(along - 4.0) < 0.5 * h * np.sqrt(2)  # the cross-section 4 m downwind
+    analytic = np.sqrt(2 * k * 4.0 / speed)
+    width = {}
+    for scheme in ("upwind", "linear_upwind"):
+        c = np.maximum(MeanFieldSolver(grid, kind, wind, k, scheme).solve([source], 1.0)[band], 0.0)
+        width[scheme] = np.sqrt((c * across[band] ** 2).sum() / c.sum())
+    assert width["upwind"] > 2.5 * analytic
+    assert width["linear_upwind"] < 1.5 * analytic
+    with pytest.raises(ValueError, match="advection"):
+        MeanFieldSolver(grid, kind, wind, k, "quick")

@@ -4,7 +4,7 @@ paths:
   results_dir: results
 suite:
   study:
-    _target_: smelldiff.eval.correction.study.StudyConfig
+    _target_: smelldiff.correction.study.StudyConfig
     world: reference_room
     inlets:
     - 0.1
@@ -34,9 +34,10 @@ suite:
     lattice_offset: 0.0
     maps: false
   _target_: smelldiff.eval.source_inference.SourceInferenceSuite
-  source_term:
-    advection: linear_upwind
+  source_term: {}
   floors:
+  - 0.2
+  - 0.35
   - 0.5
   temperatures:
   - 0.005
@@ -54,4 +55,4 @@ suite:
   workers: 2
   progress: true
 seed: 0
-out_dir: /tmp/runs/si_lu
+out_dir: results/source_inference

@@ -21,6 +21,10 @@ SUITES = {
                  "python eval.py suite=missions"),
     "source_inference": ("ours: source-term estimation on the reference room's 600 configurations, no library",
                          "python eval.py suite=source_inference"),
+    "source_inference_linear_upwind": (
+        "ours, not deployed: the same with the second-order upwind mean field, recalibrated",
+        "python eval.py suite=source_inference +suite.source_term.advection=linear_upwind 'suite.floors=[0.5]' "
+        "out_dir=results/source_inference_linear_upwind"),
     "diffusion_heldout": ("ours: raw proposals on held-out layouts", "python eval.py suite=diffusion_heldout"),
     "diffusion_few_steps": ("ours: the deployed release at 2 to 16 network evaluations and its distilled 4-step "
                             "student", "python eval.py suite=diffusion_few_steps"),

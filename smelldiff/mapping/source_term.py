@@ -73,15 +73,15 @@ class SourceTermConfig:
     coarsen: int = 2  # mean-field cells are this many room cells wide
     drift_age: float = 30.0  # s, filament age of the mean field's buoyant drift
     lid: float | None = 1.6  # m: the forward model's domain ends here (no-flux lid); None: the ceiling
-    # the mean field's scheme, upwind | linear_upwind (smelldiff.dispersion.mean_field); chosen on the
-    # reference room study's training split: mean mode error 0.209 m against first order's 0.280 m
-    advection: str = "linear_upwind"
-    # floor, sigma and temperature: chosen and measured on that training split with that scheme
+    # the mean field's scheme: upwind | linear_upwind (smelldiff.dispersion.mean_field); linear_upwind's own
+    # calibration is sigma 0.0498, temperature 20.14 (results/source_inference_linear_upwind/chosen.md)
+    advection: str = "upwind"
+    # floor, sigma and temperature: chosen and measured on the reference room study's training split
     # (python eval.py suite=source_inference; results/source_inference/chosen.md): sigma x sigma x
-    # temperature = 0.05, the smallest tempering whose 90 % credible region covers 90 % of the sources
-    sigma: float = 0.0498  # sd of log(reading + f) - log(prediction + f) at the true source (measured)
+    # temperature = 0.2, the smallest tempering whose 90 % credible region covers 90 % of the sources
+    sigma: float = 0.0595  # sd of log(reading + f) - log(prediction + f) at the true source (measured)
     floor: float = 0.5  # f as a fraction of the sweep's largest reading
-    temperature: float = 20.14  # log-likelihood divisor for correlated readings (calibrated coverage)
+    temperature: float = 56.5  # log-likelihood divisor for correlated readings (calibrated coverage)
     credible: float = 0.9  # mass of the credible region
     rate_decades: tuple[float, float] = (-1.0, 2.0)  # q grid around each candidate's scale, log10
     rate_steps: int = 46

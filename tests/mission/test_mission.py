@@ -94,8 +94,7 @@ def test_mission_and_locate_commands(world, tmp_path, capsys, monkeypatch):
     sweep_path, flow_path = maps["ethanol"].save(tmp_path / "sweep.npz"), flow.save(tmp_path / "flow.npz")
     assert main(["locate", "--world", world, "--sweep", str(sweep_path), "--flow", str(flow_path), "--json"]) == 0
     located = json.loads(capsys.readouterr().out)
-    # one short sweep of a turbulent plume: within the missions' success radius
-    assert located["gas"] == "ethanol" and np.linalg.norm(np.asarray(located["sources"][0]["mode"]) - [1.0, 2.0]) <= 0.5
+    assert located["gas"] == "ethanol" and np.linalg.norm(np.asarray(located["sources"][0]["mode"]) - [1.0, 2.0]) <= 0.3
     assert main(["locate", "--world", world, "--sweep", str(flow_path), "--flow", str(flow_path)]) == 2
     assert "flow.npz" in capsys.readouterr().err
 

@@ -7,8 +7,7 @@ _target_: smelldiff.eval.source_inference.SourceInferenceSuite
 study:
   seed: ${seed}
 source_term: {}               # SourceTermConfig fields that differ from the deployed defaults
-floors: [0.5]                 # detection floors tried (fractions of the largest reading); 0.5 won over
-                              # [0.2, 0.35, 0.5] with first-order advection and is kept (a third of the time)
+floors: [0.2, 0.35, 0.5]      # detection floors tried (fractions of the largest reading)
 temperatures: [0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 5, 10]   # tempering T of the sigma = 1 log-likelihood
 study_dir: ${paths.data_dir}/studies
 workers: 2

@@ -34,6 +34,11 @@ SUITES = {
     "dispersion_agreement": ("ours: mean field vs filament model", "python eval.py suite=dispersion_agreement"),
     "gaden_agreement": ("ours: our filament model against GADEN's own simulations (external data)",
                         "python eval.py suite=gaden_agreement"),
+    "gaden_agreement_linear_upwind": (
+        "ours, not deployed: the same, localising with the second-order mean field (per_case.csv)",
+        "python eval.py suite=gaden_agreement +suite.mission.source_term.advection=linear_upwind "
+        "+suite.mission.source_term.sigma=0.0498 +suite.mission.source_term.temperature=20.14 "
+        "out_dir=results/gaden_agreement_linear_upwind"),
     "benchmarks": ("speed, side by side with peers and baselines", "python -m benchmarks"),
 }
 

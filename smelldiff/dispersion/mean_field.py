@@ -150,30 +150,35 @@ class MeanFieldSolver:
             ia, ib, fab = a_idx[both], b_idx[both], f[both]
             out_a = np.maximum(fab, 0.0)  # leaves a, enters b with the face value
             out_b = np.maximum(-fab, 0.0)  # leaves b, enters a with the face value
-            np.add.at(diag, ia, d)
-            np.add.at(diag, ib, d)
-            rows += [ia, ib]
-            cols += [ib, ia]
-            vals += [np.full(len(ia), -d), np.full(len(ib), -d)]
-            # the face value's weights on the upwind cell and the one before it (-1: none)
-            far_a, far_b = -np.ones(len(ia), dtype=np.int64), -np.ones(len(ib), dtype=np.int64)
-            if advection == "linear_upwind" and axis >= ndim - 2:  # horizontal faces (the docstring says why)
+            if advection == "upwind":
+                np.add.at(diag, ia, out_a + d)
+                np.add.at(diag, ib, out_b + d)
+                rows += [ia, ib, ia, ib]
+                cols += [ib, ia, ib, ia]
+                vals += [-out_b, -out_a, np.full(len(ia), -d), np.full(len(ib), -d)]
+            else:  # second order: the face value from the upwind cell and the one before it
                 pad = [(0, 0)] * ndim
                 pad[axis] = (1, 1)
-                padded = np.pad(index, pad, constant_values=-1)
+                padded = np.pad(index, pad, constant_values=-1)  # -1: not a free cell
                 n_axis = self.kind.shape[axis]
                 before, after = [slice(None)] * ndim, [slice(None)] * ndim
                 before[axis] = slice(0, n_axis - 1)  # the cell upstream of a (flow a -> b)
                 after[axis] = slice(3, n_axis + 2)  # the cell upstream of b (flow b -> a)
-                far_a, far_b = padded[tuple(before)][both], padded[tuple(after)][both]
-            for up, down, flux, far in ((ia, ib, out_a, far_a), (ib, ia, out_b, far_b)):
-                second = far >= 0
-                w_up = np.where(second, 1.5, 1.0) * flux
-                w_far = np.where(second, -0.5, 0.0) * flux
-                np.add.at(diag, up, w_up)  # what leaves the upwind cell ...
-                rows += [down, up[second], down[second]]
-                cols += [up, far[second], far[second]]
-                vals += [-w_up, w_far[second], -w_far[second]]  # ... enters the downwind one
+                np.add.at(diag, ia, d)
+                np.add.at(diag, ib, d)
+                rows += [ia, ib]
+                cols += [ib, ia]
+                vals += [np.full(len(ia), -d), np.full(len(ib), -d)]
+                horizontal = axis >= ndim - 2  # vertical faces stay first order (the docstring says why)
+                for up, down, flux, far in ((ia, ib, out_a, padded[tuple(before)][both]),
+                                            (ib, ia, out_b, padded[tuple(after)][both])):
+                    second = (far >= 0) & horizontal  # else first order
+                    w_up = np.where(second, 1.5, 1.0) * flux
+                    w_far = np.where(second, -0.5, 0.0) * flux
+                    np.add.at(diag, up, w_up)  # what leaves the upwind cell ...
+                    rows += [down, up[second], down[second]]
+                    cols += [up, far[second], far[second]]
+                    vals += [-w_up, w_far[second], -w_far[second]]  # ... enters the downwind one
             # outlets are open boundaries at c = 0: advective outflow plus diffusion into them
             to_outlet = (a_kind == FREE) & (b_kind == OUTLET)
             np.add.at(diag, a_idx[to_outlet], np.maximum(f[to_outlet], 0.0) + d)

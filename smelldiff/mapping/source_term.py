@@ -272,11 +272,13 @@ def source_receptor_model(domain: DispersionDomain, gas: str, filament: Filament
             table[:kept] = base.table
         chunk = 64
 
+        # the second-order scheme undershoots a little behind steep fronts: no response is negative
+        clip = 0.0 if config.advection != "upwind" else -np.inf
+
         def fill(start: int) -> None:
             block = cells[start : start + chunk]
-            # the second-order scheme undershoots a little behind steep fronts: no response is negative
             table[kept + start : kept + start + len(block)] = np.maximum(
-                plane @ solver.unit_solutions(block), 0.0).T.reshape((len(block),) + grid2.shape)
+                plane @ solver.unit_solutions(block), clip).T.reshape((len(block),) + grid2.shape)
 
         with worker_threads(int(threads)) as pool:
             list(tqdm(pool.map(fill, range(0, len(cells), chunk)), total=-(-len(cells) // chunk),

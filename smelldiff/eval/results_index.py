@@ -25,6 +25,11 @@ SUITES = {
         "ours, not deployed: the same with the second-order upwind mean field, recalibrated",
         "python eval.py suite=source_inference +suite.source_term.advection=linear_upwind 'suite.floors=[0.5]' "
         "out_dir=results/source_inference_linear_upwind"),
+    "source_inference_chlorine": (
+        "ours, a diagnosis: the same with chlorine, a heavy gas, in the study (sigma and tempering chosen on its "
+        "training split)",
+        "python eval.py suite=source_inference suite.study.gas=chlorine 'suite.floors=[0.5]' "
+        "out_dir=results/source_inference_chlorine"),
     "diffusion_heldout": ("ours: raw proposals on held-out layouts", "python eval.py suite=diffusion_heldout"),
     "diffusion_few_steps": ("ours: the deployed release at 2 to 16 network evaluations and its distilled 4-step "
                             "student", "python eval.py suite=diffusion_few_steps"),

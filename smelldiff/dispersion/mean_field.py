@@ -127,6 +127,7 @@ class MeanFieldSolver:
             raise ValueError("no free cell connects to an outlet: the mean field has no steady state")
         kind = np.where((kind == FREE) & ~np.isin(labels, touching), 1, kind).astype(np.int8)
         self.grid, self.kind = grid, kind
+        self.bounded = advection == "upwind"  # first order never undershoots; second order can, a little
         h = self.grid.resolution
         area = h ** (ndim - 1)  # face area (per m of depth in 2-D)
         free = self.kind == FREE

@@ -96,9 +96,10 @@ class SourceTermConfig:
 
     def forward_key(self) -> dict:
         """The settings that change the forward model (the rest only change the likelihood)."""
-        keys = ("heights", "sensor_height", "coarsen", "drift_age", "lid", "advection")
-        # the first-order scheme keeps the key it had before the choice existed (cached models stay valid)
-        return {k: getattr(self, k) for k in keys if k != "advection" or self.advection != "upwind"}
+        key = {k: getattr(self, k) for k in ("heights", "sensor_height", "coarsen", "drift_age", "lid")}
+        if self.advection != "upwind":  # first order keeps the key it had before the choice (caches stay valid)
+            key["advection"] = self.advection
+        return key
 
 
 @dataclass
@@ -272,13 +273,12 @@ def source_receptor_model(domain: DispersionDomain, gas: str, filament: Filament
             table[:kept] = base.table
         chunk = 64
 
-        # the second-order scheme undershoots a little behind steep fronts: no response is negative
-        clip = 0.0 if config.advection != "upwind" else -np.inf
-
         def fill(start: int) -> None:
             block = cells[start : start + chunk]
-            table[kept + start : kept + start + len(block)] = np.maximum(
-                plane @ solver.unit_solutions(block), clip).T.reshape((len(block),) + grid2.shape)
+            values = plane @ solver.unit_solutions(block)
+            if not solver.bounded:  # undershoots behind steep fronts: no response is negative
+                np.maximum(values, 0.0, out=values)
+            table[kept + start : kept + start + len(block)] = values.T.reshape((len(block),) + grid2.shape)
 
         with worker_threads(int(threads)) as pool:
             list(tqdm(pool.map(fill, range(0, len(cells), chunk)), total=-(-len(cells) // chunk),

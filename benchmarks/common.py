@@ -68,7 +68,7 @@ def hardware_header(threads: int | str) -> tuple[str, dict]:
                   "cpu": c, "threads": threads, "versions": v}
 
 
-def write(name: str, rows: list[dict], markdown: str, threads: int | str = 1) -> None:
+def write(name: str, rows: list[dict] | dict, markdown: str, threads: int | str = 1) -> None:
     """results/benchmarks/<name>.json and .md, each led by :func:`hardware_header`."""
     OUT.mkdir(parents=True, exist_ok=True)
     line, meta = hardware_header(threads)

@@ -95,6 +95,20 @@ def _flow(name: str, speed: float):
     return build_entry("flow", name, {"speed": speed})
 
 
+def mission_for(drawn: dict, base):
+    """The deployed mission ``base`` set up for mission ``drawn`` (:func:`draw_mission`): its room
+    and flow (solved here, so cached for the run), the filament time step that keeps the fastest
+    wind within a cell a step, its family's lid and sweep speed."""
+    room = drawn["room"]
+    flow = _flow(drawn["flow"], drawn["speed"])
+    field = flow.solve(room)
+    top = float(np.linalg.norm(field.velocity, axis=-1).max())
+    dt = next((d for d in DT_CHOICES if d * top <= room.resolution), DT_CHOICES[-1])
+    term = dict(base.source_term) | ({} if drawn["lid"] == "default" else {"lid": drawn["lid"]})
+    sweep = dict(base.sweep) | ({} if drawn["sweep_speed"] is None else {"speed": drawn["sweep_speed"]})
+    return replace(base, world=room, flow=flow, filament=replace(base.filament, dt=dt), source_term=term, sweep=sweep)
+
+
 _STATE: dict = {}
 
 
@@ -129,14 +143,8 @@ def _mission_rows(job: tuple) -> list[dict]:
     drawn, split, success_radius = job
     base, planners = _STATE["mission"], _STATE["planners"]
     room = drawn["room"]
-    flow = _flow(drawn["flow"], drawn["speed"])
-    field = flow.solve(room)
-    top = float(np.linalg.norm(field.velocity, axis=-1).max())
-    dt = next((d for d in DT_CHOICES if d * top <= room.resolution), DT_CHOICES[-1])
-    term = dict(base.source_term) | ({} if drawn["lid"] == "default" else {"lid": drawn["lid"]})
-    sweep = dict(base.sweep) | ({} if drawn["sweep_speed"] is None else {"speed": drawn["sweep_speed"]})
-    filament = replace(base.filament, dt=dt)
-    ours_m = replace(base, world=room, flow=flow, filament=filament, source_term=term, sweep=sweep)
+    ours_m = mission_for(drawn, base)
+    dt = ours_m.filament.dt
     peak_m = replace(ours_m, localise=dict(base.localise) | {"estimator": "smoothed_peak"}, second_look=None)
     common = {"mission": drawn["k"], "split": split, "family": drawn["family"], "world": room.name,
               "speed": drawn["speed"], "leaks": len(drawn["leaks"]), "gas": drawn["leaks"][0]["gas"],

@@ -23,12 +23,12 @@ turbulent plume (zeros inside it, spikes outside the mean), and the mean field i
 filament model, so the error is multiplicative: log(y_j + f) = log(q G_j(s) + f) + e_j with e_j ~
 N(0, sigma^2) and f a detection floor (``floor`` x the largest reading). ``sigma`` is the spread
 of that residual at the true source, measured on simulations (the ``source_inference`` suite's
-training split), not guessed. q is profiled out on a log grid around each candidate's own scale.
-Readings along a lane are correlated over a plume's puff length, so the log-likelihood is divided
-by ``temperature`` (calibrated so that the ``credible`` region covers the true source at its
-nominal rate on the training split). The posterior (uniform prior over free cells) gives the
-mode, the mean, the covariance and the credible region (the smallest set of cells holding
-``credible`` of the mass).
+training split), not guessed. q is profiled out on a log grid around each candidate's own scale
+(searched coarse to fine). Readings along a lane are correlated over a plume's puff length, so the
+log-likelihood is divided by ``temperature`` (calibrated so that the ``credible`` region covers
+the true source at its nominal rate on the training split). The posterior (uniform prior over
+free cells) gives the mode, the mean, the covariance and the credible region (the smallest set of
+cells holding ``credible`` of the mass).
 """
 
 from __future__ import annotations
@@ -85,14 +85,16 @@ class SourceTermConfig:
     credible: float = 0.9  # mass of the credible region
     rate_decades: tuple[float, float] = (-1.0, 2.0)  # q grid around each candidate's scale, log10
     rate_steps: int = 46
+    rate_stride: int = 3  # the q search's first pass takes every this-many steps (1: every step, one pass)
 
     def __post_init__(self):
         if self.sigma <= 0 or self.temperature <= 0 or not 0 < self.credible < 1 or self.floor <= 0:
             raise ValueError(f"source-term settings need sigma > 0, temperature > 0, floor > 0 and credible in "
                              f"(0, 1), got {self.sigma}, {self.temperature}, {self.floor}, {self.credible}")
-        if int(self.coarsen) != self.coarsen or self.coarsen < 1 or self.rate_steps < 2:
-            raise ValueError(f"coarsen must be a whole number >= 1 and rate_steps >= 2, got {self.coarsen}, "
-                             f"{self.rate_steps}")
+        if int(self.coarsen) != self.coarsen or self.coarsen < 1 or self.rate_steps < 2 or self.rate_stride < 1 \
+                or int(self.rate_stride) != self.rate_stride:
+            raise ValueError(f"coarsen must be a whole number >= 1, rate_steps >= 2 and rate_stride >= 1, got "
+                             f"{self.coarsen}, {self.rate_steps}, {self.rate_stride}")
 
     def forward_key(self) -> dict:
         """The settings that change the forward model (the rest only change the likelihood)."""
@@ -182,6 +184,12 @@ def load_source_model(path) -> SourceReceptorModel:
 _SOLVERS: OrderedDict = OrderedDict()  # the last few factorised operators (a mission extends its models)
 _SOLVERS_LOCK = threading.Lock()  # gases may be inferred on several threads
 SOLVERS_KEPT = 3
+
+
+def forget_forward_solvers() -> None:
+    """Empty the in-memory store of factorised operators (the next model factorises its own)."""
+    with _SOLVERS_LOCK:
+        _SOLVERS.clear()
 
 
 def forward_solver(domain: DispersionDomain, gas: str, filament: FilamentConfig,
@@ -341,35 +349,66 @@ class SourcePosterior:
                 "readings": self.readings}
 
 
-def _log_likelihood(y: np.ndarray, g: np.ndarray, config: SourceTermConfig) -> tuple[np.ndarray, np.ndarray]:
+def _log_likelihood(y: np.ndarray, g: np.ndarray, config: SourceTermConfig, threads: int = 1
+                    ) -> tuple[np.ndarray, np.ndarray]:
     """Profiled log-likelihood (C,) of readings ``y`` (N,) under unit responses ``g`` (C, N), and the
-    maximising rate (C,)."""
+    maximising rate (C,) on the q grid, ``threads`` blocks of candidates at once.
+
+    The grid is searched in two passes: every ``rate_stride``-th step (and the last), then the steps
+    between the best one's neighbours. That is the whole grid's minimum wherever the squared error
+    has one basin along q (each reading's term has one; they disagree only when the model is badly
+    wrong somewhere), at 20 of the 46 evaluations with a stride of 3; each evaluated step's error is
+    the same number the whole grid would compute. A stride of 1 searches every step."""
     f = config.floor * float(y.max())
     ly = np.log(y + f)
-    steps = 10.0 ** np.linspace(*config.rate_decades, config.rate_steps)
+    n_q = config.rate_steps
+    steps = 10.0 ** np.linspace(*config.rate_decades, n_q)
+    stride = int(config.rate_stride)
+    first = np.unique(np.r_[np.arange(0, n_q, stride), n_q - 1])
     out, rate = np.empty(len(g)), np.empty(len(g))
-    for start in range(0, len(g), 64):  # blocks keep the (B, Q, N) work array small
+
+    def sse(gb: np.ndarray, q: np.ndarray) -> np.ndarray:  # (B,) squared log errors at rates q (B,)
+        return ((ly[None, :] - np.log(q[:, None] * gb + f)) ** 2).sum(axis=1)
+
+    def block(start: int) -> None:  # blocks keep the (B, N) work arrays small
         gb = g[start : start + 64]
-        scale = float(y.max()) / np.maximum(gb.max(axis=1), 1e-300)
-        q = scale[:, None] * steps[None, :]
-        sse = np.empty(q.shape)
-        for k in range(q.shape[1]):
-            sse[:, k] = ((ly[None, :] - np.log(q[:, k, None] * gb + f)) ** 2).sum(axis=1)
-        best = np.argmin(sse, axis=1)
-        out[start : start + 64] = -0.5 * sse[np.arange(len(gb)), best] / config.sigma**2
-        rate[start : start + 64] = q[np.arange(len(gb)), best]
+        rows = np.arange(len(gb))
+        q = (float(y.max()) / np.maximum(gb.max(axis=1), 1e-300))[:, None] * steps[None, :]
+        err = np.full(q.shape, np.inf)
+        for k in first:
+            err[:, k] = sse(gb, q[:, k])
+        centre = np.argmin(err, axis=1)
+        for offset in range(1 - stride, stride):
+            k = np.clip(centre + offset, 0, n_q - 1)
+            todo = np.flatnonzero(np.isinf(err[rows, k]))
+            if len(todo):
+                err[todo, k[todo]] = sse(gb[todo], q[todo, k[todo]])
+        best = np.argmin(err, axis=1)
+        out[start : start + 64] = -0.5 * err[rows, best] / config.sigma**2
+        rate[start : start + 64] = q[rows, best]
+
+    starts = range(0, len(g), 64)
+    if threads > 1 and len(g) > 64:  # numpy's loops release the GIL: the blocks run side by side
+        from concurrent.futures import ThreadPoolExecutor
+
+        with ThreadPoolExecutor(threads) as pool:  # no BLAS here: its thread limit is left alone
+            list(pool.map(block, starts))
+    else:
+        for start in starts:
+            block(start)
     return out, rate
 
 
 def log_likelihood_map(sweep: SweepMap, model: SourceReceptorModel, config: SourceTermConfig = SourceTermConfig(),
-                       candidates: np.ndarray | None = None
+                       candidates: np.ndarray | None = None, threads: int = 1
                        ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, float]:
     """Candidate positions (C, 2) m, the profiled log-likelihood (H, C) at each candidate height
     (-inf where the model has no candidate), the maximising rates (H, C), the number of readings
     and the candidates' cell area (m^2).
 
     ``candidates`` (ny, nx) bool restricts the source to those room cells (default: every free cell
-    the model covers). Raises :class:`NoEvidenceError` when no reading is above zero."""
+    the model covers); ``threads`` evaluate it. Raises :class:`NoEvidenceError` when no reading is
+    above zero."""
     if sweep.grid.shape != model.grid.shape or abs(sweep.grid.resolution - model.grid.resolution) > 1e-12:
         raise ValueError(f"sweep grid {sweep.grid.shape} at {sweep.grid.resolution} m does not match the source "
                          f"model's {model.grid.shape} at {model.grid.resolution} m")
@@ -391,7 +430,7 @@ def log_likelihood_map(sweep: SweepMap, model: SourceReceptorModel, config: Sour
         raise ValueError("no candidate source cell lies where the source model has candidates")
     log_l, rates = [], []
     for w, ok in blends:  # one candidate height at a time keeps the (C, N) responses small
-        ll, rate = _log_likelihood(y[used], np.asarray(w[keep] @ table), config)
+        ll, rate = _log_likelihood(y[used], np.asarray(w[keep] @ table), config, threads)
         log_l.append(np.where(ok[keep], ll, -np.inf))
         rates.append(rate)
     return positions[keep], np.stack(log_l), np.stack(rates), int(len(y)), model.grid.resolution**2
@@ -419,7 +458,7 @@ def posterior(gas: str, positions: np.ndarray, log_l: np.ndarray, rates: np.ndar
 
 
 def infer_source(sweep: SweepMap, model: SourceReceptorModel, config: SourceTermConfig = SourceTermConfig(),
-                 candidates: np.ndarray | None = None) -> SourcePosterior:
+                 candidates: np.ndarray | None = None, threads: int = 1) -> SourcePosterior:
     """The posterior over the leak of ``sweep.gas`` from every visited cell of ``sweep`` (``candidates``
-    as :func:`log_likelihood_map`)."""
-    return posterior(sweep.gas, *log_likelihood_map(sweep, model, config, candidates), config)
+    and ``threads`` as :func:`log_likelihood_map`)."""
+    return posterior(sweep.gas, *log_likelihood_map(sweep, model, config, candidates, threads), config)

@@ -45,7 +45,7 @@ class LocaliseConfig:
 
     estimator: str = "source_term"  # source_term | smoothed_peak
     search_radius: float = 1.5  # m around the zones: candidate sources (and, with several zones, readings)
-    threads: int = 2  # back-substitutions of the forward model at once (1 where processes share the cores)
+    threads: int = 2  # forward-model solves and likelihood blocks at once (1 where processes share the cores)
     coarse: int = 2  # the first pass's lattice step in mean-field cells (1: one pass over every cell)
     refine_mass: float = 0.9  # the second pass covers the first's most probable cells holding this mass
     joint: bool = False  # several zones of a gas: keep the sources the whole map needs (joint_sources)
@@ -164,7 +164,7 @@ def locate_zones(sweep: SweepMap, zones: list[Zone], smooth: np.ndarray, config:
             view = SweepMap(sweep.gas, sweep.grid, np.where(own, sweep.mean, 0.0), np.where(own, sweep.count, 0),
                             sweep.units, sweep.meta)
             candidates = own
-        post = infer_source(view, model, term, candidates)
+        post = infer_source(view, model, term, candidates, config.threads)
         est = SourceEstimate(sweep.gas, "source_term", post.mode.copy(), z.index, {"posterior": post.summary()})
         out.append((est, post))
     return out

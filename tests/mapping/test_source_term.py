@@ -12,6 +12,7 @@ from smelldiff.mapping.source_term import (
     NoEvidenceError,
     SourceModelFileError,
     SourceTermConfig,
+    _log_likelihood,
     infer_source,
     load_source_model,
     source_receptor_model,
@@ -68,6 +69,33 @@ def test_multiplicative_sensor_noise_keeps_the_estimate_within_a_cell_and_a_half
         close += np.linalg.norm(post.mode - source) <= 0.15
         covered += np.min(np.linalg.norm(post.region - source, axis=1)) < 1e-9
     assert close >= 18 and covered >= 15
+
+
+def test_the_two_pass_rate_search_finds_the_whole_grids_minimum(model):
+    """Every candidate of the room against noisy readings of one release: the two-pass search picks
+    the step an exhaustive search over all of the q grid picks, for every candidate, on one thread
+    and on two (the log-likelihoods agree to rounding: numpy may sum a row in another order)."""
+    observed = lanes(model.grid)
+    clean = readings(model, [0.85, 1.95], observed)
+    y = clean.mean[observed] * np.exp(np.random.default_rng(1).normal(0.0, 0.5, int(observed.sum())))
+    g = model.table[:, observed].astype(np.float64)
+    config = SourceTermConfig()
+    f = config.floor * y.max()
+    steps = 10.0 ** np.linspace(*config.rate_decades, config.rate_steps)
+    q = (y.max() / np.maximum(g.max(axis=1), 1e-300))[:, None] * steps[None, :]
+    sse = np.stack([((np.log(y + f)[None, :] - np.log(q[:, k, None] * g + f)) ** 2).sum(axis=1)
+                    for k in range(len(steps))], axis=1)
+    best = np.argmin(sse, axis=1)
+    assert len(np.unique(best)) > 5  # the minima spread over the grid: the search is tested, not one step
+    for threads in (1, 2):
+        ll, rate = _log_likelihood(y, g, config, threads)
+        np.testing.assert_array_equal(rate, q[np.arange(len(g)), best])
+        np.testing.assert_allclose(ll, -0.5 * sse[np.arange(len(g)), best] / config.sigma**2, rtol=1e-13)
+    every = _log_likelihood(y, g, SourceTermConfig(rate_stride=1))  # one pass over every step
+    np.testing.assert_array_equal(every[1], q[np.arange(len(g)), best])
+    for bad in (0, 1.5):
+        with pytest.raises(ValueError, match="rate_stride >= 1"):
+            SourceTermConfig(rate_stride=bad)
 
 
 def test_a_sweep_with_no_reading_is_no_evidence(model):

@@ -59,8 +59,8 @@ def main() -> None:
         truth = result.truth()
         inference = result.times.get("inference", 0.0)
         before = baseline.times.get("inference", 0.0)
-        same = (result.goal is None and baseline.goal is None) or (
-            result.goal is not None and baseline.goal is not None and np.array_equal(result.goal, baseline.goal))
+        same = (result.goal is None) == (baseline.goal is None) and (
+            result.goal is None or np.array_equal(result.goal, baseline.goal))
         rows.append({"mission": drawn["k"], "family": drawn["family"], "inlet (m/s)": drawn["speed"],
                      "leaks": len(drawn["leaks"]), "gas": drawn["leaks"][0]["gas"],
                      "total (s)": round(sum(result.times.values()), 1), "inference (s)": round(inference, 1),

@@ -349,6 +349,9 @@ class SourcePosterior:
                 "readings": self.readings}
 
 
+LIKELIHOOD_BLOCK = 64  # candidates a likelihood block evaluates together (keeps its (B, N) arrays small)
+
+
 def _log_likelihood(y: np.ndarray, g: np.ndarray, config: SourceTermConfig, threads: int = 1
                     ) -> tuple[np.ndarray, np.ndarray]:
     """Profiled log-likelihood (C,) of readings ``y`` (N,) under unit responses ``g`` (C, N), and the
@@ -370,8 +373,9 @@ def _log_likelihood(y: np.ndarray, g: np.ndarray, config: SourceTermConfig, thre
     def sse(gb: np.ndarray, q: np.ndarray) -> np.ndarray:  # (B,) squared log errors at rates q (B,)
         return ((ly[None, :] - np.log(q[:, None] * gb + f)) ** 2).sum(axis=1)
 
-    def block(start: int) -> None:  # blocks keep the (B, N) work arrays small
-        gb = g[start : start + 64]
+    def block(start: int) -> None:
+        end = start + LIKELIHOOD_BLOCK
+        gb = g[start:end]
         rows = np.arange(len(gb))
         q = (float(y.max()) / np.maximum(gb.max(axis=1), 1e-300))[:, None] * steps[None, :]
         err = np.full(q.shape, np.inf)
@@ -384,11 +388,11 @@ def _log_likelihood(y: np.ndarray, g: np.ndarray, config: SourceTermConfig, thre
             if len(todo):
                 err[todo, k[todo]] = sse(gb[todo], q[todo, k[todo]])
         best = np.argmin(err, axis=1)
-        out[start : start + 64] = -0.5 * err[rows, best] / config.sigma**2
-        rate[start : start + 64] = q[rows, best]
+        out[start:end] = -0.5 * err[rows, best] / config.sigma**2
+        rate[start:end] = q[rows, best]
 
-    starts = range(0, len(g), 64)
-    if threads > 1 and len(g) > 64:  # numpy's loops release the GIL: the blocks run side by side
+    starts = range(0, len(g), LIKELIHOOD_BLOCK)
+    if threads > 1 and len(g) > LIKELIHOOD_BLOCK:  # numpy's loops release the GIL: the blocks run side by side
         from concurrent.futures import ThreadPoolExecutor
 
         with ThreadPoolExecutor(threads) as pool:  # no BLAS here: its thread limit is left alone
